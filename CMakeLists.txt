@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.22)
+project(tetrabot VERSION 0.1.0 LANGUAGES CXX)
+
+option(TETRABOT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TETRABOT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(TETRABOT_WERROR "Treat warnings as errors" OFF)
+option(TETRABOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(tetrabot_warnings INTERFACE)
+target_compile_options(tetrabot_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${TETRABOT_WERROR}>:-Werror>)
+if(TETRABOT_SANITIZE)
+  target_compile_options(tetrabot_warnings INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(tetrabot_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- scenarios/ embedded into the library: one source for CLI, tests, benchmarks
+file(GLOB TETRABOT_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*)
+list(JOIN TETRABOT_SCENARIO_FILES "|" TETRABOT_SCENARIO_ARG)
+set(TETRABOT_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_scenarios.cc)
+add_custom_command(
+  OUTPUT ${TETRABOT_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${TETRABOT_EMBEDDED} "-DFILES=${TETRABOT_SCENARIO_ARG}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${TETRABOT_SCENARIO_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  COMMENT "Embedding scenarios/" VERBATIM)
+
+add_library(tetrabot
+  src/io/files.cc
+  src/scenarios/scenarios.cc
+  ${TETRABOT_EMBEDDED}
+  src/model/spec.cc
+  src/model/spec_yaml.cc
+  src/model/compile.cc
+  src/control/controller.cc
+  src/control/controller_io.cc
+  src/sim/episode.cc
+  src/sim/trajectory.cc
+  src/sim/ode/ode_backend.cc
+)
+add_library(tetrabot::tetrabot ALIAS tetrabot)
+target_include_directories(tetrabot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tetrabot
+  PUBLIC Eigen3::Eigen
+  PRIVATE tetrabot_warnings PkgConfig::ODE yaml-cpp nlohmann_json::nlohmann_json)
+
+add_executable(tetrabot_cli
+  apps/tetrabot/main.cc
+  apps/tetrabot/simulate.cc
+  apps/tetrabot/robot.cc
+)
+set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
+target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_warnings CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
+
+if(TETRABOT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TETRABOT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

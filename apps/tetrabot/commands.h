@@ -1,0 +1,21 @@
+// Subcommands of the tetrabot CLI: each file adds one to the app. Bad input
+// is thrown as io::InputError and becomes exit code 2 in main.cc.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace tetrabot::cli {
+
+// Exit codes
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitUnhealthy = 3;  // the simulation blew up (reported, not hidden)
+inline constexpr int kExitBadInput = 2;
+
+// A subcommand registers its action here; main runs the one that was chosen.
+using Action = std::function<int()>;
+
+void AddSimulate(CLI::App& app, Action& action);
+void AddRobot(CLI::App& app, Action& action);
+
+}  // namespace tetrabot::cli

@@ -1,0 +1,33 @@
+// tetrabot: simulate, evolve and analyse resonance-driven locomotion.
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "tetrabot/io/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"tetrabot: resonance-based locomotion of a tetrahedral robot (Neubert et al.)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tetrabot 0.1.0");
+  tetrabot::cli::Action action;
+  tetrabot::cli::AddSimulate(app, action);
+  tetrabot::cli::AddRobot(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "tetrabot: error: " << e.what() << " (see --help)\n";
+    return tetrabot::cli::kExitBadInput;
+  }
+  try {
+    return action ? action() : tetrabot::cli::kExitOk;
+  } catch (const tetrabot::io::InputError& e) {
+    std::cerr << "tetrabot: error: " << e.what() << "\n";
+    return tetrabot::cli::kExitBadInput;
+  }
+}

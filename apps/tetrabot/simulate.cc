@@ -1,0 +1,146 @@
+// tetrabot simulate: one episode from rest, its metrics and optionally its trajectory.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/io/files.h"
+#include "tetrabot/model/spec_io.h"
+#include "tetrabot/sim/episode.h"
+#include "tetrabot/sim/trajectory.h"
+
+namespace tetrabot::cli {
+namespace {
+
+struct SimulateOptions {
+  std::string robot = "default";
+  std::string controller;
+  double duration = 7.5;
+  double dt = 0.0;  // 0: the spec's
+  std::string trajectory;
+  int stride = 1;
+  std::string permute;
+  bool json = false;
+};
+
+void CheckRange(const char* option, double x, double lo, double hi, bool open_lo, const char* unit) {
+  const bool ok = (open_lo ? x > lo : x >= lo) && x <= hi;
+  if (!ok) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s: %g is out of range, allowed %s%g, %g] %s", option, x,
+                  open_lo ? "(" : "[", lo, hi, unit);
+    throw io::InputError(buf);
+  }
+}
+
+std::string PermutationText(const control::Permutation& p) {
+  return std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "," +
+         std::to_string(p[3]);
+}
+
+int Run(const SimulateOptions& o) {
+  // ---- check every input before simulating anything
+  const model::RobotSpec spec = model::ResolveRobotSpec(o.robot);
+  control::Controller controller = control::ResolveController(o.controller);
+  if (!o.permute.empty()) controller.permutation = control::ParsePermutation(o.permute, "--permute");
+  CheckRange("--duration", o.duration, 0.0, 86400.0, true, "s");
+  if (o.dt != 0.0) CheckRange("--dt", o.dt, 0.0, 0.02, true, "s");
+  if (o.stride < 1) throw io::InputError("--trajectory-stride: must be >= 1");
+  if (!o.trajectory.empty()) {
+    const std::filesystem::path p(o.trajectory);
+    const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(dir)) {
+      throw io::InputError(o.trajectory + ": cannot write: directory " + dir.string() +
+                           " does not exist");
+    }
+  }
+  const model::Model model = model::Compile(spec, o.robot);
+
+  sim::EpisodeSettings settings;
+  settings.duration = o.duration;
+  if (o.dt != 0.0) settings.dt = o.dt;
+  settings.record_stride = o.trajectory.empty() ? 0 : o.stride;
+  std::vector<sim::Sample> samples;
+  const sim::EpisodeResult r =
+      sim::RunEpisode(model, controller, settings, o.trajectory.empty() ? nullptr : &samples);
+  if (!o.trajectory.empty()) io::WriteFileAtomically(o.trajectory, sim::TrajectoryCsv(samples));
+
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["robot"] = o.robot;
+    j["controller"] = o.controller;
+    j["permutation"] = controller.permutation;
+    j["sines_per_motor"] = controller.sines_per_motor;
+    j["duration_s"] = r.duration;
+    j["dt_s"] = r.dt;
+    j["steps"] = r.steps;
+    j["healthy"] = r.healthy();
+    j["status"] = sim::ToString(r.status);
+    j["reason"] = r.reason;
+    j["distance_cm"] = r.distance * 100.0;
+    j["speed_m_per_min"] = r.speed;
+    j["heading_deg"] = r.heading;
+    j["yaw_deg"] = r.yaw;
+    j["max_hop_cm"] = r.max_hop * 100.0;
+    j["frame_contact_fraction"] = r.frame_contact_fraction;
+    j["airborne_fraction"] = r.airborne_fraction;
+    j["sphere_ground_fraction"] = r.sphere_ground_fraction;
+    j["sphere_frame_fraction"] = r.sphere_frame_fraction;
+    j["start_position_m"] = {r.start_position.x(), r.start_position.y(), r.start_position.z()};
+    const auto& p = r.frame_final.position;
+    j["end_position_m"] = {p.x(), p.y(), p.z()};
+    if (!o.trajectory.empty()) j["trajectory"] = o.trajectory;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("robot       %s (%s)\n", o.robot.c_str(), spec.name.c_str());
+    std::printf("controller  %s, %d sines per motor, permutation %s\n", o.controller.c_str(),
+                controller.sines_per_motor, PermutationText(controller.permutation).c_str());
+    std::printf("episode     %.3f s from rest, dt = %.3g ms, %d steps\n", r.duration, r.dt * 1e3,
+                r.steps);
+    if (r.healthy()) {
+      std::printf("status      healthy\n");
+      std::printf("distance    %.2f cm\n", r.distance * 100.0);
+      std::printf("speed       %.3f m/min\n", r.speed);
+      std::printf("heading     %.1f deg (direction of travel), frame yaw %+.1f deg\n", r.heading,
+                  r.yaw);
+      std::printf("contact     frame on ground %.1f %%, airborne %.1f %%, sphere on ground %.1f %%\n",
+                  100 * r.frame_contact_fraction, 100 * r.airborne_fraction,
+                  100 * r.sphere_ground_fraction);
+      std::printf("max hop     %.2f cm\n", r.max_hop * 100.0);
+    } else {
+      std::printf("status      UNHEALTHY (%s): %s\n", sim::ToString(r.status), r.reason.c_str());
+    }
+    if (!o.trajectory.empty()) {
+      std::printf("trajectory  %s (%zu rows)\n", o.trajectory.c_str(), samples.size());
+    }
+  }
+  return r.healthy() ? kExitOk : kExitUnhealthy;
+}
+
+}  // namespace
+
+void AddSimulate(CLI::App& app, Action& action) {
+  auto opts = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand("simulate", "run one episode from rest and print its metrics");
+  sub->add_option("--robot", opts->robot,
+                  "robot spec: a YAML file or a built-in name (default, paper-literal-servo)")
+      ->capture_default_str();
+  sub->add_option("--controller", opts->controller,
+                  "controller JSON file or a built-in name (demo)")
+      ->required();
+  sub->add_option("--duration", opts->duration, "simulated time after t = 0, s")
+      ->capture_default_str();
+  sub->add_option("--dt", opts->dt, "time step, s (default: the spec's simulation.dt)");
+  sub->add_option("--trajectory", opts->trajectory, "write the trajectory as CSV to this file");
+  sub->add_option("--trajectory-stride", opts->stride, "record every N-th step")
+      ->capture_default_str();
+  sub->add_option("--permute", opts->permute,
+                  "motor i is driven by controller channel P[i], e.g. 0,2,3,1");
+  sub->add_flag("--json", opts->json, "print the result as JSON");
+  sub->callback([opts, &action] { action = [opts] { return Run(*opts); }; });
+}
+
+}  // namespace tetrabot::cli

@@ -1,0 +1,113 @@
+// The editable robot specification: plain structs with the defaults of the
+// paper's prototype (Table I, Table II) and named assumptions where the paper
+// is silent. A spec is what a user edits (YAML); it is validated and compiled
+// into an immutable Model (model/model.h) before any simulation.
+//
+// Every field states its unit. The embedded default YAML
+// (scenarios/default-robot.yaml) carries the source of every value.
+#pragma once
+
+#include <string>
+
+namespace tetrabot::model {
+
+// ---------------------------------------------------------------- frame
+// The rigid tetrahedral frame: one rigid body, 4 vertex spheres and 6 edge
+// tubes as collision geoms.
+struct FrameSpec {
+  double mass = 0.776;              // kg, total frame mass (Table II)
+  double side_length = 0.480;       // m, tetrahedron edge, vertex centre to vertex centre (Table II)
+  double vertex_radius = 0.020;     // m, radius of each vertex sphere (assumption)
+  double tube_radius = 0.008;       // m, outer radius of each edge tube (assumption)
+  double vertex_mass_share = 0.5;   // 1, share of the frame mass in the 4 vertices (assumption)
+};
+
+// ---------------------------------------------------------------- sphere
+// The central sphere carrying the four servos; a second rigid body.
+struct SphereSpec {
+  double mass = 1.392;    // kg (Table II)
+  double radius = 0.070;  // m (Table II)
+};
+
+// ---------------------------------------------------------------- springs
+// Four identical extension springs, vertex to mount point. Pull only.
+struct SpringSpec {
+  double stiffness = 360.0;   // N/m (Table II)
+  double rest_length = 0.150; // m, unstretched length (assumption)
+  double damping = 0.2;       // N*s/m, along the spring (assumption)
+};
+
+// ---------------------------------------------------------------- servos
+// One servo per spring; it turns a disk whose rim carries the spring's mount
+// point. The disk plane contains the direction to its vertex (a pulley), so
+// turning the disk lengthens or shortens the spring.
+struct ActuatorSpec {
+  double disk_radius = 0.030;        // m, mount point distance from the disk axis (assumption)
+  double disk_offset = 0.075;        // m, sphere centre to disk centre, toward the vertex (assumption)
+  double max_speed = 6.5;            // rad/s, servo speed bound (assumption; see README)
+  double max_acceleration = 200.0;   // rad/s^2, servo acceleration bound (assumption)
+  double angle_min = -2.6;           // rad, lower end of the servo range (assumption)
+  double angle_max = 2.6;            // rad, upper end of the servo range (assumption)
+};
+
+// ---------------------------------------------------------------- contact
+// Ground contact: Table I's friction pyramid (dContactApprox1) and soft
+// contact. The softness is given as a stiffness and damping, which Table I's
+// CFM 0.1 with ODE's default ERP 0.2 give at dt = 1 ms; ERP and CFM are
+// derived from them for the actual time step so that the physics do not
+// change with dt.
+struct ContactSpec {
+  double mu = 5.0;           // 1, Coulomb friction, first direction (Table I)
+  double mu2 = 5.0;          // 1, Coulomb friction, second direction (Table I)
+  double stiffness = 2000.0; // N/m, per contact point (Table I at dt = 1 ms)
+  double damping = 8.0;      // N*s/m, per contact point (Table I at dt = 1 ms)
+  int max_contacts = 4;      // 1, contact points per geom pair (assumption)
+};
+
+// ---------------------------------------------------------------- simulation
+struct SimulationSpec {
+  double dt = 0.001;          // s, fixed time step (assumption), allowed (0, 0.02]
+  double gravity = 9.81;      // m/s^2, downward
+  double settle_time = 1.0;   // s, settling before t = 0 with motors at 0
+};
+
+// ---------------------------------------------------------------- health
+// Bounds beyond which an episode is declared numerically unhealthy.
+struct HealthSpec {
+  double max_speed = 30.0;          // m/s, any body
+  double max_angular_speed = 300.0; // rad/s, any body
+  double max_penetration = 0.03;    // m, depth of any ground contact
+};
+
+// ---------------------------------------------------------------- controller layout
+// Search space of the sine-sum controller (equation 5): bounds of each gene.
+struct GenomeSpec {
+  int sines_per_motor = 2;          // n of equation (5)
+  double offset_min = -1.3;         // rad, A (two terms span the servo range)
+  double offset_max = 1.3;          // rad
+  double amplitude_min = 0.0;       // rad, B
+  double amplitude_max = 1.3;       // rad
+  double frequency_min = 0.0;       // rad/s, C
+  double frequency_max = 40.0;      // rad/s
+  double phase_min = 0.0;           // rad, D
+  double phase_max = 6.283185307179586;  // rad
+};
+
+// The whole editable robot.
+struct RobotSpec {
+  std::string name = "tetrabot-prototype";
+  FrameSpec frame;
+  SphereSpec sphere;
+  SpringSpec spring;
+  ActuatorSpec actuator;
+  ContactSpec contact;
+  SimulationSpec simulation;
+  HealthSpec health;
+  GenomeSpec genome;
+};
+
+// Throws InputError naming `source`, the field and its allowed range for the
+// first field out of range.
+void Validate(const RobotSpec& spec, const std::string& source);
+
+}  // namespace tetrabot::model

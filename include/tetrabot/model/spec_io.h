@@ -1,0 +1,36 @@
+// Reading and writing robot specs as YAML.
+//
+// A spec file starts with `format: tetrabot-robot` and `version: 1`. It either
+// gives every field (a missing one is an error, so that a typo or an omission
+// never silently falls back to a default), or it starts with
+// `extends: NAME` (a built-in robot, e.g. `default`) and gives only the fields
+// it changes. Unknown fields are errors.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tetrabot/model/spec.h"
+
+namespace tetrabot::model {
+
+inline constexpr const char* kRobotFormat = "tetrabot-robot";
+inline constexpr int kRobotFormatVersion = 1;
+
+// Parses YAML text; `source` names the file in error messages. Validates.
+RobotSpec ParseRobotSpec(const std::string& yaml_text, const std::string& source);
+
+// Reads and parses a spec file. Throws io::InputError.
+RobotSpec LoadRobotSpec(const std::string& path);
+
+// A built-in robot by name ("default", "paper-literal-servo"), or a file path
+// when `name_or_path` is not a built-in name.
+RobotSpec ResolveRobotSpec(const std::string& name_or_path);
+
+// Names of the built-in robots.
+std::vector<std::string> BuiltinRobotNames();
+
+// The spec as complete YAML with a comment on every field (unit and source).
+std::string ToYaml(const RobotSpec& spec);
+
+}  // namespace tetrabot::model

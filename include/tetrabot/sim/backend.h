@@ -1,0 +1,68 @@
+// The physics backend interface: two rigid bodies (frame, sphere), their
+// collision geoms and the ground, stepped with a fixed time step. The episode
+// loop (sim/episode.cc) owns servos, springs and health; the backend owns the
+// engine. sim/ode/ is the only implementation and the only code that includes
+// ODE's headers.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "tetrabot/model/model.h"
+
+namespace tetrabot::sim {
+
+using model::Mat3;
+using model::Vec3;
+
+enum class Body : int { kFrame = 0, kSphere = 1 };
+
+struct BodyState {
+  Vec3 position = Vec3::Zero();                          // m, centre of mass, world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
+  Vec3 linear_velocity = Vec3::Zero();                   // m/s
+  Vec3 angular_velocity = Vec3::Zero();                  // rad/s, world
+};
+
+struct Kinematics {
+  Vec3 position;          // m
+  Mat3 rotation;          // body to world
+  Vec3 linear_velocity;   // m/s
+  Vec3 angular_velocity;  // rad/s, world
+};
+
+// What the scene contains beyond the robot (tests and analyses vary it).
+struct Scene {
+  bool gravity = true;      // gravity of the spec, or none
+  bool ground = true;       // the ground plane z = 0, or none
+  bool frame_fixed = false; // the frame held in place by a fixed joint
+  double dt = 0.001;        // s
+};
+
+// Contacts made in the last step.
+struct ContactStats {
+  int frame_ground = 0;     // contact points frame - ground
+  int sphere_ground = 0;    // contact points sphere - ground
+  int sphere_frame = 0;     // contact points sphere - frame tubes or vertices
+  double max_depth = 0.0;   // m, deepest contact
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual void SetState(Body b, const BodyState& s) = 0;
+  virtual BodyState GetState(Body b) const = 0;
+  // Position, rotation matrix (body to world) and velocities: what the
+  // stepping loop needs, without building a quaternion.
+  virtual void GetKinematics(Body b, Kinematics& k) const = 0;
+  // Adds a force (N, world) at a world point (m) for the next step.
+  virtual void AddForceAtPoint(Body b, const Vec3& force, const Vec3& point) = 0;
+  // Collides, creates contacts, steps the world by the scene's dt.
+  virtual ContactStats Step() = 0;
+};
+
+// An ODE world for `model` and `scene`. Safe to call from any thread; each
+// backend has its own world and threading implementation.
+std::unique_ptr<Backend> MakeOdeBackend(const model::Model& model, const Scene& scene);
+
+}  // namespace tetrabot::sim

@@ -1,0 +1,83 @@
+#include "tetrabot/model/spec.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "spec_fields.h"
+#include "tetrabot/io/error.h"
+
+namespace tetrabot::model {
+namespace {
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+std::string RangeText(const detail::Range& r, const char* unit) {
+  std::string lo = r.open_min ? "(" : "[";
+  return lo + Num(r.min) + ", " + Num(r.max) + "] " + unit;
+}
+
+// Checks every field against its range from the field table.
+struct RangeChecker {
+  const std::string& source;
+  void Section(const char*, const char*) {}
+  void Check(const char* path, double x, const detail::Range& r, const char* unit) {
+    const bool ok = std::isfinite(x) && (r.open_min ? x > r.min : x >= r.min) && x <= r.max;
+    if (!ok) {
+      throw io::InputError(source + ": field '" + path + "': " + Num(x) + " is out of range, allowed " +
+                           RangeText(r, unit));
+    }
+  }
+  void Field(const char* path, const double& x, detail::Range r, const char* unit, const char*) {
+    Check(path, x, r, unit);
+  }
+  void Field(const char* path, const int& x, detail::Range r, const char* unit, const char*) {
+    Check(path, static_cast<double>(x), r, unit);
+  }
+};
+
+void Require(bool ok, const std::string& source, const char* field, const std::string& why) {
+  if (!ok) throw io::InputError(source + ": field '" + field + "': " + why);
+}
+
+}  // namespace
+
+void Validate(const RobotSpec& s, const std::string& source) {
+  RangeChecker checker{source};
+  detail::VisitSpecFields(checker, s);
+
+  // relations between fields: the parts must fit together
+  const double a = s.frame.side_length;
+  const double centroid_to_vertex = a * std::sqrt(6.0) / 4.0;
+  const double centroid_to_edge = a / (2.0 * std::sqrt(2.0));
+  Require(s.frame.vertex_radius < a / 2.0, source, "frame.vertex_radius",
+          "must be < half the side length (" + Num(a / 2.0) + " m)");
+  Require(s.frame.tube_radius <= s.frame.vertex_radius, source, "frame.tube_radius",
+          "must be <= frame.vertex_radius (" + Num(s.frame.vertex_radius) + " m)");
+  Require(s.sphere.radius + s.frame.tube_radius < centroid_to_edge, source, "sphere.radius",
+          "must be < " + Num(centroid_to_edge - s.frame.tube_radius) +
+              " m so that the sphere fits inside the frame's edges");
+  const double rest_span = centroid_to_vertex - s.actuator.disk_offset - s.actuator.disk_radius;
+  Require(rest_span > 0.0, source, "actuator.disk_offset",
+          "disk_offset + disk_radius must be < " + Num(centroid_to_vertex) +
+              " m, the centre-to-vertex distance");
+  Require(s.spring.rest_length < rest_span, source, "spring.rest_length",
+          "must be < " + Num(rest_span) +
+              " m, the spring's length with the sphere centred (a slack spring cannot hold it)");
+  Require(s.actuator.angle_min < s.actuator.angle_max, source, "actuator.angle_min",
+          "must be < actuator.angle_max (" + Num(s.actuator.angle_max) + " rad)");
+  Require(s.genome.offset_min <= s.genome.offset_max, source, "genome.offset_min",
+          "must be <= genome.offset_max");
+  Require(s.genome.amplitude_min <= s.genome.amplitude_max, source, "genome.amplitude_min",
+          "must be <= genome.amplitude_max");
+  Require(s.genome.frequency_min <= s.genome.frequency_max, source, "genome.frequency_min",
+          "must be <= genome.frequency_max");
+  Require(s.genome.phase_min <= s.genome.phase_max, source, "genome.phase_min",
+          "must be <= genome.phase_max");
+}
+
+}  // namespace tetrabot::model

@@ -1,0 +1,279 @@
+#include "tetrabot/sim/episode.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "tetrabot/sim/servo.h"
+
+namespace tetrabot::sim {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+
+// Everything one episode changes: the backend, servos and counters.
+class Stepper {
+ public:
+  Stepper(const model::Model& m, const control::Controller& c, const Scene& scene)
+      : m_(m), c_(c), dt_(scene.dt), backend_(MakeOdeBackend(m, scene)) {
+    const model::ActuatorSpec& a = m.spec.actuator;
+    limits_ = {a.max_speed, a.max_acceleration, a.angle_min, a.angle_max};
+  }
+
+  Backend& backend() { return *backend_; }
+
+  // servos toward the set points at time t (or 0 while settling), and the
+  // spring forces on both bodies for the step from t
+  void Prepare(double t, bool controlled) {
+    for (int i = 0; i < model::kMotors; ++i) {
+      setpoint_[i] = controlled ? c_.SetPoint(i, t) : 0.0;
+      StepServo(limits_, setpoint_[i], dt_, servo_[i]);
+    }
+    ApplySprings();
+  }
+
+  // one physics step to t + dt; false when the new state is unhealthy
+  bool Advance(double t) {
+    last_contacts_ = backend_->Step();
+    LoadKinematics();
+    return CheckHealth(t + dt_);
+  }
+
+  // spring lengths and tensions for the current state and motor angles, and
+  // their forces applied at both ends (equal and opposite)
+  void ApplySprings() {
+    const double k = m_.spring_stiffness, l0 = m_.spring_rest_length, c = m_.spring_damping;
+    for (int i = 0; i < model::kMotors; ++i) {
+      const Vec3 vertex = frame_.position + frame_.rotation * m_.vertices[i];
+      const Vec3 mount_arm = sphere_.rotation * model::MountPoint(m_.mounts[i], servo_[i].angle);
+      const Vec3 mount = sphere_.position + mount_arm;
+      const Vec3 d = vertex - mount;
+      const double len = d.norm();
+      const Vec3 n = d / len;
+      const Vec3 v_vertex =
+          frame_.linear_velocity + frame_.angular_velocity.cross(vertex - frame_.position);
+      const Vec3 v_mount = sphere_.linear_velocity + sphere_.angular_velocity.cross(mount_arm) +
+                           sphere_.rotation * model::MountPointRate(m_.mounts[i], servo_[i].angle) *
+                               servo_[i].speed;
+      const double tension = model::SpringTension(len, n.dot(v_vertex - v_mount), k, l0, c);
+      length_[i] = len;
+      tension_[i] = tension;
+      if (tension > 0.0) {
+        const Vec3 f = tension * n;  // pulls the sphere toward the vertex
+        backend_->AddForceAtPoint(Body::kSphere, f, mount);
+        backend_->AddForceAtPoint(Body::kFrame, -f, vertex);
+      }
+    }
+  }
+
+  void LoadKinematics() {
+    backend_->GetKinematics(Body::kFrame, frame_);
+    backend_->GetKinematics(Body::kSphere, sphere_);
+  }
+
+  // height of the lowest vertex sphere above the ground (m)
+  double LowestVertexClearance() const {
+    double lowest = INFINITY;
+    for (const Vec3& v : m_.vertices) {
+      lowest = std::min(lowest, frame_.position.z() + (frame_.rotation * v).z());
+    }
+    return lowest - m_.spec.frame.vertex_radius;
+  }
+
+  bool CheckHealth(double t) {
+    const model::HealthSpec& h = m_.spec.health;
+    const Kinematics* bodies[2] = {&frame_, &sphere_};
+    const char* names[2] = {"frame", "sphere"};
+    char what[160];
+    for (int b = 0; b < 2; ++b) {
+      const Kinematics& k = *bodies[b];
+      const double sum = k.position.sum() + k.rotation.sum() + k.linear_velocity.sum() +
+                         k.angular_velocity.sum();
+      if (!std::isfinite(sum)) {
+        std::snprintf(what, sizeof what, "state of the %s is not finite", names[b]);
+        return Fail(Status::kNonFinite, t, what);
+      }
+      const double v = k.linear_velocity.norm();
+      if (v > h.max_speed) {
+        std::snprintf(what, sizeof what, "speed of the %s %.4g m/s exceeds health.max_speed %.4g",
+                      names[b], v, h.max_speed);
+        return Fail(Status::kSpeed, t, what);
+      }
+      const double w = k.angular_velocity.norm();
+      if (w > h.max_angular_speed) {
+        std::snprintf(what, sizeof what,
+                      "angular speed of the %s %.4g rad/s exceeds health.max_angular_speed %.4g",
+                      names[b], w, h.max_angular_speed);
+        return Fail(Status::kAngularSpeed, t, what);
+      }
+    }
+    if (last_contacts_.max_depth > h.max_penetration) {
+      std::snprintf(what, sizeof what, "contact depth %.4g m exceeds health.max_penetration %.4g",
+                    last_contacts_.max_depth, h.max_penetration);
+      return Fail(Status::kPenetration, t, what);
+    }
+    return true;
+  }
+
+  bool Fail(Status s, double t, const char* what) {
+    char full[224];
+    std::snprintf(full, sizeof full, "%s at t = %.4f s", what, t);
+    status_ = s;
+    reason_ = full;
+    failed_at_ = t;
+    return false;
+  }
+
+  void Record(double t, std::vector<Sample>& out) const {
+    Sample s;
+    s.t = t;
+    s.frame = backend_->GetState(Body::kFrame);
+    s.sphere = backend_->GetState(Body::kSphere);
+    for (int i = 0; i < model::kMotors; ++i) {
+      s.motor_angle[i] = servo_[i].angle;
+      s.motor_setpoint[i] = setpoint_[i];
+      s.spring_length[i] = length_[i];
+      s.spring_force[i] = tension_[i];
+    }
+    s.frame_contacts = last_contacts_.frame_ground;
+    s.sphere_contacts = last_contacts_.sphere_ground;
+    out.push_back(s);
+  }
+
+  const Kinematics& frame() const { return frame_; }
+  const ContactStats& contacts() const { return last_contacts_; }
+  Status status() const { return status_; }
+  const std::string& reason() const { return reason_; }
+  double failed_at() const { return failed_at_; }
+
+ private:
+  const model::Model& m_;
+  const control::Controller& c_;
+  double dt_;
+  std::unique_ptr<Backend> backend_;
+  ServoLimits limits_;
+  std::array<ServoState, model::kMotors> servo_{};
+  std::array<double, model::kMotors> setpoint_{};
+  std::array<double, model::kMotors> length_{};
+  std::array<double, model::kMotors> tension_{};
+  Kinematics frame_{};
+  Kinematics sphere_{};
+  ContactStats last_contacts_{};
+  Status status_ = Status::kOk;
+  std::string reason_;
+  double failed_at_ = 0.0;
+};
+
+double Yaw(const Mat3& r) { return std::atan2(r(1, 0), r(0, 0)); }
+
+}  // namespace
+
+const char* ToString(Status s) {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kNonFinite: return "non-finite";
+    case Status::kSpeed: return "speed";
+    case Status::kAngularSpeed: return "angular-speed";
+    case Status::kPenetration: return "penetration";
+  }
+  return "unknown";
+}
+
+EpisodeResult RunEpisode(const model::Model& model, const control::Controller& controller,
+                         const EpisodeSettings& settings, std::vector<Sample>* trajectory) {
+  if (static_cast<int>(controller.genome.size()) !=
+      control::GenomeLength(controller.sines_per_motor)) {
+    throw std::invalid_argument("RunEpisode: genome length does not match sines_per_motor");
+  }
+  const double dt = settings.dt.value_or(model.spec.simulation.dt);
+  if (!(dt > 0.0 && dt <= 0.02) || !(settings.duration >= 0.0)) {
+    throw std::invalid_argument("RunEpisode: dt must be in (0, 0.02] s and duration >= 0");
+  }
+  EpisodeResult r;
+  r.dt = dt;
+  Scene scene{settings.gravity, settings.ground, settings.frame_fixed, dt};
+  Stepper stepper(model, controller, scene);
+  Backend& backend = stepper.backend();
+
+  // ---- start from the static solution: frame on three vertices, sphere sagging
+  const model::Equilibrium& eq = model.equilibrium;
+  BodyState frame;
+  frame.position = Vec3(0, 0, eq.frame_height);
+  BodyState sphere;
+  sphere.position = frame.position + (settings.gravity ? eq.sphere_offset : Vec3::Zero());
+  backend.SetState(Body::kFrame, frame);
+  backend.SetState(Body::kSphere, sphere);
+  stepper.LoadKinematics();
+
+  // ---- settle with the motors at 0
+  const int settle_steps =
+      settings.settle ? static_cast<int>(std::llround(model.spec.simulation.settle_time / dt)) : 0;
+  bool healthy = true;
+  for (int k = 0; k < settle_steps && healthy; ++k) {
+    const double t = -(settle_steps - k) * dt;
+    stepper.Prepare(t, false);
+    healthy = stepper.Advance(t);
+  }
+
+  // ---- perturb, then run the controller from t = 0
+  if (healthy && (!settings.sphere_offset.isZero() || !settings.sphere_velocity.isZero())) {
+    BodyState s = backend.GetState(Body::kSphere);
+    s.position += settings.sphere_offset;
+    s.linear_velocity += settings.sphere_velocity;
+    backend.SetState(Body::kSphere, s);
+    stepper.LoadKinematics();
+  }
+  r.start_position = stepper.frame().position;
+  const double start_yaw = Yaw(stepper.frame().rotation);
+  const int steps = static_cast<int>(std::llround(settings.duration / dt));
+  const int stride = settings.record_stride;
+  if (trajectory != nullptr) {
+    trajectory->clear();
+    if (stride > 0) trajectory->reserve(steps / stride + 2);
+  }
+  long frame_contact_steps = 0, airborne_steps = 0, sphere_ground_steps = 0, sphere_frame_steps = 0;
+  double max_hop = healthy ? stepper.LowestVertexClearance() : 0.0;
+  int k = 0;
+  for (; k < steps && healthy; ++k) {
+    const double t = k * dt;
+    stepper.Prepare(t, true);
+    if (trajectory != nullptr && stride > 0 && k % stride == 0) stepper.Record(t, *trajectory);
+    healthy = stepper.Advance(t);
+    const ContactStats& c = stepper.contacts();
+    frame_contact_steps += c.frame_ground > 0;
+    airborne_steps += c.frame_ground == 0;
+    sphere_ground_steps += c.sphere_ground > 0;
+    sphere_frame_steps += c.sphere_frame > 0;
+    max_hop = std::max(max_hop, stepper.LowestVertexClearance());
+  }
+  r.steps = k;
+  r.duration = k * dt;
+  r.frame_final = backend.GetState(Body::kFrame);
+  r.sphere_final = backend.GetState(Body::kSphere);
+  if (!healthy) {
+    r.status = stepper.status();
+    r.reason = stepper.reason();
+    r.failed_at = stepper.failed_at();
+    return r;  // no score for a run that blew up
+  }
+  if (trajectory != nullptr && stride > 0 && k % stride == 0) {
+    stepper.Prepare(k * dt, true);  // the final instant's motors and springs (never stepped)
+    stepper.Record(k * dt, *trajectory);
+  }
+  const Vec3 travel = r.frame_final.position - r.start_position;
+  r.distance = std::hypot(travel.x(), travel.y());
+  r.speed = r.duration > 0 ? r.distance / r.duration * 60.0 : 0.0;
+  r.heading = std::atan2(travel.y(), travel.x()) * kRadToDeg;
+  double yaw = (Yaw(stepper.frame().rotation) - start_yaw) * kRadToDeg;
+  r.yaw = std::remainder(yaw, 360.0);
+  r.max_hop = std::max(0.0, max_hop);
+  if (k > 0) {
+    r.frame_contact_fraction = double(frame_contact_steps) / k;
+    r.airborne_fraction = double(airborne_steps) / k;
+    r.sphere_ground_fraction = double(sphere_ground_steps) / k;
+    r.sphere_frame_fraction = double(sphere_frame_steps) / k;
+  }
+  return r;
+}
+
+}  // namespace tetrabot::sim

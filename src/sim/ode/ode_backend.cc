@@ -1,0 +1,225 @@
+// The ODE backend: the only code that includes <ode/ode.h>.
+#include <ode/ode.h>
+
+#include <array>
+#include <mutex>
+
+#include "tetrabot/sim/backend.h"
+
+namespace tetrabot::sim {
+namespace {
+
+// ---- per-process and per-thread initialisation, as ODE's documentation requires
+void EnsureOdeInitialisedForThisThread() {
+  static std::once_flag process_once;
+  std::call_once(process_once, [] { dInitODE2(0); });
+  struct ThreadData {
+    ThreadData() { dAllocateODEDataForThread(dAllocateMaskAll); }
+    ~ThreadData() { dCleanupODEAllDataForThread(); }
+  };
+  thread_local ThreadData data;
+}
+
+// collision categories: which geoms may touch which
+constexpr unsigned long kGround = 1u << 0;
+constexpr unsigned long kFrame = 1u << 1;
+constexpr unsigned long kSphere = 1u << 2;
+
+constexpr int kMaxContactsPerPair = 16;
+
+// ---- RAII handles
+struct WorldDeleter { void operator()(dxWorld* w) const { dWorldDestroy(w); } };
+struct SpaceDeleter { void operator()(dxSpace* s) const { dSpaceDestroy(s); } };
+struct GroupDeleter { void operator()(dxJointGroup* g) const { dJointGroupDestroy(g); } };
+struct ThreadingDeleter {
+  void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
+};
+
+class OdeBackend final : public Backend {
+ public:
+  OdeBackend(const model::Model& model, const Scene& scene) : scene_(scene) {
+    EnsureOdeInitialisedForThisThread();
+    const model::RobotSpec& spec = model.spec;
+    world_.reset(dWorldCreate());
+    // each world its own threading implementation: Debian's ODE asserts otherwise
+    threading_.reset(dThreadingAllocateSelfThreadedImplementation());
+    dWorldSetStepThreadingImplementation(
+        world_.get(), dThreadingImplementationGetFunctions(threading_.get()), threading_.get());
+    dWorldSetGravity(world_.get(), 0, 0, scene.gravity ? -spec.simulation.gravity : 0.0);
+    dWorldSetAutoDisableFlag(world_.get(), 0);
+    space_.reset(dSimpleSpaceCreate(nullptr));
+    // geoms are destroyed with the space
+    dSpaceSetCleanup(space_.get(), 1);
+    contacts_.reset(dJointGroupCreate(0));
+
+    // surface of every contact: Table I, softness from stiffness and damping
+    const model::ErpCfm ec = model::ContactErpCfm(spec.contact, scene.dt);
+    surface_ = {};
+    surface_.mode = dContactApprox1 | dContactSoftCFM | dContactSoftERP;
+    surface_.mu = spec.contact.mu;
+    surface_.mu2 = spec.contact.mu2;
+    if (spec.contact.mu2 != spec.contact.mu) surface_.mode |= dContactMu2;
+    surface_.soft_cfm = ec.cfm;
+    surface_.soft_erp = ec.erp;
+    max_contacts_ = std::min(spec.contact.max_contacts, kMaxContactsPerPair);
+
+    // ---- frame: one body, 4 vertex spheres + 6 tubes at offsets
+    frame_ = dBodyCreate(world_.get());
+    dMass m;
+    dMassSetZero(&m);
+    const model::Mat3& fi = model.frame_inertia;
+    dMassSetParameters(&m, model.frame_mass, 0, 0, 0, fi(0, 0), fi(1, 1), fi(2, 2), fi(0, 1),
+                       fi(0, 2), fi(1, 2));
+    dBodySetMass(frame_, &m);
+    for (const model::Vec3& v : model.vertices) {
+      dGeomID g = dCreateSphere(space_.get(), spec.frame.vertex_radius);
+      AttachAt(g, frame_, v, nullptr, kFrame, kGround | kSphere);
+    }
+    for (const auto& e : model.edges) {
+      const model::Vec3 p = model.vertices[e[0]], q = model.vertices[e[1]];
+      const model::Vec3 mid = 0.5 * (p + q);
+      const model::Vec3 axis = (q - p).normalized();
+      dGeomID g = dCreateCylinder(space_.get(), spec.frame.tube_radius, (q - p).norm());
+      dMatrix3 r;
+      dRFromZAxis(r, axis.x(), axis.y(), axis.z());  // a cylinder's axis is its z
+      AttachAt(g, frame_, mid, r, kFrame, kGround | kSphere);
+    }
+    if (scene.frame_fixed) {
+      fixed_ = dJointCreateFixed(world_.get(), nullptr);
+      dJointAttach(fixed_, frame_, nullptr);
+      dJointSetFixed(fixed_);
+    }
+
+    // ---- central sphere
+    sphere_ = dBodyCreate(world_.get());
+    dMassSetZero(&m);
+    const model::Mat3& si = model.sphere_inertia;
+    dMassSetParameters(&m, model.sphere_mass, 0, 0, 0, si(0, 0), si(1, 1), si(2, 2), si(0, 1),
+                       si(0, 2), si(1, 2));
+    dBodySetMass(sphere_, &m);
+    dGeomID sg = dCreateSphere(space_.get(), spec.sphere.radius);
+    AttachAt(sg, sphere_, model::Vec3::Zero(), nullptr, kSphere, kGround | kFrame);
+    sphere_geom_ = sg;
+
+    if (scene.ground) {
+      ground_ = dCreatePlane(space_.get(), 0, 0, 1, 0);
+      dGeomSetCategoryBits(ground_, kGround);
+      dGeomSetCollideBits(ground_, kFrame | kSphere);
+    }
+  }
+
+  ~OdeBackend() override {
+    // joints and bodies belong to the world, geoms to the space: the handles'
+    // order of destruction (contacts, space, world, threading) frees them all
+    contacts_.reset();
+    space_.reset();
+    world_.reset();
+    threading_.reset();
+  }
+
+  void SetState(Body b, const BodyState& s) override {
+    dBodyID id = Id(b);
+    dBodySetPosition(id, s.position.x(), s.position.y(), s.position.z());
+    const dQuaternion q{s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z()};
+    dBodySetQuaternion(id, q);
+    dBodySetLinearVel(id, s.linear_velocity.x(), s.linear_velocity.y(), s.linear_velocity.z());
+    dBodySetAngularVel(id, s.angular_velocity.x(), s.angular_velocity.y(), s.angular_velocity.z());
+    if (b == Body::kFrame && fixed_ != nullptr) dJointSetFixed(fixed_);
+  }
+
+  BodyState GetState(Body b) const override {
+    dBodyID id = Id(b);
+    BodyState s;
+    const dReal* p = dBodyGetPosition(id);
+    const dReal* q = dBodyGetQuaternion(id);
+    const dReal* v = dBodyGetLinearVel(id);
+    const dReal* w = dBodyGetAngularVel(id);
+    s.position = Vec3(p[0], p[1], p[2]);
+    s.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+    s.linear_velocity = Vec3(v[0], v[1], v[2]);
+    s.angular_velocity = Vec3(w[0], w[1], w[2]);
+    return s;
+  }
+
+  void GetKinematics(Body b, Kinematics& k) const override {
+    dBodyID id = Id(b);
+    const dReal* p = dBodyGetPosition(id);
+    const dReal* r = dBodyGetRotation(id);  // 3x4, row-major
+    const dReal* v = dBodyGetLinearVel(id);
+    const dReal* w = dBodyGetAngularVel(id);
+    k.position = Vec3(p[0], p[1], p[2]);
+    k.rotation << r[0], r[1], r[2], r[4], r[5], r[6], r[8], r[9], r[10];
+    k.linear_velocity = Vec3(v[0], v[1], v[2]);
+    k.angular_velocity = Vec3(w[0], w[1], w[2]);
+  }
+
+  void AddForceAtPoint(Body b, const Vec3& f, const Vec3& p) override {
+    dBodyAddForceAtPos(Id(b), f.x(), f.y(), f.z(), p.x(), p.y(), p.z());
+  }
+
+  ContactStats Step() override {
+    stats_ = {};
+    dSpaceCollide(space_.get(), this, &OdeBackend::NearCallback);
+    dWorldStep(world_.get(), scene_.dt);
+    dJointGroupEmpty(contacts_.get());
+    return stats_;
+  }
+
+ private:
+  dBodyID Id(Body b) const { return b == Body::kFrame ? frame_ : sphere_; }
+
+  static void AttachAt(dGeomID g, dBodyID body, const model::Vec3& offset, const dReal* rotation,
+                       unsigned long category, unsigned long collide) {
+    dGeomSetBody(g, body);
+    dGeomSetOffsetPosition(g, offset.x(), offset.y(), offset.z());
+    if (rotation != nullptr) dGeomSetOffsetRotation(g, rotation);
+    dGeomSetCategoryBits(g, category);
+    dGeomSetCollideBits(g, collide);
+  }
+
+  // contact callback: soft friction-pyramid contacts of Table I
+  static void NearCallback(void* data, dGeomID a, dGeomID b) {
+    auto* self = static_cast<OdeBackend*>(data);
+    // ODE skips geoms of one body and pairs whose category/collide bits do not match
+    std::array<dContact, kMaxContactsPerPair> contact;
+    const int n = dCollide(a, b, self->max_contacts_, &contact[0].geom, sizeof(dContact));
+    if (n <= 0) return;
+    const bool ground = (a == self->ground_ || b == self->ground_);
+    const bool sphere = (a == self->sphere_geom_ || b == self->sphere_geom_);
+    for (int i = 0; i < n; ++i) {
+      contact[i].surface = self->surface_;
+      dJointID j = dJointCreateContact(self->world_.get(), self->contacts_.get(), &contact[i]);
+      dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+      self->stats_.max_depth = std::max(self->stats_.max_depth, double(contact[i].geom.depth));
+    }
+    if (ground && sphere) {
+      self->stats_.sphere_ground += n;
+    } else if (ground) {
+      self->stats_.frame_ground += n;
+    } else {
+      self->stats_.sphere_frame += n;
+    }
+  }
+
+  Scene scene_;
+  std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading_;
+  std::unique_ptr<dxWorld, WorldDeleter> world_;
+  std::unique_ptr<dxSpace, SpaceDeleter> space_;
+  std::unique_ptr<dxJointGroup, GroupDeleter> contacts_;
+  dBodyID frame_ = nullptr;
+  dBodyID sphere_ = nullptr;
+  dGeomID sphere_geom_ = nullptr;
+  dGeomID ground_ = nullptr;
+  dJointID fixed_ = nullptr;
+  dSurfaceParameters surface_{};
+  int max_contacts_ = 4;
+  ContactStats stats_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> MakeOdeBackend(const model::Model& model, const Scene& scene) {
+  return std::make_unique<OdeBackend>(model, scene);
+}
+
+}  // namespace tetrabot::sim

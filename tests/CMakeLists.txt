@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(tetrabot_tests
+  model/spec_test.cc
+  model/compile_test.cc
+  control/controller_test.cc
+  sim/servo_test.cc
+  sim/spring_test.cc
+  sim/episode_test.cc
+  sim/determinism_test.cc
+)
+target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
+gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)
+
+# end-to-end tests of the CLI binary (exit codes, messages, files)
+add_executable(tetrabot_cli_tests apps/cli_test.cc)
+target_link_libraries(tetrabot_cli_tests PRIVATE tetrabot_warnings GTest::gtest_main)
+target_compile_definitions(tetrabot_cli_tests PRIVATE
+  TETRABOT_CLI="$<TARGET_FILE:tetrabot_cli>"
+  TETRABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tetrabot_cli_tests tetrabot_cli)
+gtest_discover_tests(tetrabot_cli_tests DISCOVERY_TIMEOUT 60)
