@@ -58,8 +58,9 @@ struct Reader {
   void Field(const char* path, T& x, detail::Range, const char* unit, const char*) {
     const auto [section, key] = SplitPath(path);
     const YAML::Node sec = root[section];
-    const YAML::Node node = sec ? sec[key] : YAML::Node();
-    if (!node) {
+    const bool present = sec && sec.IsMap() && sec[key];
+    const YAML::Node node = present ? sec[key] : YAML::Node();
+    if (!present) {
       if (required) {
         throw InputError(At(source, sec ? sec : root) + ": field '" + path +
                          "' is missing (unit " + unit +

@@ -1,0 +1,131 @@
+// Tests src/control/controller.cc and controller_io.cc.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/error.h"
+
+namespace tetrabot::control {
+namespace {
+
+template <class F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+Controller Sample(int n) {
+  Controller c = ZeroController(n);
+  for (size_t i = 0; i < c.genome.size(); ++i) c.genome[i] = 0.1 * static_cast<double>(i) + 0.05;
+  return c;
+}
+
+TEST(Controller, GenomeLengthIsEquationSix) {
+  for (int n : {1, 2, 4, 8}) EXPECT_EQ(GenomeLength(n), 4 * 4 * n);
+  EXPECT_EQ(GeneIndex(2, 0, 0, kOffset), 0);
+  EXPECT_EQ(GeneIndex(2, 0, 1, kOffset), 4);
+  EXPECT_EQ(GeneIndex(2, 1, 0, kPhase), 11);
+  EXPECT_EQ(GeneIndex(2, 3, 1, kPhase), 31);
+}
+
+TEST(Controller, SetPointIsEquationFive) {
+  const int n = 2;
+  const Controller c = Sample(n);
+  for (int motor = 0; motor < 4; ++motor) {
+    for (double t : {0.0, 0.37, 2.5, 7.5}) {
+      double expected = 0;
+      for (int i = 0; i < n; ++i) {
+        const double a = c.genome[GeneIndex(n, motor, i, kOffset)];
+        const double b = c.genome[GeneIndex(n, motor, i, kAmplitude)];
+        const double w = c.genome[GeneIndex(n, motor, i, kFrequency)];
+        const double d = c.genome[GeneIndex(n, motor, i, kPhase)];
+        expected += a + b * std::sin(w * t + d);
+      }
+      EXPECT_DOUBLE_EQ(c.SetPoint(motor, t), expected);
+    }
+  }
+}
+
+TEST(Controller, PermutationReassignsChannels) {
+  Controller c = Sample(2);
+  Controller p = c;
+  p.permutation = {0, 2, 3, 1};
+  for (double t : {0.0, 1.3}) {
+    EXPECT_EQ(p.SetPoint(0, t), c.SetPoint(0, t));
+    EXPECT_EQ(p.SetPoint(1, t), c.SetPoint(2, t));
+    EXPECT_EQ(p.SetPoint(2, t), c.SetPoint(3, t));
+    EXPECT_EQ(p.SetPoint(3, t), c.SetPoint(1, t));
+  }
+  EXPECT_EQ(ParsePermutation("0,2,3,1", "--permute"), (Permutation{0, 2, 3, 1}));
+  EXPECT_NE(ErrorOf([] { ParsePermutation("0,0,1,2", "--permute"); }).find("--permute"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { ParsePermutation("0,1,2", "--permute"); }).find("4 motors"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { ParsePermutation("0,1,2,x", "--permute"); }), "");
+}
+
+TEST(Controller, BoundsFollowTheGenomeSpec) {
+  model::GenomeSpec s;
+  const GenomeBounds b = Bounds(s, 2);
+  ASSERT_EQ(b.lower.size(), 32u);
+  EXPECT_EQ(b.lower[GeneIndex(2, 3, 1, kFrequency)], s.frequency_min);
+  EXPECT_EQ(b.upper[GeneIndex(2, 1, 0, kAmplitude)], s.amplitude_max);
+  EXPECT_EQ(b.upper[GeneIndex(2, 0, 1, kPhase)], s.phase_max);
+}
+
+TEST(ControllerJson, RoundTripIsExact) {
+  Controller c = Sample(3);
+  c.genome[5] = 0.1 + 0.2;
+  c.permutation = {0, 3, 1, 2};
+  const Controller back = ParseController(ToJson(c), "c.json");
+  EXPECT_EQ(back.sines_per_motor, 3);
+  EXPECT_EQ(back.genome, c.genome);
+  EXPECT_EQ(back.permutation, c.permutation);
+}
+
+TEST(ControllerJson, RawGenomeForm) {
+  const Controller c = ParseController(
+      R"({"format":"tetrabot-controller","version":1,"type":"sine-sum","sines_per_motor":1,
+          "genome":[0,1,2,3, 4,5,6,7, 8,9,10,11, 12,13,14,15]})",
+      "g.json");
+  EXPECT_EQ(c.genome[GeneIndex(1, 2, 0, kFrequency)], 10.0);
+}
+
+TEST(ControllerJson, BuiltinDemoLoads) {
+  const Controller c = ResolveController("demo");
+  EXPECT_EQ(static_cast<int>(c.genome.size()), GenomeLength(c.sines_per_motor));
+}
+
+TEST(ControllerJson, BadInputNamesFileAndField) {
+  const std::string head = R"({"format":"tetrabot-controller","version":1,"type":"sine-sum",)";
+  struct Case {
+    std::string json, expect;
+  };
+  const Case cases[] = {
+      {head + R"("sines_per_motor":1,"genome":[1,2,3]})", "field 'genome': length 3, expected 16"},
+      {head + R"("genome":[]})", "field 'sines_per_motor' is missing"},
+      {head + R"("sines_per_motor":"two","genome":[]})", "field 'sines_per_motor': expected an integer"},
+      {head + R"("sines_per_motor":1,"genome":[0,1,"x",3,0,1,2,3,0,1,2,3,0,1,2,3]})",
+       "field 'genome[2]': expected a number in rad/s"},
+      {head + R"("sines_per_motor":1,"genome":[0,1,-2,3,0,1,2,3,0,1,2,3,0,1,2,3]})",
+       "field 'genome[2]' (frequency): must be >= 0"},
+      {head + R"("sines_per_motor":1,"terms":[[{"offset":0,"amplitude":1,"frequency":2}],[],[],[]]})",
+       "field 'terms[0][0].phase' is missing"},
+      {R"({"format":"tetrabot-controller","version":2})", "field 'version'"},
+      {R"({"format":"tetrabot-controller", "version":)", "malformed JSON"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = ErrorOf([&] { ParseController(c.json, "ctrl.json"); });
+    EXPECT_EQ(e.rfind("ctrl.json: ", 0), 0u) << e;
+    EXPECT_NE(e.find(c.expect), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+}
+
+}  // namespace
+}  // namespace tetrabot::control

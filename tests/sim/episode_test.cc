@@ -1,0 +1,177 @@
+// Tests src/sim/episode.cc physics against values derived here: rest, sag,
+// vibration frequency, time-step independence of the contact, health.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/sim/episode.h"
+
+namespace tetrabot::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Frequency (Hz) of a sampled oscillation from its upward zero crossings,
+// linearly interpolated, about the signal's mean.
+double ZeroCrossingFrequency(const std::vector<double>& t, const std::vector<double>& x) {
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  std::vector<double> crossings;
+  for (size_t i = 1; i < x.size(); ++i) {
+    const double a = x[i - 1] - mean, b = x[i] - mean;
+    if (a < 0 && b >= 0) crossings.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
+  }
+  if (crossings.size() < 3) return 0.0;
+  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+}
+
+// The vertical sag of the sphere, solved here from the geometry alone: the top
+// spring along z, three base springs whose directions from the centred sphere
+// point 19.47 degrees below the horizontal (cos = -1/3 with z); the sphere sags
+// by s, the mount points move with it.
+double IndependentSag(const model::RobotSpec& spec) {
+  const double d = spec.frame.side_length * std::sqrt(6.0) / 4.0;
+  const double lc = d - spec.actuator.disk_offset - spec.actuator.disk_radius;
+  const double k = spec.spring.stiffness, l0 = spec.spring.rest_length;
+  const double w = spec.sphere.mass * spec.simulation.gravity;
+  auto up_force = [&](double s) {
+    const double top = k * (lc + s - l0);  // top spring, straight up
+    // base spring: vector lc*u + s*z with u.z = -1/3
+    const double lb = std::sqrt(lc * lc - 2.0 / 3.0 * lc * s + s * s);
+    const double base_up = k * std::max(0.0, lb - l0) * (-lc / 3.0 + s) / lb;
+    return top + 3.0 * base_up - w;
+  };
+  double lo = 0.0, hi = 0.1;  // up_force(lo) < 0 < up_force(hi)
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (up_force(mid) < 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(Episode, RestingRobotStaysPutOnThreeVertices) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  EpisodeSettings s;  // 7.5 s, settled first
+  s.record_stride = 10;
+  std::vector<Sample> traj;
+  const EpisodeResult r = RunEpisode(m, control::ZeroController(2), s, &traj);
+  ASSERT_TRUE(r.healthy()) << r.reason;
+  double worst = 0;
+  for (const Sample& x : traj) {
+    worst = std::max(worst, (x.frame.position - r.start_position).norm());
+    EXPECT_EQ(x.frame_contacts, 3) << "at t = " << x.t;  // one contact per base vertex sphere
+    EXPECT_EQ(x.sphere_contacts, 0) << "at t = " << x.t;
+  }
+  EXPECT_LT(worst, 0.001);  // 1 mm
+  EXPECT_LT(r.distance, 0.001);
+  EXPECT_EQ(r.airborne_fraction, 0.0);
+}
+
+TEST(Episode, SagMatchesTheStaticSolution) {
+  // start with the sphere centred (no sag), frame held, heavy spring damping so that it
+  // settles, and compare where it comes to rest with the statics solved independently
+  model::RobotSpec spec;
+  spec.spring.damping = 15.0;
+  const model::Model m = model::Compile(spec);
+  EpisodeSettings s;
+  s.settle = false;
+  s.frame_fixed = true;
+  s.duration = 8.0;
+  s.sphere_offset = -m.equilibrium.sphere_offset;  // back to the centroid
+  const EpisodeResult r = RunEpisode(m, control::ZeroController(1), s);
+  ASSERT_TRUE(r.healthy()) << r.reason;
+  const double sag = r.frame_final.position.z() - r.sphere_final.position.z();
+  const double expected = IndependentSag(spec);
+  EXPECT_NEAR(sag, expected, 0.02 * expected);
+  EXPECT_NEAR(m.equilibrium.sag, expected, 1e-9);  // the compiled model agrees exactly
+  EXPECT_NEAR(r.sphere_final.linear_velocity.norm(), 0.0, 1e-4);  // it did come to rest
+}
+
+TEST(Episode, FreeVibrationMatchesLinearisedFourSpringModel) {
+  // gravity and ground off, frame held: a small displacement of the sphere
+  // oscillates at sqrt(K/m), K = k (4/3 + 8/3 (1 - L0/L)) (derived in the README)
+  model::RobotSpec spec;
+  spec.spring.damping = 0.0;
+  const model::Model m = model::Compile(spec);
+  const double k = spec.spring.stiffness, l0 = spec.spring.rest_length;
+  const double len = m.centroid_to_vertex - spec.actuator.disk_offset - spec.actuator.disk_radius;
+  const double stiffness = k * (4.0 / 3.0 + 8.0 / 3.0 * (1.0 - l0 / len));
+  const double expected_hz = std::sqrt(stiffness / spec.sphere.mass) / (2 * kPi);
+  for (const model::Vec3& dir : {model::Vec3(1, 0, 0), model::Vec3(0, 0, 1), model::Vec3(0, 1, 0)}) {
+    EpisodeSettings s;
+    s.gravity = false;
+    s.ground = false;
+    s.frame_fixed = true;
+    s.settle = false;
+    s.duration = 3.0;
+    s.sphere_offset = 0.001 * dir;
+    s.record_stride = 1;
+    std::vector<Sample> traj;
+    const EpisodeResult r = RunEpisode(m, control::ZeroController(1), s, &traj);
+    ASSERT_TRUE(r.healthy()) << r.reason;
+    std::vector<double> t, x;
+    for (const Sample& smp : traj) {
+      t.push_back(smp.t);
+      x.push_back(smp.sphere.position.dot(dir));
+    }
+    EXPECT_NEAR(ZeroCrossingFrequency(t, x), expected_hz, 0.02 * expected_hz) << dir.transpose();
+  }
+  // and the paper's equation (4) assumes 4k: a different, higher number
+  EXPECT_GT(m.eq4_sphere_hz, 1.2 * expected_hz);
+}
+
+TEST(Episode, ContactStiffnessDoesNotChangeWithTimeStep) {
+  // ERP and CFM are derived from kp and kd for each dt, so the resting
+  // compression of the soft contacts is the same at 1 ms and 0.25 ms
+  const model::Model m = model::Compile(model::RobotSpec{});
+  double heights[2];
+  int i = 0;
+  for (double dt : {0.001, 0.00025}) {
+    EpisodeSettings s;
+    s.dt = dt;
+    s.duration = 0.5;
+    s.sphere_offset = model::Vec3(0, 0, 0.01);  // a bump, then settle again
+    s.settle = true;
+    const EpisodeResult r = RunEpisode(m, control::ZeroController(1), s);
+    ASSERT_TRUE(r.healthy()) << r.reason;
+    heights[i++] = r.start_position.z();
+  }
+  EXPECT_NEAR(heights[0], heights[1], 1e-6);
+  EXPECT_NEAR(heights[0], m.equilibrium.frame_height, 1e-6);
+}
+
+TEST(Episode, DemoControllerMovesTheRobot) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const EpisodeResult r = RunEpisode(m, control::ResolveController("demo"), EpisodeSettings{});
+  ASSERT_TRUE(r.healthy()) << r.reason;
+  EXPECT_GT(r.distance, 0.05);  // > 5 cm in 7.5 s
+  EXPECT_NEAR(r.speed, r.distance / 7.5 * 60.0, 1e-12);
+  EXPECT_GT(r.airborne_fraction, 0.0);
+  EXPECT_NEAR(r.airborne_fraction + r.frame_contact_fraction, 1.0, 1e-12);
+}
+
+TEST(Episode, BlowUpIsDetectedAndNeverScores) {
+  // an absurdly stiff spring at the largest time step: explicit spring forces diverge
+  model::RobotSpec spec;
+  spec.spring.stiffness = 5e6;
+  spec.simulation.dt = 0.02;
+  const model::Model m = model::Compile(spec);
+  const EpisodeResult r = RunEpisode(m, control::ResolveController("demo"), EpisodeSettings{});
+  EXPECT_FALSE(r.healthy());
+  EXPECT_NE(r.status, Status::kOk);
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_EQ(r.distance, 0.0);
+  EXPECT_EQ(r.speed, 0.0);
+  EXPECT_TRUE(std::isfinite(r.failed_at));
+}
+
+TEST(Episode, StatusNames) {
+  EXPECT_STREQ(ToString(Status::kOk), "ok");
+  EXPECT_STREQ(ToString(Status::kNonFinite), "non-finite");
+  EXPECT_STREQ(ToString(Status::kPenetration), "penetration");
+}
+
+}  // namespace
+}  // namespace tetrabot::sim
