@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -19,7 +20,7 @@ struct SimulateOptions {
   std::string robot = "default";
   std::string controller;
   double duration = 7.5;
-  double dt = 0.0;  // 0: the spec's
+  std::optional<double> dt;  // the spec's when not given
   std::string trajectory;
   int stride = 1;
   std::string permute;
@@ -47,7 +48,7 @@ int Run(const SimulateOptions& o) {
   control::Controller controller = control::ResolveController(o.controller);
   if (!o.permute.empty()) controller.permutation = control::ParsePermutation(o.permute, "--permute");
   CheckRange("--duration", o.duration, 0.0, 86400.0, true, "s");
-  if (o.dt != 0.0) CheckRange("--dt", o.dt, 0.0, 0.02, true, "s");
+  if (o.dt) CheckRange("--dt", *o.dt, 0.0, 0.02, true, "s");
   if (o.stride < 1) throw io::InputError("--trajectory-stride: must be >= 1");
   if (!o.trajectory.empty()) {
     const std::filesystem::path p(o.trajectory);
@@ -61,7 +62,7 @@ int Run(const SimulateOptions& o) {
 
   sim::EpisodeSettings settings;
   settings.duration = o.duration;
-  if (o.dt != 0.0) settings.dt = o.dt;
+  settings.dt = o.dt;
   settings.record_stride = o.trajectory.empty() ? 0 : o.stride;
   std::vector<sim::Sample> samples;
   const sim::EpisodeResult r =

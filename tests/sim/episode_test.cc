@@ -2,6 +2,7 @@
 // vibration frequency, time-step independence of the contact, health.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "tetrabot/control/controller_io.h"
@@ -165,6 +166,51 @@ TEST(Episode, BlowUpIsDetectedAndNeverScores) {
   EXPECT_EQ(r.distance, 0.0);
   EXPECT_EQ(r.speed, 0.0);
   EXPECT_TRUE(std::isfinite(r.failed_at));
+}
+
+TEST(Episode, PermutingBaseMotorsRotatesTheGait) {
+  // With the top motor idle the robot is 3-fold symmetric about the vertical
+  // axis (the top mount point stays on the axis), so cycling the base motors
+  // (motor i driven by channel p[i]) gives the same motion turned by -120
+  // degrees. The demo controller's own top motor swings its disk in the x-z
+  // plane and breaks this symmetry; the README says what that means.
+  const model::Model m = model::Compile(model::RobotSpec{});
+  control::Controller c = control::ResolveController("demo");
+  for (int i = 0; i < c.sines_per_motor; ++i) {
+    c.genome[control::GeneIndex(c.sines_per_motor, 0, i, control::kOffset)] = 0.0;
+    c.genome[control::GeneIndex(c.sines_per_motor, 0, i, control::kAmplitude)] = 0.0;
+  }
+  control::Controller p = c;
+  p.permutation = {0, 2, 3, 1};
+  EpisodeSettings s;
+  s.duration = 1.0;
+  s.record_stride = 10;
+  std::vector<Sample> a, b;
+  ASSERT_TRUE(RunEpisode(m, c, s, &a).healthy());
+  ASSERT_TRUE(RunEpisode(m, p, s, &b).healthy());
+  ASSERT_EQ(a.size(), b.size());
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(-2.0 * kPi / 3.0, model::Vec3::UnitZ()).matrix();
+  double worst = 0, moved = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    worst = std::max(worst, (b[k].sphere.position - turn * a[k].sphere.position).norm());
+    moved = std::max(moved, (a[k].sphere.position - a[0].sphere.position).norm());
+  }
+  EXPECT_GT(moved, 0.01);  // the sphere swings by centimetres...
+  // ...and the permuted motion is the turned one, to within 2 % over 1 s. Not
+  // to rounding: ODE's friction pyramid (dContactApprox1) is aligned with the
+  // world's x and y axes, and the friction forces of three sticking contacts are
+  // statically indeterminate, so the solver's answer depends on the order of
+  // the contacts; measured 0.7 % (0.3 mm of 43 mm).
+  EXPECT_LT(worst, 0.02 * moved);
+  // the mirror y -> -y maps vertex 2 to vertex 3: swapping their channels mirrors the gait
+  control::Controller q = control::ResolveController("demo");
+  control::Controller mirrored = q;
+  mirrored.permutation = {0, 1, 3, 2};
+  EpisodeSettings full;
+  const EpisodeResult r1 = RunEpisode(m, q, full);
+  const EpisodeResult r2 = RunEpisode(m, mirrored, full);
+  EXPECT_NEAR(r2.distance, r1.distance, 1e-6);
+  EXPECT_NEAR(r2.frame_final.position.y(), -r1.frame_final.position.y(), 1e-6);
 }
 
 TEST(Episode, StatusNames) {
