@@ -75,7 +75,7 @@ class Stepper {
   double LowestVertexClearance() const {
     double lowest = INFINITY;
     for (const Vec3& v : m_.vertices) {
-      lowest = std::min(lowest, frame_.position.z() + (frame_.rotation * v).z());
+      lowest = std::min(lowest, frame_.position.z() + frame_.rotation.row(2).dot(v));
     }
     return lowest - m_.spec.frame.vertex_radius;
   }
@@ -93,14 +93,15 @@ class Stepper {
         std::snprintf(what, sizeof what, "state of the %s is not finite", names[b]);
         return Fail(Status::kNonFinite, t, what);
       }
-      const double v = k.linear_velocity.norm();
-      if (v > h.max_speed) {
+      // squared norms: no square root on the healthy path
+      if (k.linear_velocity.squaredNorm() > h.max_speed * h.max_speed) {
+        const double v = k.linear_velocity.norm();
         std::snprintf(what, sizeof what, "speed of the %s %.4g m/s exceeds health.max_speed %.4g",
                       names[b], v, h.max_speed);
         return Fail(Status::kSpeed, t, what);
       }
-      const double w = k.angular_velocity.norm();
-      if (w > h.max_angular_speed) {
+      if (k.angular_velocity.squaredNorm() > h.max_angular_speed * h.max_angular_speed) {
+        const double w = k.angular_velocity.norm();
         std::snprintf(what, sizeof what,
                       "angular speed of the %s %.4g rad/s exceeds health.max_angular_speed %.4g",
                       names[b], w, h.max_angular_speed);

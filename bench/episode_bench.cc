@@ -1,0 +1,118 @@
+// Episode benchmarks: the project's episode loop against the same episode
+// written as a bare ODE loop (bare_ode_episode.cc).
+//
+//   BM_ProjectEpisode            RunEpisode, settle = false: 7500 steps from t = 0
+//   BM_BareOdeEpisode            the same 7500 steps, plain ODE C API
+//   BM_ProjectEpisodeWithSettle  RunEpisode with default settings (1 s settle + 7.5 s)
+//
+// All three include building and destroying the ODE world, as RunEpisode does.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/model/model.h"
+#include "tetrabot/sim/episode.h"
+
+// bare_ode_episode.cc: the default episode with settle = false, without project
+// code; the frame's horizontal distance (m), or -1 if the state blew up.
+double BareOdeEpisodeDistance(const tetrabot::model::Model& model,
+                              const tetrabot::control::Controller& controller);
+
+namespace {
+
+const tetrabot::model::Model& DefaultModel() {
+  static const tetrabot::model::Model model = tetrabot::model::Compile(tetrabot::model::RobotSpec{});
+  return model;
+}
+
+const tetrabot::control::Controller& Demo() {
+  static const tetrabot::control::Controller c = tetrabot::control::ResolveController("demo");
+  return c;
+}
+
+tetrabot::sim::EpisodeSettings NoSettle() {
+  tetrabot::sim::EpisodeSettings s;
+  s.settle = false;
+  return s;
+}
+
+void SetCounters(benchmark::State& state, double steps_per_episode, double distance) {
+  const double episodes = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(static_cast<int64_t>(episodes * steps_per_episode));
+  state.counters["steps_per_s"] =
+      benchmark::Counter(episodes * steps_per_episode, benchmark::Counter::kIsRate);
+  state.counters["episodes_per_s"] = benchmark::Counter(episodes, benchmark::Counter::kIsRate);
+  state.counters["distance_m"] = distance;
+}
+
+void RunProject(benchmark::State& state, const tetrabot::sim::EpisodeSettings& settings) {
+  const tetrabot::model::Model& model = DefaultModel();
+  const tetrabot::control::Controller& controller = Demo();
+  const int settle_steps =
+      settings.settle ? static_cast<int>(std::llround(model.spec.simulation.settle_time /
+                                                      model.spec.simulation.dt))
+                      : 0;
+  double steps = 0, distance = 0;
+  for (auto _ : state) {
+    const tetrabot::sim::EpisodeResult r = tetrabot::sim::RunEpisode(model, controller, settings);
+    if (!r.healthy() || !(r.distance > 0.0)) {
+      state.SkipWithError(r.healthy() ? "episode distance is not > 0" : r.reason.c_str());
+      break;
+    }
+    steps = r.steps + settle_steps;
+    distance = r.distance;
+    benchmark::DoNotOptimize(distance);
+  }
+  SetCounters(state, steps, distance);
+}
+
+void BM_ProjectEpisode(benchmark::State& state) { RunProject(state, NoSettle()); }
+
+void BM_ProjectEpisodeWithSettle(benchmark::State& state) {
+  RunProject(state, tetrabot::sim::EpisodeSettings{});
+}
+
+void BM_BareOdeEpisode(benchmark::State& state) {
+  const tetrabot::model::Model& model = DefaultModel();
+  const tetrabot::control::Controller& controller = Demo();
+  const tetrabot::sim::EpisodeSettings settings = NoSettle();
+  const double steps = std::llround(settings.duration / model.spec.simulation.dt);
+
+  // once: the bare loop must walk the project's walk
+  static bool compared = false;
+  static bool agree = false;
+  if (!compared) {
+    compared = true;
+    const double project = tetrabot::sim::RunEpisode(model, controller, settings).distance;
+    const double bare = BareOdeEpisodeDistance(model, controller);
+    const bool identical = std::memcmp(&project, &bare, sizeof(double)) == 0;
+    agree = std::abs(project - bare) <= 1e-6;
+    std::fprintf(stderr, "distance: project %.17g m, bare ODE %.17g m, difference %.3g m (%s)\n",
+                 project, bare, bare - project,
+                 identical ? "bit-identical" : (agree ? "within 1e-6 m" : "DIFFERENT"));
+  }
+  if (!agree) {
+    state.SkipWithError("bare ODE distance differs from the project's by more than 1e-6 m");
+    return;
+  }
+
+  double distance = 0;
+  for (auto _ : state) {
+    distance = BareOdeEpisodeDistance(model, controller);
+    if (!(distance > 0.0)) {
+      state.SkipWithError("bare ODE episode blew up or did not move");
+      break;
+    }
+    benchmark::DoNotOptimize(distance);
+  }
+  SetCounters(state, steps, distance);
+}
+
+}  // namespace
+
+BENCHMARK(BM_ProjectEpisode)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BareOdeEpisode)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProjectEpisodeWithSettle)->Unit(benchmark::kMillisecond);
