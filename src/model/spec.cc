@@ -9,36 +9,7 @@
 namespace tetrabot::model {
 namespace {
 
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
-std::string RangeText(const detail::Range& r, const char* unit) {
-  std::string lo = r.open_min ? "(" : "[";
-  return lo + Num(r.min) + ", " + Num(r.max) + "] " + unit;
-}
-
-// Checks every field against its range from the field table.
-struct RangeChecker {
-  const std::string& source;
-  void Section(const char*, const char*) {}
-  void Check(const char* path, double x, const detail::Range& r, const char* unit) {
-    const bool ok = std::isfinite(x) && (r.open_min ? x > r.min : x >= r.min) && x <= r.max;
-    if (!ok) {
-      throw io::InputError(source + ": field '" + path + "': " + Num(x) + " is out of range, allowed " +
-                           RangeText(r, unit));
-    }
-  }
-  void Field(const char* path, const double& x, detail::Range r, const char* unit, const char*) {
-    Check(path, x, r, unit);
-  }
-  void Field(const char* path, const int& x, detail::Range r, const char* unit, const char*) {
-    Check(path, static_cast<double>(x), r, unit);
-  }
-};
+using io::yaml::Num;
 
 void Require(bool ok, const std::string& source, const char* field, const std::string& why) {
   if (!ok) throw io::InputError(source + ": field '" + field + "': " + why);
@@ -47,7 +18,7 @@ void Require(bool ok, const std::string& source, const char* field, const std::s
 }  // namespace
 
 void Validate(const RobotSpec& s, const std::string& source) {
-  RangeChecker checker{source};
+  io::yaml::RangeChecker checker{source};
   detail::VisitSpecFields(checker, s);
 
   // relations between fields: the parts must fit together

@@ -4,24 +4,14 @@
 // apart.
 #pragma once
 
-#include <limits>
-
+#include "../io/yaml_fields.h"
 #include "tetrabot/model/spec.h"
 
 namespace tetrabot::model::detail {
 
-// An allowed interval; `open_min` excludes the lower end.
-struct Range {
-  double min;
-  double max;
-  bool open_min = false;
-};
+using io::yaml::Range;
 
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// A YAML section heading with its comment, then its fields.
-// V must provide: Section(name, comment), Field(path, double&, Range, unit, source),
-// Field(path, int&, Range, unit, source).
+// The field table of RobotSpec (see io/yaml_fields.h for the visitor protocol).
 template <class V, class Spec>
 void VisitSpecFields(V& v, Spec& s) {
   v.Section("frame", "rigid tetrahedral frame: one body, 4 vertex spheres + 6 edge tubes");
