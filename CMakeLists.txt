@@ -20,6 +20,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
 
 add_library(tetrabot_warnings INTERFACE)
 target_compile_options(tetrabot_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -53,17 +54,24 @@ add_library(tetrabot
   src/sim/episode.cc
   src/sim/trajectory.cc
   src/sim/ode/ode_backend.cc
+  src/optimise/config.cc
+  src/optimise/problem.cc
+  src/optimise/evaluator.cc
+  src/optimise/operators.cc
+  src/optimise/ga.cc
+  src/optimise/run.cc
 )
 add_library(tetrabot::tetrabot ALIAS tetrabot)
 target_include_directories(tetrabot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetrabot
-  PUBLIC Eigen3::Eigen
-  PRIVATE tetrabot_warnings PkgConfig::ODE yaml-cpp nlohmann_json::nlohmann_json)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE tetrabot_warnings PkgConfig::ODE yaml-cpp TBB::tbb)
 
 add_executable(tetrabot_cli
   apps/tetrabot/main.cc
   apps/tetrabot/simulate.cc
   apps/tetrabot/robot.cc
+  apps/tetrabot/evolve.cc
 )
 set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
 target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_warnings CLI11::CLI11

@@ -9,6 +9,9 @@ add_executable(tetrabot_tests
   sim/spring_test.cc
   sim/episode_test.cc
   sim/determinism_test.cc
+  optimise/operators_test.cc
+  optimise/algorithm_test.cc
+  optimise/run_test.cc
 )
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)

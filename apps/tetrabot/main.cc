@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   tetrabot::cli::Action action;
   tetrabot::cli::AddSimulate(app, action);
   tetrabot::cli::AddRobot(app, action);
+  tetrabot::cli::AddEvolve(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,178 @@
+// tetrabot evolve: the paper's genetic algorithm (or the hill climber) over
+// sine-sum controllers, with a resumable run directory.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/model/spec_io.h"
+#include "tetrabot/optimise/run.h"
+
+namespace tetrabot::cli {
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+
+extern "C" void OnSignal(int) {
+  g_interrupt.store(true);
+  // a second signal ends the process at once
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+struct EvolveOptions {
+  std::string robot = "default";
+  std::string config;
+  std::optional<int> sines;
+  std::optional<std::string> algorithm;
+  std::optional<long long> seed;
+  int threads = 0;
+  std::optional<int> max_generations;
+  std::optional<std::string> time_budget;
+  std::optional<long> eval_budget;
+  std::string out;
+  std::string resume;
+  bool quiet = false;
+  bool robot_given = false;
+  bool config_given = false;
+};
+
+std::string Clock(double s) {
+  char buf[32];
+  if (s < 0) return "?";
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  }
+  return buf;
+}
+
+optimise::ProgressFn MakeProgress(bool quiet) {
+  if (quiet) return {};
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  return [tty](const optimise::Progress& p) {
+    char cap[32] = "";
+    if (p.max_generations > 0) std::snprintf(cap, sizeof cap, "/%d", p.max_generations);
+    std::fprintf(stderr,
+                 "%sgen %d%s  best %.2f cm  mean %.2f cm  converged %.0f%%  %.1f sims/s (%d "
+                 "workers)  elapsed %s  left %s%s",
+                 tty ? "\r\033[K" : "", p.generation, cap, p.summary.best * 100,
+                 p.summary.mean * 100, p.summary.converged * 100, p.simulations_per_s, p.workers,
+                 Clock(p.elapsed_s).c_str(), Clock(p.eta_s).c_str(), tty ? "" : "\n");
+    std::fflush(stderr);
+  };
+}
+
+int Run(const EvolveOptions& o) {
+  if (o.threads < 0) throw io::InputError("--threads: must be >= 0 (0: every core)");
+  const bool resume = !o.resume.empty();
+  if (resume == !o.out.empty()) {
+    throw io::InputError("give exactly one of --out DIR (a new run) and --resume DIR");
+  }
+  std::optional<double> time_budget;
+  if (o.time_budget) time_budget = optimise::ParseDuration(*o.time_budget, "--time-budget");
+
+  optimise::RunOptions options;
+  options.threads = o.threads;
+  options.progress = MakeProgress(o.quiet);
+  options.interrupt = &g_interrupt;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+
+  optimise::RunResult r;
+  std::string dir;
+  if (resume) {
+    dir = o.resume;
+    const optimise::EvolveConfig stored = optimise::LoadRunConfig(dir);
+    // what defines the run cannot change on resume; the caps can
+    if (o.robot_given || o.config_given) {
+      throw io::InputError("--resume: the run's robot and config are in " + dir +
+                           "; --robot and --config cannot be given with --resume");
+    }
+    if (o.sines && *o.sines != stored.sines_per_motor) {
+      throw io::InputError("--sines: " + std::to_string(*o.sines) + " differs from the resumed run's " +
+                           "sines_per_motor " + std::to_string(stored.sines_per_motor));
+    }
+    if (o.algorithm && *o.algorithm != stored.algorithm) {
+      throw io::InputError("--algorithm: '" + *o.algorithm + "' differs from the resumed run's '" +
+                           stored.algorithm + "'");
+    }
+    if (o.seed && *o.seed != stored.seed) {
+      throw io::InputError("--seed: differs from the resumed run's seed " +
+                           std::to_string(stored.seed));
+    }
+    std::optional<optimise::StopConfig> stop;
+    if (o.max_generations || time_budget || o.eval_budget) {
+      stop = stored.stop;
+      if (o.max_generations) stop->max_generations = *o.max_generations;
+      if (time_budget) stop->time_budget = *time_budget;
+      if (o.eval_budget) stop->eval_budget = *o.eval_budget;
+    }
+    r = optimise::ResumeRun(dir, stop, options);
+  } else {
+    dir = o.out;
+    const model::RobotSpec robot = model::ResolveRobotSpec(o.robot);
+    optimise::EvolveConfig config =
+        o.config.empty() ? optimise::EvolveConfig{} : optimise::LoadEvolveConfig(o.config);
+    const std::string src = o.config.empty() ? "command line" : o.config;
+    if (o.sines) config.sines_per_motor = *o.sines;
+    if (o.algorithm) config.algorithm = *o.algorithm;
+    if (o.seed) config.seed = *o.seed;
+    if (o.max_generations) config.stop.max_generations = *o.max_generations;
+    if (time_budget) config.stop.time_budget = *time_budget;
+    if (o.eval_budget) config.stop.eval_budget = *o.eval_budget;
+    optimise::Validate(config, src);
+    optimise::CheckNewRunDirectory(dir);
+    r = optimise::StartRun(robot, config, dir, options);
+  }
+  if (!o.quiet && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+  std::printf("run         %s\n", dir.c_str());
+  std::printf("stopped     %s after %d generations\n", r.reason.c_str(), r.generations);
+  std::printf("evaluations %lld (%lld simulated, %lld from the cache, %lld unhealthy)\n",
+              static_cast<long long>(r.counts.evaluations),
+              static_cast<long long>(r.counts.simulations),
+              static_cast<long long>(r.counts.cache_hits),
+              static_cast<long long>(r.counts.unhealthy));
+  std::printf("best        %.2f cm in the episode\n", r.best.eval.fitness * 100);
+  std::printf("wall time   %s\n", Clock(r.elapsed_s).c_str());
+  if (r.reason == "interrupted") {
+    std::printf("continue    tetrabot evolve --resume %s\n", dir.c_str());
+    return 130;
+  }
+  std::printf("replay      tetrabot simulate --robot %s/robot.yaml --controller %s/best.json\n",
+              dir.c_str(), dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddEvolve(CLI::App& app, Action& action) {
+  auto o = std::make_shared<EvolveOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "evolve", "evolve sine-sum controllers with the paper's GA or the hill climber");
+  sub->add_option("--robot", o->robot, "robot spec file or built-in name")->capture_default_str();
+  sub->add_option("--config", o->config, "evolution config YAML (default: the paper's setting)");
+  sub->add_option("--sines", o->sines, "sines per motor, n of equation (5)");
+  sub->add_option("--algorithm", o->algorithm, "ga or hillclimb");
+  sub->add_option("--seed", o->seed, "random seed");
+  sub->add_option("--threads", o->threads, "worker threads, 0 = every core")->capture_default_str();
+  sub->add_option("--max-generations", o->max_generations, "generation cap, 0 = none");
+  sub->add_option("--time-budget", o->time_budget, "wall-time cap, e.g. 90s, 10m, 2h");
+  sub->add_option("--eval-budget", o->eval_budget, "cap on simulated episodes, 0 = none");
+  sub->add_option("--out", o->out, "new run directory");
+  sub->add_option("--resume", o->resume, "continue the run in this directory");
+  sub->add_flag("--quiet", o->quiet, "no progress display");
+  sub->callback([o, sub, &action] {
+    o->robot_given = sub->count("--robot") > 0;
+    o->config_given = sub->count("--config") > 0;
+    action = [o] { return Run(*o); };
+  });
+}
+
+}  // namespace tetrabot::cli

@@ -1,0 +1,100 @@
+// Batch evaluation (pagmo's "bfe"): algorithms hand a batch of genomes to an
+// evaluator and get one Evaluation per genome back, in the same order. They
+// never see threads or processes, so a run's results cannot depend on them.
+#pragma once
+
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "tetrabot/optimise/problem.h"
+
+namespace tetrabot::optimise {
+
+class Evaluator {
+ public:
+  virtual ~Evaluator() = default;
+  // results[i] is the evaluation of genomes[i]
+  virtual std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes) = 0;
+  // workers it uses, for the progress display
+  virtual int workers() const = 0;
+};
+
+// One genome after another on the calling thread.
+class SerialEvaluator final : public Evaluator {
+ public:
+  std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes) override;
+  int workers() const override { return 1; }
+};
+
+// A TBB thread pool; threads = 0 uses every core.
+class ThreadEvaluator final : public Evaluator {
+ public:
+  explicit ThreadEvaluator(int threads = 0);
+  ~ThreadEvaluator() override;
+  std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes) override;
+  int workers() const override { return threads_; }
+
+ private:
+  struct Arena;
+  int threads_;
+  std::unique_ptr<Arena> arena_;
+};
+
+// The evaluator to use for `threads` (1: serial, 0: all cores).
+std::unique_ptr<Evaluator> MakeEvaluator(int threads);
+
+// Remembers the fitness of recently used genomes, keyed on their exact bits,
+// so survivors and repeated children are not simulated again. Bounded, least
+// recently used first out (long-lived elites stay). Deterministic, and part of
+// a run's checkpoint, so a resumed run counts the same hits.
+class FitnessCache {
+ public:
+  explicit FitnessCache(int capacity) : capacity_(capacity) {}
+  // the cached evaluation, marked as just used; nullptr if absent
+  const Evaluation* Find(const Genome& g);
+  void Insert(const Genome& g, const Evaluation& e);
+  int size() const { return static_cast<int>(entries_.size()); }
+  int capacity() const { return capacity_; }
+  // entries least recently used first; inserting them in order restores the cache
+  std::vector<std::pair<Genome, Evaluation>> Entries() const;
+
+ private:
+  using Entry = std::pair<std::string, Evaluation>;
+  int capacity_;
+  std::list<Entry> entries_;  // least recently used at the front
+  std::unordered_map<std::string, std::list<Entry>::iterator> index_;
+};
+
+// The exact bits of a genome, as a hashable key.
+std::string GenomeKey(const Genome& g);
+
+// Counters of a run's evaluations (checkpointed with it).
+struct EvaluationCounts {
+  std::int64_t evaluations = 0;  // fitness requests by the algorithm
+  std::int64_t simulations = 0;  // episodes actually simulated
+  std::int64_t cache_hits = 0;   // requests answered by the cache
+  std::int64_t unhealthy = 0;    // simulated episodes that blew up
+};
+
+// Evaluates through the cache and counts; what algorithms are given.
+class CachedEvaluator {
+ public:
+  CachedEvaluator(Evaluator& inner, int capacity) : inner_(inner), cache_(capacity) {}
+  std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes);
+  const EvaluationCounts& counts() const { return counts_; }
+  EvaluationCounts& counts() { return counts_; }
+  FitnessCache& cache() { return cache_; }
+  const FitnessCache& cache() const { return cache_; }
+  int workers() const { return inner_.workers(); }
+
+ private:
+  Evaluator& inner_;
+  FitnessCache cache_;
+  EvaluationCounts counts_;
+};
+
+}  // namespace tetrabot::optimise

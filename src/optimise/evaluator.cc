@@ -1,0 +1,122 @@
+#include "tetrabot/optimise/evaluator.h"
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cstring>
+
+namespace tetrabot::optimise {
+
+std::vector<Evaluation> SerialEvaluator::Evaluate(const Problem& p,
+                                                  const std::vector<Genome>& genomes) {
+  std::vector<Evaluation> out;
+  out.reserve(genomes.size());
+  for (const Genome& g : genomes) out.push_back(p.Evaluate(g));
+  return out;
+}
+
+struct ThreadEvaluator::Arena {
+  explicit Arena(int n) : arena(n) {}
+  tbb::task_arena arena;
+};
+
+ThreadEvaluator::ThreadEvaluator(int threads)
+    : threads_(threads > 0 ? threads : tbb::info::default_concurrency()),
+      arena_(std::make_unique<Arena>(threads_)) {}
+
+ThreadEvaluator::~ThreadEvaluator() = default;
+
+std::vector<Evaluation> ThreadEvaluator::Evaluate(const Problem& p,
+                                                  const std::vector<Genome>& genomes) {
+  std::vector<Evaluation> out(genomes.size());
+  // one genome per task: episodes take milliseconds, so scheduling is cheap
+  // and dynamic load balancing keeps both cores busy to the end of a batch
+  arena_->arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, genomes.size(), 1),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t i = r.begin(); i != r.end(); ++i) out[i] = p.Evaluate(genomes[i]);
+                      });
+  });
+  return out;
+}
+
+std::unique_ptr<Evaluator> MakeEvaluator(int threads) {
+  if (threads == 1) return std::make_unique<SerialEvaluator>();
+  return std::make_unique<ThreadEvaluator>(threads);
+}
+
+std::string GenomeKey(const Genome& g) {
+  std::string key(g.size() * sizeof(double), '\0');
+  if (!g.empty()) std::memcpy(key.data(), g.data(), key.size());
+  return key;
+}
+
+const Evaluation* FitnessCache::Find(const Genome& g) {
+  if (capacity_ == 0) return nullptr;
+  const auto it = index_.find(GenomeKey(g));
+  if (it == index_.end()) return nullptr;
+  entries_.splice(entries_.end(), entries_, it->second);  // now the most recently used
+  return &it->second->second;
+}
+
+void FitnessCache::Insert(const Genome& g, const Evaluation& e) {
+  if (capacity_ == 0) return;
+  std::string key = GenomeKey(g);
+  if (index_.count(key)) return;
+  entries_.emplace_back(key, e);
+  index_.emplace(std::move(key), std::prev(entries_.end()));
+  while (static_cast<int>(entries_.size()) > capacity_) {
+    index_.erase(entries_.front().first);
+    entries_.pop_front();
+  }
+}
+
+std::vector<std::pair<Genome, Evaluation>> FitnessCache::Entries() const {
+  std::vector<std::pair<Genome, Evaluation>> out;
+  out.reserve(entries_.size());
+  for (const auto& [key, eval] : entries_) {
+    Genome g(key.size() / sizeof(double));
+    std::memcpy(g.data(), key.data(), key.size());
+    out.emplace_back(std::move(g), eval);
+  }
+  return out;
+}
+
+std::vector<Evaluation> CachedEvaluator::Evaluate(const Problem& p,
+                                                  const std::vector<Genome>& genomes) {
+  std::vector<Evaluation> out(genomes.size());
+  std::vector<Genome> todo;
+  std::vector<size_t> where;
+  // answered by the cache, or simulated once even if repeated within the batch
+  std::unordered_map<std::string, size_t> first_in_batch;
+  std::vector<std::pair<size_t, size_t>> repeats;  // (index, index of its twin in todo)
+  for (size_t i = 0; i < genomes.size(); ++i) {
+    if (const Evaluation* e = cache_.Find(genomes[i])) {
+      out[i] = *e;
+      ++counts_.cache_hits;
+      continue;
+    }
+    const auto [it, fresh] = first_in_batch.emplace(GenomeKey(genomes[i]), todo.size());
+    if (!fresh && cache_.capacity() > 0) {
+      repeats.emplace_back(i, it->second);
+      ++counts_.cache_hits;
+      continue;
+    }
+    todo.push_back(genomes[i]);
+    where.push_back(i);
+  }
+  const std::vector<Evaluation> simulated = inner_.Evaluate(p, todo);
+  for (size_t j = 0; j < todo.size(); ++j) {
+    out[where[j]] = simulated[j];
+    cache_.Insert(todo[j], simulated[j]);
+    counts_.unhealthy += !simulated[j].healthy;
+  }
+  for (const auto& [i, j] : repeats) out[i] = simulated[j];
+  counts_.evaluations += static_cast<std::int64_t>(genomes.size());
+  counts_.simulations += static_cast<std::int64_t>(todo.size());
+  return out;
+}
+
+}  // namespace tetrabot::optimise

@@ -1,0 +1,179 @@
+// Tests src/optimise/run.cc end to end on the real physics, kept small: the
+// run directory's files, determinism across seeds and thread counts, resume.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/io/files.h"
+#include "tetrabot/model/model.h"
+#include "tetrabot/model/spec_io.h"
+#include "tetrabot/optimise/run.h"
+
+namespace tetrabot::optimise {
+namespace {
+
+namespace fs = std::filesystem;
+
+class RunTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("tetrabot-run-" + std::to_string(::getpid()) + "-" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  static EvolveConfig Small(long long seed = 1) {
+    EvolveConfig c;
+    c.sines_per_motor = 1;
+    c.seed = seed;
+    c.duration = 0.5;
+    c.ga.population = 8;
+    c.ga.survivors = 4;
+    c.cache_capacity = 16;
+    c.stop.max_generations = 4;
+    return c;
+  }
+
+  std::string Dir(const std::string& name) const { return (root_ / name).string(); }
+  static std::string Read(const std::string& path) { return io::ReadTextFile(path); }
+
+  fs::path root_;
+};
+
+TEST_F(RunTest, WritesEveryFileAndBestReplaysToItsFitness) {
+  RunOptions o;
+  o.threads = 2;
+  const RunResult r = StartRun(model::RobotSpec{}, Small(), Dir("a"), o);
+  EXPECT_EQ(r.reason, "generation-cap");
+  EXPECT_EQ(r.generations, 4);
+  for (const char* f : {"config.yaml", "robot.yaml", "history.csv", "timing.csv", "best.json",
+                        "checkpoint.json", "population.json", "result.json"}) {
+    EXPECT_TRUE(fs::exists(Dir("a") + "/" + f)) << f;
+  }
+  // history: a header and one row per generation 0..4
+  std::istringstream history(Read(Dir("a") + "/history.csv"));
+  std::string line;
+  int rows = -1;
+  while (std::getline(history, line)) ++rows;
+  EXPECT_EQ(rows, 5);
+  // best.json is a controller; replaying it on the run's robot gives the recorded fitness exactly
+  const control::Controller best = control::LoadController(Dir("a") + "/best.json");
+  const model::Model m = model::Compile(model::LoadRobotSpec(Dir("a") + "/robot.yaml"));
+  sim::EpisodeSettings s;
+  s.duration = 0.5;
+  const sim::EpisodeResult replay = sim::RunEpisode(m, best, s);
+  EXPECT_EQ(replay.distance, r.best.eval.fitness);
+  const auto j = nlohmann::json::parse(Read(Dir("a") + "/best.json"));
+  EXPECT_EQ(j.at("fitness_cm").get<double>(), r.best.eval.fitness * 100.0);
+  // the run's config reads back as given
+  EXPECT_EQ(ToYaml(LoadRunConfig(Dir("a"))), ToYaml(Small()));
+}
+
+TEST_F(RunTest, SameSeedSameFilesForAnyThreadCountDifferentSeedDiffers) {
+  RunOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  StartRun(model::RobotSpec{}, Small(7), Dir("t1"), one);
+  StartRun(model::RobotSpec{}, Small(7), Dir("t2"), two);
+  StartRun(model::RobotSpec{}, Small(8), Dir("s8"), two);
+  for (const char* f : {"history.csv", "best.json", "population.json"}) {
+    EXPECT_EQ(Read(Dir("t1") + "/" + f), Read(Dir("t2") + "/" + f)) << f;
+  }
+  EXPECT_NE(Read(Dir("t1") + "/history.csv"), Read(Dir("s8") + "/history.csv"));
+}
+
+TEST_F(RunTest, ResumeContinuesToTheSameResult) {
+  RunOptions o;
+  o.threads = 2;
+  StartRun(model::RobotSpec{}, Small(3), Dir("whole"), o);
+  EvolveConfig first = Small(3);
+  first.stop.max_generations = 2;
+  StartRun(model::RobotSpec{}, first, Dir("parts"), o);
+  StopConfig stop = first.stop;
+  stop.max_generations = 4;
+  RunOptions serial;
+  serial.threads = 1;  // another thread count on resume changes nothing
+  const RunResult r = ResumeRun(Dir("parts"), stop, serial);
+  EXPECT_EQ(r.generations, 4);
+  for (const char* f : {"history.csv", "best.json", "population.json", "config.yaml"}) {
+    EXPECT_EQ(Read(Dir("whole") + "/" + f), Read(Dir("parts") + "/" + f)) << f;
+  }
+}
+
+TEST_F(RunTest, HillClimberRunsToItsBudget) {
+  EvolveConfig c = Small();
+  c.algorithm = "hillclimb";
+  c.stop.max_generations = 0;
+  c.stop.eval_budget = 6;
+  RunOptions o;
+  const RunResult r = StartRun(model::RobotSpec{}, c, Dir("hc"), o);
+  EXPECT_EQ(r.reason, "eval-budget");
+  EXPECT_EQ(r.counts.simulations, 6);
+  EXPECT_EQ(r.generations, 5);
+}
+
+TEST_F(RunTest, ExistingRunDirectoryIsRefusedAndUntouched) {
+  fs::create_directories(Dir("busy"));
+  { std::ofstream(Dir("busy") + "/keep.txt") << "mine"; }
+  RunOptions o;
+  try {
+    StartRun(model::RobotSpec{}, Small(), Dir("busy"), o);
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--resume"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Read(Dir("busy") + "/keep.txt"), "mine");
+  EXPECT_EQ(std::distance(fs::directory_iterator(Dir("busy")), fs::directory_iterator()), 1);
+}
+
+TEST_F(RunTest, BadConfigValuesNameTheField) {
+  struct Case {
+    void (*edit)(EvolveConfig&);
+    const char* field;
+  };
+  const Case cases[] = {
+      {[](EvolveConfig& c) { c.ga.population = 1; }, "ga.population"},
+      {[](EvolveConfig& c) { c.ga.survivors = 5; }, "ga.survivors"},
+      {[](EvolveConfig& c) { c.ga.mutation_rate = 1.5; }, "ga.mutation_rate"},
+      {[](EvolveConfig& c) { c.ga.mutation_rate = -0.1; }, "ga.mutation_rate"},
+      {[](EvolveConfig& c) { c.algorithm = "annealing"; }, "algorithm"},
+  };
+  for (const Case& k : cases) {
+    EvolveConfig c = Small();
+    k.edit(c);
+    try {
+      Validate(c, "evolve.yaml");
+      ADD_FAILURE() << "no error for " << k.field;
+    } catch (const io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + k.field + "'"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(EvolveConfigYaml, RoundTripAndDurations) {
+  EvolveConfig c;
+  c.ga.mutation_rate = 0.07;
+  c.stop.time_budget = 123.5;
+  EXPECT_EQ(ToYaml(ParseEvolveConfig(ToYaml(c), "c.yaml")), ToYaml(c));
+  EXPECT_EQ(ParseEvolveConfig("format: tetrabot-evolve\nversion: 1\nextends: default\nga:\n  "
+                              "population: 40\n  survivors: 20\n", "p.yaml").ga.population, 40);
+  EXPECT_EQ(ParseDuration("90s", "--t"), 90.0);
+  EXPECT_EQ(ParseDuration("10m", "--t"), 600.0);
+  EXPECT_EQ(ParseDuration("1h30m", "--t"), 5400.0);
+  EXPECT_EQ(ParseDuration("42", "--t"), 42.0);
+  EXPECT_THROW(ParseDuration("10x", "--t"), io::InputError);
+  EXPECT_THROW(ParseDuration("", "--t"), io::InputError);
+  EXPECT_THROW(ParseDuration("1h30", "--t"), io::InputError);
+}
+
+}  // namespace
+}  // namespace tetrabot::optimise
