@@ -183,8 +183,9 @@ class Run {
         reason = "interrupted";
         break;
       }
+      const int before = optimiser_->generation();
       optimiser_->Step(cached_);
-      Record();
+      if (optimiser_->generation() != before) Record();  // else it found it had finished
     }
     finished_ = reason == "interrupted" ? "" : reason;
     WriteCheckpoint();
@@ -384,6 +385,10 @@ RunResult ResumeRun(const std::string& dir, const std::optional<StopConfig>& sto
   if (stop) {
     config.stop = *stop;
     Validate(config, "--resume");
+  }
+  // a run killed during an atomic write leaves its temporary file behind
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path());
   }
   Run run(dir, robot, config, options);
   run.LoadCheckpoint();

@@ -6,6 +6,7 @@
 // the field and (where one applies) the allowed range, and must leave no
 // output file and no temporary file behind.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/types.h>
@@ -564,3 +565,121 @@ TEST_F(CliTest, TrajectoryIsDeterministicAcrossProcesses) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- evolve
+
+namespace {
+
+// A small, quick evolution config (real physics, short episodes).
+std::string SmallEvolveConfig(int generations) {
+  return "format: tetrabot-evolve\nversion: 1\nextends: default\nsines_per_motor: 1\n"
+         "duration: 2.0\ncache_capacity: 16\nga:\n  population: 8\n  survivors: 4\n"
+         "stop:\n  max_generations: " +
+         std::to_string(generations) + "\n";
+}
+
+int CountLines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+}  // namespace
+
+TEST_F(CliTest, EvolveRefusesANonEmptyRunDirectoryAndLeavesItAlone) {
+  fs::create_directories(dir_ / "busy");
+  Write("busy/notes.txt", "my notes");
+  const RunResult r = Run({"evolve", "--out", "busy", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(dir_ / "busy/notes.txt"), "my notes");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "busy"), fs::directory_iterator()), 1);
+}
+
+TEST_F(CliTest, EvolveBadConfigNamesTheFieldAndWritesNothing) {
+  struct Case {
+    std::string yaml_tail;
+    std::vector<std::string> args;
+    std::string must;
+  };
+  const std::string head = "format: tetrabot-evolve\nversion: 1\nextends: default\n";
+  const Case cases[] = {
+      {"ga:\n  mutation_rate: 1.5\n", {}, "'ga.mutation_rate': 1.5 is out of range, allowed [0, 1]"},
+      {"ga:\n  population: 1\n", {}, "'ga.population'"},
+      {"ga:\n  survivors: 49\n", {}, "'ga.survivors'"},
+      {"algorithm: annealing\n", {}, "'algorithm': 'annealing' is not allowed, allowed ga, hillclimb"},
+      {"", {"--algorithm", "annealing"}, "'algorithm'"},
+      {"ga:\n  mutatoin_rate: 0.1\n", {}, "unknown field 'ga.mutatoin_rate'"},
+  };
+  for (const Case& c : cases) {
+    Write("evolve.yaml", head + c.yaml_tail);
+    std::vector<std::string> args{"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    ExpectOneLine(r.err);
+    EXPECT_NE(r.err.find(c.must), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "run")) << "a run directory was created for bad input";
+  }
+}
+
+TEST_F(CliTest, EvolveResumeWithOtherSinesIsRefusedAndTheRunUntouched) {
+  Write("evolve.yaml", SmallEvolveConfig(1));
+  RunResult r = Run({"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string checkpoint = ReadFile(dir_ / "run/checkpoint.json");
+  const std::string history = ReadFile(dir_ / "run/history.csv");
+  r = Run({"evolve", "--resume", "run", "--sines", "3", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("--sines"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sines_per_motor 1"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(dir_ / "run/checkpoint.json"), checkpoint);
+  EXPECT_EQ(ReadFile(dir_ / "run/history.csv"), history);
+}
+
+TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
+  Write("evolve.yaml", SmallEvolveConfig(16));
+  RunResult whole = Run({"evolve", "--config", "evolve.yaml", "--out", "whole", "--quiet",
+                         "--threads", "2"});
+  ASSERT_EQ(whole.exit_code, 0) << Describe(whole);
+  EXPECT_NE(whole.out.find("stopped     generation-cap after 16 generations"), std::string::npos)
+      << whole.out;
+
+  // the same run, killed with SIGKILL once a few generations are written
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (chdir(dir_.c_str()) != 0) _exit(126);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, STDOUT_FILENO);
+    dup2(null, STDERR_FILENO);
+    execl(TETRABOT_CLI, TETRABOT_CLI, "evolve", "--config", "evolve.yaml", "--out", "killed",
+          "--quiet", "--threads", "2", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    if (CountLines(ReadFile(dir_ / "killed/history.csv")) >= 4) break;  // header + 3 rows
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+    usleep(1000);
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  EXPECT_FALSE(fs::exists(dir_ / "killed/result.json"));
+  const RunResult resumed = Run({"evolve", "--resume", "killed", "--quiet", "--threads", "1"});
+  ASSERT_EQ(resumed.exit_code, 0) << Describe(resumed);
+  for (const char* f : {"history.csv", "best.json", "population.json", "config.yaml", "robot.yaml"}) {
+    EXPECT_EQ(ReadFile(dir_ / "killed" / f), ReadFile(dir_ / "whole" / f)) << f;
+  }
+  for (const auto& e : fs::directory_iterator(dir_ / "killed")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
+  // the best controller replays with simulate to the recorded distance
+  const std::string best = ReadFile(dir_ / "whole/best.json");
+  const RunResult replay = Run({"simulate", "--robot", "whole/robot.yaml", "--controller",
+                                "whole/best.json", "--duration", "2", "--json"});
+  ASSERT_EQ(replay.exit_code, 0) << Describe(replay);
+  EXPECT_NEAR(JsonNumber(replay.out, "distance_cm"), JsonNumber(best, "fitness_cm"), 1e-9);
+}

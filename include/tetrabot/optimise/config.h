@@ -26,7 +26,7 @@ struct HillClimbConfig {
 
 // When a run stops (besides convergence or a local maximum).
 struct StopConfig {
-  int max_generations = 300;   // generations (GA) or steps (hill climber); 0 = no cap
+  int max_generations = 600;   // generations (GA) or steps (hill climber); 0 = no cap
   long eval_budget = 0;        // simulations; 0 = no budget
   double time_budget = 0.0;    // s of wall time; 0 = none (not deterministic: see README)
 };
