@@ -5,6 +5,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
 #include "commands.h"
@@ -53,6 +54,14 @@ std::string Clock(double s) {
   return buf;
 }
 
+// runs/evolve-YYYYmmdd-HHMMSS: a new directory for every run without --out
+std::string DefaultRunDirectory() {
+  const std::time_t now = std::time(nullptr);
+  char name[64];
+  std::strftime(name, sizeof name, "runs/evolve-%Y%m%d-%H%M%S", std::localtime(&now));
+  return name;
+}
+
 optimise::ProgressFn MakeProgress(bool quiet) {
   if (quiet) return {};
   const bool tty = ::isatty(STDERR_FILENO) != 0;
@@ -72,8 +81,8 @@ optimise::ProgressFn MakeProgress(bool quiet) {
 int Run(const EvolveOptions& o) {
   if (o.threads < 0) throw io::InputError("--threads: must be >= 0 (0: every core)");
   const bool resume = !o.resume.empty();
-  if (resume == !o.out.empty()) {
-    throw io::InputError("give exactly one of --out DIR (a new run) and --resume DIR");
+  if (resume && !o.out.empty()) {
+    throw io::InputError("give one of --out DIR (a new run) and --resume DIR, not both");
   }
   std::optional<double> time_budget;
   if (o.time_budget) time_budget = optimise::ParseDuration(*o.time_budget, "--time-budget");
@@ -116,7 +125,7 @@ int Run(const EvolveOptions& o) {
     }
     r = optimise::ResumeRun(dir, stop, options);
   } else {
-    dir = o.out;
+    dir = o.out.empty() ? DefaultRunDirectory() : o.out;
     const model::RobotSpec robot = model::ResolveRobotSpec(o.robot);
     optimise::EvolveConfig config =
         o.config.empty() ? optimise::EvolveConfig{} : optimise::LoadEvolveConfig(o.config);
@@ -165,7 +174,7 @@ void AddEvolve(CLI::App& app, Action& action) {
   sub->add_option("--max-generations", o->max_generations, "generation cap, 0 = none");
   sub->add_option("--time-budget", o->time_budget, "wall-time cap, e.g. 90s, 10m, 2h");
   sub->add_option("--eval-budget", o->eval_budget, "cap on simulated episodes, 0 = none");
-  sub->add_option("--out", o->out, "new run directory");
+  sub->add_option("--out", o->out, "new run directory (default: runs/evolve-DATE-TIME)");
   sub->add_option("--resume", o->resume, "continue the run in this directory");
   sub->add_flag("--quiet", o->quiet, "no progress display");
   sub->callback([o, sub, &action] {

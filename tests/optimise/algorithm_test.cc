@@ -180,3 +180,38 @@ TEST(Evaluators, CacheAnswersRepeatsByExactBits) {
 
 }  // namespace
 }  // namespace tetrabot::optimise
+
+namespace tetrabot::optimise {
+namespace {
+
+TEST(GeneticAlgorithm, UnhealthyEpisodesScoreWorstAndAreCounted) {
+  model::GenomeSpec spec;
+  // "blows up" whenever the first gene is above the middle of its range
+  const Problem p(spec, 1, [](const Genome& g) {
+    if (g[0] > 0.0) return Evaluation{kUnhealthyFitness, false};
+    return Evaluation{1.0 + g[1], true};
+  });
+  SerialEvaluator serial;
+  CachedEvaluator ev(serial, 100);
+  EvolveConfig c;
+  c.sines_per_motor = 1;
+  c.ga.population = 20;
+  c.ga.survivors = 10;
+  auto ga = MakeOptimiser(c, p);
+  ga->Initialise(ev);
+  for (int i = 0; i < 10; ++i) ga->Step(ev);
+  EXPECT_GT(ev.counts().unhealthy, 0);
+  EXPECT_TRUE(ga->Best().eval.healthy);
+  // statistics are of the healthy individuals only: finite and real distances
+  const Summary s = ga->Summarise();
+  EXPECT_GE(s.worst, 0.0);
+  EXPECT_GE(s.mean, s.worst);
+  for (const Individual& x : ga->Population()) {
+    if (!x.eval.healthy) {
+      EXPECT_EQ(x.eval.fitness, kUnhealthyFitness);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tetrabot::optimise
