@@ -4,20 +4,13 @@
 #include <cmath>
 
 #include "tetrabot/control/controller_io.h"
+#include "../input_error.h"
 #include "tetrabot/io/error.h"
 
 namespace tetrabot::control {
 namespace {
 
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const io::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using tetrabot::testing::ErrorOf;
 
 Controller Sample(int n) {
   Controller c = ZeroController(n);

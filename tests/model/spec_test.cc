@@ -2,6 +2,7 @@
 // strict reading and validation messages.
 #include <gtest/gtest.h>
 
+#include "../input_error.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/model/spec_io.h"
 
@@ -9,15 +10,7 @@ namespace tetrabot::model {
 namespace {
 
 // the message of the InputError thrown by f, or "" if none is thrown
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const io::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using tetrabot::testing::ErrorOf;
 
 std::string DefaultWith(const std::string& from, const std::string& to) {
   std::string yaml = ToYaml(RobotSpec{});
