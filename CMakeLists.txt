@@ -60,6 +60,10 @@ add_library(tetrabot
   src/optimise/operators.cc
   src/optimise/ga.cc
   src/optimise/run.cc
+  src/analysis/spectrum.cc
+  src/analysis/modes.cc
+  src/analysis/directions.cc
+  src/io/svg.cc
 )
 add_library(tetrabot::tetrabot ALIAS tetrabot)
 target_include_directories(tetrabot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -72,6 +76,7 @@ add_executable(tetrabot_cli
   apps/tetrabot/simulate.cc
   apps/tetrabot/robot.cc
   apps/tetrabot/evolve.cc
+  apps/tetrabot/analyze.cc
 )
 set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
 target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_warnings CLI11::CLI11

@@ -12,6 +12,8 @@ add_executable(tetrabot_tests
   optimise/operators_test.cc
   optimise/algorithm_test.cc
   optimise/run_test.cc
+  analysis/modes_test.cc
+  analysis/directions_test.cc
 )
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)

@@ -18,5 +18,6 @@ using Action = std::function<int()>;
 void AddSimulate(CLI::App& app, Action& action);
 void AddRobot(CLI::App& app, Action& action);
 void AddEvolve(CLI::App& app, Action& action);
+void AddAnalyze(CLI::App& app, Action& action);
 
 }  // namespace tetrabot::cli

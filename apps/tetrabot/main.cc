@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   tetrabot::cli::AddSimulate(app, action);
   tetrabot::cli::AddRobot(app, action);
   tetrabot::cli::AddEvolve(app, action);
+  tetrabot::cli::AddAnalyze(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

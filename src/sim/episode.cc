@@ -217,10 +217,12 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
   }
 
   // ---- perturb, then run the controller from t = 0
-  if (healthy && (!settings.sphere_offset.isZero() || !settings.sphere_velocity.isZero())) {
+  if (healthy && (!settings.sphere_offset.isZero() || !settings.sphere_velocity.isZero() ||
+                  !settings.sphere_angular_velocity.isZero())) {
     BodyState s = backend.GetState(Body::kSphere);
     s.position += settings.sphere_offset;
     s.linear_velocity += settings.sphere_velocity;
+    s.angular_velocity += settings.sphere_angular_velocity;
     backend.SetState(Body::kSphere, s);
     stepper.LoadKinematics();
   }

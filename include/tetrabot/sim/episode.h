@@ -23,6 +23,7 @@ struct EpisodeSettings {
   bool frame_fixed = false;
   Vec3 sphere_offset = Vec3::Zero();    // m, added to the sphere's position at t = 0
   Vec3 sphere_velocity = Vec3::Zero();  // m/s, given to the sphere at t = 0
+  Vec3 sphere_angular_velocity = Vec3::Zero();  // rad/s, world, given to the sphere at t = 0
   // trajectory recording: every `record_stride`-th step; 0 records nothing
   int record_stride = 0;
 };
