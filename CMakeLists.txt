@@ -63,6 +63,9 @@ add_library(tetrabot
   src/analysis/spectrum.cc
   src/analysis/modes.cc
   src/analysis/directions.cc
+  src/analysis/rolling.cc
+  src/analysis/resonance.cc
+  src/analysis/power.cc
   src/io/svg.cc
 )
 add_library(tetrabot::tetrabot ALIAS tetrabot)
@@ -77,6 +80,9 @@ add_executable(tetrabot_cli
   apps/tetrabot/robot.cc
   apps/tetrabot/evolve.cc
   apps/tetrabot/analyze.cc
+  apps/tetrabot/analyze_rolling.cc
+  apps/tetrabot/analyze_resonance.cc
+  apps/tetrabot/analyze_power.cc
 )
 set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
 target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_warnings CLI11::CLI11

@@ -14,6 +14,9 @@ add_executable(tetrabot_tests
   optimise/run_test.cc
   analysis/modes_test.cc
   analysis/directions_test.cc
+  analysis/rolling_test.cc
+  analysis/resonance_test.cc
+  analysis/power_test.cc
 )
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)

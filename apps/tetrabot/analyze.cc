@@ -6,6 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "analyze_common.h"
 #include "commands.h"
 #include "tetrabot/analysis/directions.h"
 #include "tetrabot/analysis/modes.h"
@@ -20,33 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
-
-struct Common {
-  std::string robot = "default";
-  bool json = false;
-  std::string out;
-};
-
-void AddCommon(CLI::App* sub, Common& c) {
-  sub->add_option("--robot", c.robot, "robot spec file or built-in name")->capture_default_str();
-  sub->add_flag("--json", c.json, "print the result as JSON");
-  sub->add_option("--out", c.out, "write the figure (SVG) and data (CSV) into this directory");
-}
-
-// the output directory, created if needed; every file in it written atomically
-void WriteOut(const std::string& dir, const std::string& name, const std::string& text) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw io::InputError(dir + ": --out: cannot create: " + ec.message());
-  io::WriteFileAtomically(fs::path(dir) / name, text);
-}
-
-void CheckOut(const std::string& dir) {
-  std::error_code ec;
-  if (!dir.empty() && fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw io::InputError(dir + ": --out: exists and is not a directory");
-  }
-}
 
 std::string Pct(double measured, double predicted) {
   if (predicted <= 0) return "";
@@ -261,6 +235,10 @@ void AddAnalyze(CLI::App& app, Action& action) {
   dirs->callback([dc, dctrl, ddur, dall, &action] {
     action = [dc, dctrl, ddur, dall] { return Directions(*dc, *dctrl, *ddur, *dall); };
   });
+
+  AddAnalyzeRolling(analyze, action);
+  AddAnalyzeResonance(analyze, action);
+  AddAnalyzePower(analyze, action);
 }
 
 }  // namespace tetrabot::cli

@@ -1,0 +1,1 @@
+// analysis/power (in progress)

@@ -1,0 +1,1 @@
+// tests of analysis/rolling (in progress)
