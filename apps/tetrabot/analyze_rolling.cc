@@ -1,8 +1,147 @@
-// tetrabot analyze rolling (in progress)
+// tetrabot analyze rolling: the tipping threshold of the simplified model of
+// section III.D, its energy bounds, and the check in the full simulation.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
 #include "analyze_common.h"
+#include "tetrabot/analysis/rolling.h"
+#include "tetrabot/io/svg.h"
+#include "tetrabot/model/spec_io.h"
 
 namespace tetrabot::cli {
+namespace {
 
-void AddAnalyzeRolling(CLI::App*, Action&) {}
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+struct RollingArgs {
+  Common common;
+  int directions = 72;
+  double dt = 2e-4;
+};
+
+nlohmann::ordered_json Finite(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
+int Rolling(const RollingArgs& a) {
+  const Common& c = a.common;
+  CheckOut(c.out);
+  if (a.directions < 4 || a.directions > 3600) {
+    throw io::InputError("--directions: " + std::to_string(a.directions) +
+                         " is out of range, allowed [4, 3600]");
+  }
+  if (!(a.dt > 0 && a.dt <= 0.002)) {
+    throw io::InputError("--dt: out of range, allowed (0, 0.002] s");
+  }
+  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
+  analysis::RollingOptions o;
+  o.directions = a.directions;
+  o.dt = a.dt;
+  const analysis::RollingResult r = analysis::AnalyzeRolling(m, o);
+  // the full simulation at the simplified model's thresholds: the most
+  // favourable direction and the horizontal push
+  size_t horizontal = 0;
+  for (size_t i = 0; i < r.psi_deg.size(); ++i) {
+    if (std::abs(r.psi_deg[i]) < std::abs(r.psi_deg[horizontal])) horizontal = i;
+  }
+  std::vector<analysis::RollingCheck> checks;
+  std::vector<double> check_psi;
+  for (const auto& [psi, v] : {std::pair{r.min_psi_deg, r.min_threshold},
+                                std::pair{r.psi_deg[horizontal], r.threshold[horizontal]}}) {
+    if (!std::isfinite(v)) continue;
+    for (double mu : {m.spec.contact.mu, 1000.0}) {
+      checks.push_back(analysis::CheckRollingInOde(m, v, psi * kDegToRad, mu));
+      check_psi.push_back(psi);
+    }
+  }
+
+  if (c.json) {
+    nlohmann::ordered_json j;
+    j["robot"] = c.robot;
+    j["tip_angle_deg"] = r.tip_angle_deg;
+    j["min_threshold_m_per_s"] = Finite(r.min_threshold);
+    j["min_direction_deg"] = r.min_psi_deg;
+    j["min_threshold_half_dt_m_per_s"] = Finite(r.min_threshold_half_dt);
+    j["energy_bound_frame_m_per_s"] = r.energy_bound_frame;
+    j["energy_bound_both_m_per_s"] = r.energy_bound_both;
+    j["paper_m_per_s"] = r.paper_threshold;
+    nlohmann::ordered_json curve = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < r.psi_deg.size(); ++i) {
+      curve.push_back({{"direction_deg", r.psi_deg[i]}, {"threshold_m_per_s", Finite(r.threshold[i])}});
+    }
+    j["curve"] = curve;
+    nlohmann::ordered_json ode = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < checks.size(); ++i) {
+      ode.push_back({{"direction_deg", check_psi[i]}, {"speed_m_per_s", checks[i].speed},
+                     {"mu", checks[i].mu}, {"outcome", checks[i].outcome},
+                     {"max_tilt_deg", checks[i].max_tilt_deg}, {"airborne_s", checks[i].airborne_s},
+                     {"edge_slide_m", checks[i].edge_slip}, {"healthy", checks[i].healthy}});
+    }
+    j["ode_check"] = ode;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("rolling over an edge: the simplified model of section III.D (robot %s)\n\n",
+                m.spec.name.c_str());
+    std::printf("  the frame tips about a base edge (eta), the sphere moves in the plane normal "
+                "to it; RK4, dt = %.3g ms\n", o.dt * 1e3);
+    std::printf("  tipping angle (centroid above the edge)   %.2f deg\n", r.tip_angle_deg);
+    std::printf("  minimum initial sphere speed that tips    %.3f m/s, at %.0f deg above the "
+                "outward horizontal\n", r.min_threshold, r.min_psi_deg);
+    std::printf("  the same with dt / 2 (error control)      %.3f m/s\n", r.min_threshold_half_dt);
+    std::printf("  the paper (Matlab, Lagrange multipliers)  %.1f m/s\n", r.paper_threshold);
+    std::printf("  energy bound, the frame's centroid lifted %.3f m/s\n", r.energy_bound_frame);
+    std::printf("  energy bound, both bodies lifted rigidly  %.3f m/s\n\n", r.energy_bound_both);
+    std::printf("  the full ODE simulation, the sphere launched at that speed from rest:\n");
+    std::printf("    direction    speed      mu    outcome   max tilt   airborne   edge slides\n");
+    for (size_t i = 0; i < checks.size(); ++i) {
+      const auto& k = checks[i];
+      std::printf("    %+6.0f deg  %5.2f m/s  %6.0f  %-8s  %6.1f deg   %5.3f s   %6.3f m\n",
+                  check_psi[i], k.speed, k.mu, k.outcome.c_str(), k.max_tilt_deg, k.airborne_s,
+                  k.edge_slip);
+    }
+    std::printf("  the paper: the robot slides before it rolls (the friction the edge needs is "
+                "not there)\n");
+  }
+  if (!c.out.empty()) {
+    std::string csv = "direction_deg,threshold_m_per_s\n";
+    for (size_t i = 0; i < r.psi_deg.size(); ++i) {
+      csv += std::to_string(r.psi_deg[i]) + "," +
+             (std::isfinite(r.threshold[i]) ? std::to_string(r.threshold[i]) : std::string("inf")) +
+             "\n";
+    }
+    WriteOut(c.out, "rolling.csv", csv);
+    io::Plot p;
+    p.title = "Sphere speed that tips the frame over an edge, against its direction";
+    p.x_label = "direction of the sphere's initial velocity (deg above the outward horizontal)";
+    p.y_label = "threshold speed (m/s)";
+    io::PlotSeries s{"simplified model (RK4)", r.psi_deg, r.threshold};
+    for (double& y : s.y) {
+      if (!std::isfinite(y)) y = std::numeric_limits<double>::quiet_NaN();  // a gap
+    }
+    p.series.push_back(s);
+    p.series.push_back({"paper: 1.4 m/s", {r.psi_deg.front(), r.psi_deg.back()},
+                        {r.paper_threshold, r.paper_threshold}, "#d62728"});
+    p.series.push_back({"energy bound (both bodies)", {r.psi_deg.front(), r.psi_deg.back()},
+                        {r.energy_bound_both, r.energy_bound_both}, "#888888"});
+    WriteOut(c.out, "rolling.svg", io::ToSvg(p));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddAnalyzeRolling(CLI::App* analyze, Action& action) {
+  auto a = std::make_shared<RollingArgs>();
+  CLI::App* sub = analyze->add_subcommand(
+      "rolling", "speed of the sphere that tips the frame over an edge (paper III.D)");
+  AddCommon(sub, a->common);
+  sub->add_option("--directions", a->directions, "directions over the full circle")
+      ->capture_default_str();
+  sub->add_option("--dt", a->dt, "RK4 step, s")->capture_default_str();
+  sub->callback([a, &action] { action = [a] { return Rolling(*a); }; });
+}
 
 }  // namespace tetrabot::cli

@@ -1,1 +1,220 @@
-// analysis/rolling (in progress)
+#include "tetrabot/analysis/rolling.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+
+#include "tetrabot/control/controller.h"
+#include "tetrabot/sim/episode.h"
+
+namespace tetrabot::analysis {
+namespace {
+
+using Eigen::Vector3d;
+constexpr double kPi = 3.14159265358979323846;
+const Vector3d kAxis(0, -1, 0);  // the edge; a positive rotation tips the frame toward -x
+
+Eigen::Matrix3d Rotation(double eta) { return Eigen::AngleAxisd(eta, kAxis).toRotationMatrix(); }
+
+}  // namespace
+
+RollingModel::RollingModel(const model::Model& m, bool ground) : m_(m), ground_(ground) {
+  const double h = m.spec.frame.vertex_radius + m.centroid_to_vertex / 3.0;  // centroid at rest
+  const Vector3d centre(0, 0, h);
+  pivot_ = centre + 0.5 * (m.vertices[2] + m.vertices[3]);  // the edge of base vertices 2 and 3
+  for (const model::Vec3& v : m.vertices) vertex_.push_back(centre + v - pivot_);
+  for (const model::Mount& mt : m.mounts) mount_.push_back(model::MountPoint(mt, 0.0));
+  centroid_ = centre - pivot_;
+  r_ = centroid_.norm();
+  beta_ = std::atan2(centroid_.z(), std::abs(centroid_.x()));
+  tip_angle_ = kPi / 2 - beta_;
+  inertia_ = m.frame_inertia(1, 1) + m.frame_mass * r_ * r_ + m.sphere_inertia(1, 1);
+}
+
+RollingState RollingModel::Rest() const {
+  RollingState s;
+  const Vector3d sphere = pivot_ + centroid_ + m_.equilibrium.sphere_offset;
+  s.q = Vector3d(0.0, sphere.x(), sphere.z());
+  return s;
+}
+
+Vector3d RollingModel::Forces(const RollingState& s) const {
+  const double eta = s.q[0];
+  const Eigen::Matrix3d rot = Rotation(eta);
+  const Vector3d sphere(s.q[1], 0.0, s.q[2]);
+  const Vector3d sphere_vel(s.qd[1], 0.0, s.qd[2]);
+  const double g = m_.spec.simulation.gravity;
+  Vector3d q = Vector3d::Zero();
+  // gravity: V = m_f g z_f(eta) + m_s g z_s
+  q[0] -= m_.frame_mass * g * kAxis.cross(rot * centroid_).z();
+  q[2] -= m_.sphere_mass * g;
+  // springs: d = P + R (v - p) - s, tension along d
+  for (int i = 0; i < model::kMotors; ++i) {
+    const Vector3d arm = rot * (vertex_[i] - mount_[i]);
+    const Vector3d d = pivot_ + arm - sphere;
+    const double len = d.norm();
+    const Vector3d n = d / len;
+    const Vector3d dd_deta = kAxis.cross(arm);
+    const double rate = n.dot(dd_deta * s.qd[0] - sphere_vel);
+    const double t = model::SpringTension(len, rate, m_.spring_stiffness, m_.spring_rest_length,
+                                          m_.spring_damping);
+    q[0] -= t * n.dot(dd_deta);
+    q[1] += t * n.x();  // dL/dx_s = -n_x
+    q[2] += t * n.z();
+  }
+  return q;
+}
+
+Vector3d RollingModel::Acceleration(const RollingState& s) const {
+  const Vector3d f = Forces(s);
+  Vector3d a(f[0] / inertia_, f[1] / m_.sphere_mass, f[2] / m_.sphere_mass);
+  // the ground holds the frame while the moment about the edge presses it down
+  if (ground_ && s.q[0] <= 0.0 && s.qd[0] <= 0.0 && a[0] < 0.0) a[0] = 0.0;
+  return a;
+}
+
+void RollingModel::Step(RollingState& s, double dt) const {
+  auto deriv = [&](const RollingState& x) { return std::make_pair(x.qd, Acceleration(x)); };
+  auto add = [](const RollingState& x, const std::pair<Vector3d, Vector3d>& k, double h) {
+    RollingState y;
+    y.q = x.q + h * k.first;
+    y.qd = x.qd + h * k.second;
+    return y;
+  };
+  const auto k1 = deriv(s);
+  const auto k2 = deriv(add(s, k1, dt / 2));
+  const auto k3 = deriv(add(s, k2, dt / 2));
+  const auto k4 = deriv(add(s, k3, dt));
+  s.q += dt / 6 * (k1.first + 2 * k2.first + 2 * k3.first + k4.first);
+  s.qd += dt / 6 * (k1.second + 2 * k2.second + 2 * k3.second + k4.second);
+  if (ground_ && s.q[0] < 0.0) {  // the frame lands back on its face: an inelastic impact
+    s.q[0] = 0.0;
+    s.qd[0] = 0.0;
+  }
+}
+
+double RollingModel::LiftToTip(bool with_sphere) const {
+  const double g = m_.spec.simulation.gravity;
+  const Eigen::Matrix3d rot = Rotation(tip_angle_);
+  double lift = m_.frame_mass * g * ((rot * centroid_).z() - centroid_.z());
+  if (with_sphere) {
+    const RollingState rest = Rest();
+    const Vector3d sphere = Vector3d(rest.q[1], 0, rest.q[2]) - pivot_;
+    lift += m_.sphere_mass * g * ((rot * sphere).z() - sphere.z());
+  }
+  return lift;
+}
+
+double RollingModel::Energy(const RollingState& s) const {
+  const Eigen::Matrix3d rot = Rotation(s.q[0]);
+  const Vector3d sphere(s.q[1], 0.0, s.q[2]);
+  const double g = m_.spec.simulation.gravity;
+  double e = 0.5 * inertia_ * s.qd[0] * s.qd[0] +
+             0.5 * m_.sphere_mass * (s.qd[1] * s.qd[1] + s.qd[2] * s.qd[2]);
+  e += m_.frame_mass * g * (pivot_ + rot * centroid_).z() + m_.sphere_mass * g * s.q[2];
+  for (int i = 0; i < model::kMotors; ++i) {
+    const double stretch = (pivot_ + rot * (vertex_[i] - mount_[i]) - sphere).norm() -
+                           m_.spring_rest_length;
+    if (stretch > 0) e += 0.5 * m_.spring_stiffness * stretch * stretch;
+  }
+  return e;
+}
+
+bool Tips(const RollingModel& model, double speed, double psi, const RollingOptions& o) {
+  RollingState s = model.Rest();
+  s.qd[1] = -speed * std::cos(psi);  // outward (toward the edge) is -x
+  s.qd[2] = speed * std::sin(psi);
+  const int steps = static_cast<int>(std::ceil(o.horizon / o.dt));
+  for (int k = 0; k < steps; ++k) {
+    model.Step(s, o.dt);
+    if (s.q[0] >= model.tip_angle()) return true;
+    if (!std::isfinite(s.q[0])) return false;
+  }
+  return false;
+}
+
+namespace {
+
+double Threshold(const RollingModel& model, double psi, const RollingOptions& o) {
+  if (!Tips(model, o.max_speed, psi, o)) return std::numeric_limits<double>::infinity();
+  double lo = 0.0, hi = o.max_speed;
+  while (hi - lo > o.tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    (Tips(model, mid, psi, o) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+}  // namespace
+
+RollingResult AnalyzeRolling(const model::Model& m, const RollingOptions& o) {
+  const RollingModel model(m);
+  RollingResult r;
+  r.tip_angle_deg = model.tip_angle() * 180 / kPi;
+  r.min_threshold = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < o.directions; ++k) {
+    const double psi = -kPi + 2 * kPi * k / o.directions;
+    const double t = Threshold(model, psi, o);
+    r.psi_deg.push_back(psi * 180 / kPi);
+    r.threshold.push_back(t);
+    if (t < r.min_threshold) {
+      r.min_threshold = t;
+      r.min_psi_deg = psi * 180 / kPi;
+    }
+  }
+  // error control: the most favourable threshold again with half the step
+  RollingOptions half = o;
+  half.dt = o.dt / 2;
+  r.min_threshold_half_dt = Threshold(model, r.min_psi_deg * kPi / 180, half);
+  // energy bounds: the sphere's kinetic energy equal to the lift to the tipping angle
+  r.energy_bound_frame = std::sqrt(2 * model.LiftToTip(false) / m.sphere_mass);
+  r.energy_bound_both = std::sqrt(2 * model.LiftToTip(true) / m.sphere_mass);
+  return r;
+}
+
+RollingCheck CheckRollingInOde(const model::Model& base, double speed, double psi, double mu) {
+  model::RobotSpec spec = base.spec;
+  spec.contact.mu = spec.contact.mu2 = mu;
+  const model::Model m = model::Compile(spec);
+  sim::EpisodeSettings s;
+  s.duration = 1.5;
+  s.record_stride = 5;
+  s.sphere_velocity = model::Vec3(-speed * std::cos(psi), 0.0, speed * std::sin(psi));
+  std::vector<sim::Sample> traj;
+  const sim::EpisodeResult e = sim::RunEpisode(m, control::ZeroController(1), s, &traj);
+  RollingCheck c;
+  c.mu = mu;
+  c.speed = speed;
+  c.healthy = e.healthy();
+  if (traj.empty()) return c;
+  // the edge's midpoint, world
+  auto edge = [&](const sim::Sample& x) {
+    return model::Vec3(x.frame.position +
+                       x.frame.orientation * (0.5 * (m.vertices[2] + m.vertices[3])));
+  };
+  const double dt = traj.size() > 1 ? traj[1].t - traj[0].t : 0.0;
+  for (size_t k = 0; k < traj.size(); ++k) {
+    const sim::Sample& x = traj[k];
+    const double up = (x.frame.orientation * model::Vec3::UnitZ()).z();
+    c.max_tilt_deg = std::max(c.max_tilt_deg, std::acos(std::clamp(up, -1.0, 1.0)) * 180 / kPi);
+    if (x.frame_contacts == 0) c.airborne_s += dt;
+    // sliding: the edge moving along the ground while the frame touches it
+    if (k > 0 && x.frame_contacts > 0 && traj[k - 1].frame_contacts > 0) {
+      const model::Vec3 d = edge(x) - edge(traj[k - 1]);
+      c.edge_slip += std::hypot(d.x(), d.y());
+    }
+  }
+  const double tip = 90.0 - std::atan(1.0 / std::sqrt(2.0)) * 180 / kPi;  // 54.7 deg
+  if (c.max_tilt_deg >= tip) {
+    c.outcome = "rolls";
+  } else if (c.airborne_s > 0.01) {
+    c.outcome = "hops";
+  } else if (c.edge_slip > 0.01) {
+    c.outcome = "slides";
+  } else {
+    c.outcome = "neither";
+  }
+  return c;
+}
+
+}  // namespace tetrabot::analysis

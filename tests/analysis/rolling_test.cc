@@ -1,1 +1,98 @@
-// tests of analysis/rolling (in progress)
+// Tests src/analysis/rolling.cc: the simplified tipping model of III.D.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetrabot/analysis/rolling.h"
+
+namespace tetrabot::analysis {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(Rolling, GeometryOfARegularTetrahedron) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const RollingModel rm(m);
+  // edge to centroid a / (2 sqrt 2); the centroid 35.26 deg above the ground seen from the edge
+  EXPECT_NEAR(rm.pivot_to_centroid(), 0.480 / (2 * std::sqrt(2.0)), 1e-12);
+  EXPECT_NEAR(rm.beta(), std::asin(1 / std::sqrt(3.0)), 1e-12);
+  EXPECT_NEAR(rm.tip_angle() * 180 / kPi, 54.7356, 1e-4);
+}
+
+TEST(Rolling, RestIsAnEquilibrium) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const RollingModel rm(m);
+  const Eigen::Vector3d a = rm.Acceleration(rm.Rest());
+  EXPECT_LT(a.norm(), 1e-9);
+  EXPECT_FALSE(Tips(rm, 0.0, 0.0, RollingOptions{}));
+}
+
+TEST(Rolling, IntegratorConservesEnergyWithoutDamping) {
+  model::RobotSpec spec;
+  spec.spring.damping = 0.0;
+  const model::Model m = model::Compile(spec);
+  const RollingModel rm(m, /*ground=*/false);  // free to swing about the edge both ways
+  RollingState s = rm.Rest();
+  s.q[0] = 0.4;
+  s.qd[1] = 1.0;
+  const double e0 = rm.Energy(s);
+  double worst = 0;
+  for (int k = 0; k < 10000; ++k) {  // 2 s at 0.2 ms
+    rm.Step(s, 2e-4);
+    worst = std::max(worst, std::abs(rm.Energy(s) - e0));
+  }
+  EXPECT_GT(std::abs(s.q[0] - 0.4), 0.1);  // it did swing
+  EXPECT_LT(worst, 1e-5 * std::abs(e0));   // RK4: error O(dt^4)
+  // halving the step cuts the error by about 16
+  RollingState h = rm.Rest();
+  h.q[0] = 0.4;
+  h.qd[1] = 1.0;
+  double worst_half = 0;
+  for (int k = 0; k < 20000; ++k) {
+    rm.Step(h, 1e-4);
+    worst_half = std::max(worst_half, std::abs(rm.Energy(h) - e0));
+  }
+  EXPECT_LT(worst_half, worst / 8);
+}
+
+TEST(Rolling, EnergyBoundsAreClosedForms) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  RollingOptions o;
+  o.directions = 8;
+  const RollingResult r = AnalyzeRolling(m, o);
+  const double lift = 0.480 / (2 * std::sqrt(2.0)) * (1 - 1 / std::sqrt(3.0));
+  EXPECT_NEAR(r.energy_bound_frame, std::sqrt(2 * 0.776 * 9.81 * lift / 1.392), 1e-9);
+  EXPECT_GT(r.energy_bound_both, r.energy_bound_frame);
+  // the dynamic threshold lies above the bound of the frame alone, and the step does not matter
+  EXPECT_GT(r.min_threshold, r.energy_bound_frame);
+  EXPECT_NEAR(r.min_threshold_half_dt, r.min_threshold, 2 * o.tolerance);
+}
+
+TEST(Rolling, ThresholdGrowsWithFrameMass) {
+  RollingOptions o;
+  o.directions = 8;
+  o.tolerance = 5e-3;
+  double last = 0;
+  for (double mass : {0.4, 0.776, 1.2, 1.8}) {
+    model::RobotSpec spec;
+    spec.frame.mass = mass;
+    const RollingResult r = AnalyzeRolling(model::Compile(spec), o);
+    EXPECT_GT(r.min_threshold, last) << "frame mass " << mass;
+    last = r.min_threshold;
+  }
+}
+
+TEST(Rolling, OdeCheckClassifiesWhatTheFrameDid) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  // a gentle push does nothing; the simplified model's horizontal threshold makes ODE move
+  const RollingCheck calm = CheckRollingInOde(m, 0.2, 0.0, 5.0);
+  EXPECT_TRUE(calm.healthy);
+  EXPECT_EQ(calm.outcome, "neither");
+  EXPECT_LT(calm.max_tilt_deg, 5.0);
+  const RollingCheck hard = CheckRollingInOde(m, 3.5, 0.0, 5.0);
+  EXPECT_TRUE(hard.healthy);
+  EXPECT_NE(hard.outcome, "neither");
+}
+
+}  // namespace
+}  // namespace tetrabot::analysis

@@ -2,6 +2,7 @@
 #include <ode/ode.h>
 
 #include <array>
+#include <cstdarg>
 #include <mutex>
 
 #include "tetrabot/sim/backend.h"
@@ -10,9 +11,18 @@ namespace tetrabot::sim {
 namespace {
 
 // ---- per-process and per-thread initialisation, as ODE's documentation requires
+// ODE's messages (e.g. "LCP internal error", from which it recovers) are
+// counted per thread instead of printed: a backend reports how many its world
+// caused, and the episode carries the count as data.
+thread_local long t_ode_messages = 0;
+extern "C" void CountOdeMessage(int, const char*, va_list) { ++t_ode_messages; }
+
 void EnsureOdeInitialisedForThisThread() {
   static std::once_flag process_once;
-  std::call_once(process_once, [] { dInitODE2(0); });
+  std::call_once(process_once, [] {
+    dInitODE2(0);
+    dSetMessageHandler(&CountOdeMessage);
+  });
   struct ThreadData {
     ThreadData() { dAllocateODEDataForThread(dAllocateMaskAll); }
     ~ThreadData() { dCleanupODEAllDataForThread(); }

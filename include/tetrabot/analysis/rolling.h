@@ -1,0 +1,111 @@
+// Rolling over an edge (paper III.D): the simplified model in which the frame
+// tips about one ground edge held fixed (one rotational degree of freedom
+// eta) and the central sphere moves in the plane normal to that edge (two
+// degrees of freedom), connected by the four springs; and the check of its
+// threshold in the full ODE simulation.
+//
+// Generalised coordinates q = (eta, x_s, z_s): eta (rad) the frame's rotation
+// about the edge (0 at rest, positive tipping outward), x_s, z_s (m) the
+// sphere centre in the plane normal to the edge (world x and z; the edge is
+// the base edge of vertices 2 and 3, parallel to the world y axis at
+// x = -a/(2 sqrt 3)). The sphere keeps the frame's orientation (its rotation
+// relative to the frame is ignored, as in the paper's eq. 1-3), the servos are
+// at 0. With a fixed edge the constraint forces do no work, so Lagrange's
+// equations in q need no multipliers: M q'' = Q(q, q'), with the constant
+// mass matrix M = diag(I_f + m_f r^2 + I_s, m_s, m_s) and Q the generalised
+// forces of gravity, springs and spring damping. While eta = 0 and the
+// moment about the edge presses the frame onto the ground, eta stays 0.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "tetrabot/model/model.h"
+
+namespace tetrabot::analysis {
+
+struct RollingState {
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();   // eta (rad), x_s, z_s (m)
+  Eigen::Vector3d qd = Eigen::Vector3d::Zero();  // rad/s, m/s
+};
+
+// The simplified model's geometry and dynamics.
+class RollingModel {
+ public:
+  explicit RollingModel(const model::Model& m, bool ground = true);
+
+  // generalised accelerations
+  Eigen::Vector3d Acceleration(const RollingState& s) const;
+  // kinetic + gravitational + elastic energy (J)
+  double Energy(const RollingState& s) const;
+  // one classic RK4 step of dt
+  void Step(RollingState& s, double dt) const;
+  // the rest state: frame on the ground, sphere at its static equilibrium
+  RollingState Rest() const;
+  // potential energy (J) to turn the frame (and, with `with_sphere`, the
+  // sphere carried rigidly with it) from rest to the tipping angle
+  double LiftToTip(bool with_sphere) const;
+
+  double tip_angle() const { return tip_angle_; }   // rad: the centroid above the edge
+  double beta() const { return beta_; }             // rad: the centroid's angle above the ground
+  double pivot_to_centroid() const { return r_; }   // m
+  double inertia() const { return inertia_; }       // kg m^2, frame + sphere rotation about the edge
+
+ private:
+  Eigen::Vector3d Forces(const RollingState& s) const;  // generalised forces Q
+  const model::Model& m_;
+  bool ground_;
+  Eigen::Vector3d pivot_;                  // a point of the edge
+  std::vector<Eigen::Vector3d> vertex_;    // vertices relative to the pivot, at rest
+  std::vector<Eigen::Vector3d> mount_;     // mount points relative to the sphere centre, at rest
+  Eigen::Vector3d centroid_;               // relative to the pivot, at rest
+  double r_ = 0, beta_ = 0, tip_angle_ = 0, inertia_ = 0;
+};
+
+struct RollingOptions {
+  double dt = 2e-4;            // s, RK4 step
+  double horizon = 1.0;        // s simulated per trial
+  int directions = 36;         // directions of the sphere's initial velocity over the full circle
+  double max_speed = 10.0;     // m/s, the largest speed tried
+  double tolerance = 1e-3;     // m/s, of the bisection
+};
+
+struct RollingResult {
+  // threshold speed against direction psi (deg, from the horizontal outward
+  // direction over the edge, positive upward); infinity where even max_speed
+  // does not tip
+  std::vector<double> psi_deg;
+  std::vector<double> threshold;           // m/s
+  double min_threshold = 0;                // m/s, the most favourable direction
+  double min_psi_deg = 0;
+  double min_threshold_half_dt = 0;        // the same, integrated with dt / 2 (error control)
+  // energy bounds: the sphere's kinetic energy equal to the lift of the frame's
+  // centroid over the edge, and of both bodies' centres
+  double energy_bound_frame = 0;           // m/s
+  double energy_bound_both = 0;            // m/s
+  double tip_angle_deg = 0;
+  double paper_threshold = 1.4;            // m/s, III.D
+};
+
+// Whether the sphere launched from rest with velocity `speed` in direction psi
+// tips the frame over the edge within the horizon.
+bool Tips(const RollingModel& model, double speed, double psi_rad, const RollingOptions& o);
+
+RollingResult AnalyzeRolling(const model::Model& m, const RollingOptions& o = {});
+
+// The full ODE check: the sphere given `speed` in direction psi at rest,
+// friction mu for both directions; what the frame did.
+struct RollingCheck {
+  double mu = 0;
+  double speed = 0;            // m/s
+  std::string outcome;         // "rolls" (tipped over the edge), else "hops" (the whole
+                               // robot left the ground), else "slides" (> 1 cm), else "neither"
+  double max_tilt_deg = 0;     // largest rotation of the frame
+  double airborne_s = 0;       // s with no frame contact
+  double edge_slip = 0;        // m, travel of the edge along the ground while touching it
+  bool healthy = true;
+};
+RollingCheck CheckRollingInOde(const model::Model& m, double speed, double psi_rad, double mu);
+
+}  // namespace tetrabot::analysis
