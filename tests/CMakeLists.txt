@@ -17,6 +17,7 @@ add_executable(tetrabot_tests
   analysis/rolling_test.cc
   analysis/resonance_test.cc
   analysis/power_test.cc
+  io/svg_test.cc
 )
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)

@@ -1,1 +1,106 @@
-// analysis/power (in progress)
+#include "tetrabot/analysis/power.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "tetrabot/sim/episode.h"
+
+namespace tetrabot::analysis {
+
+MotorPoint MotorPower(const model::PowerSpec& spec, double disk_torque, double disk_speed) {
+  MotorPoint p;
+  if (disk_speed == 0.0) return p;  // at rest the gear train holds the disk
+  const double n = spec.gear_ratio, eta = spec.gear_efficiency;
+  p.back_driven = disk_torque * disk_speed < 0.0;
+  p.motor_torque = p.back_driven ? disk_torque * eta / n : disk_torque / (n * eta);
+  p.motor_speed = n * disk_speed;
+  p.current = p.motor_torque / spec.torque_constant;
+  p.voltage = p.current * spec.winding_resistance + spec.torque_constant * p.motor_speed;
+  p.power = std::max(0.0, p.voltage * p.current);
+  return p;
+}
+
+double BatteryEnergyWh(const model::PowerSpec& spec) {
+  return spec.battery_packs * spec.battery_voltage * spec.battery_capacity * 1e-3;
+}
+
+double BatteryLifeHours(double energy_wh, double mean_power_w) {
+  return mean_power_w > 0 ? energy_wh / mean_power_w : std::numeric_limits<double>::infinity();
+}
+
+PowerResult AnalyzePower(const model::Model& model, const control::Controller& controller,
+                         const PowerOptions& options) {
+  const model::PowerSpec& spec = model.spec.power;
+  sim::EpisodeSettings s;
+  s.duration = options.duration;
+  s.record_stride = 1;  // every step: 1 kHz at the default 1 ms, as the paper sampled
+  std::vector<sim::Sample> traj;
+  const sim::EpisodeResult e = sim::RunEpisode(model, controller, s, &traj);
+
+  PowerResult r;
+  r.healthy = e.healthy();
+  r.reason = e.reason;
+  r.duration_s = e.duration;
+  r.sample_rate_hz = 1.0 / e.dt;
+  r.standing_power_w = spec.standing_power;
+  r.window_s = options.window;
+
+  // the samples at t = k dt, k < steps, each holding for the step that follows
+  const size_t n = std::min(traj.size(), static_cast<size_t>(e.steps));
+  const int per_window = std::max(1, static_cast<int>(std::llround(options.window / e.dt)));
+  std::array<double, model::kMotors> sum{};
+  double mechanical = 0, window_sum = 0;
+  long limited = 0;
+  int in_window = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const sim::Sample& smp = traj[k];
+    double total = spec.standing_power;
+    bool over = false;
+    for (int i = 0; i < model::kMotors; ++i) {
+      const MotorPoint p = MotorPower(spec, smp.motor_torque[i], smp.motor_speed[i]);
+      sum[i] += p.power;
+      r.motor_peak_power_w[i] = std::max(r.motor_peak_power_w[i], p.power);
+      total += p.power;
+      mechanical += std::max(0.0, smp.motor_torque[i] * smp.motor_speed[i]);
+      over = over || std::abs(p.voltage) > spec.supply_voltage;
+    }
+    limited += over;
+    r.peak_power_w = std::max(r.peak_power_w, total);
+    window_sum += total;
+    if (++in_window == per_window || k + 1 == n) {
+      r.window_t.push_back((static_cast<double>(k + 1) - 0.5 * in_window) * e.dt);
+      r.window_power_w.push_back(window_sum / in_window);
+      window_sum = 0;
+      in_window = 0;
+    }
+  }
+  r.mean_power_w = spec.standing_power;
+  if (n > 0) {
+    for (int i = 0; i < model::kMotors; ++i) {
+      r.motor_mean_power_w[i] = sum[i] / static_cast<double>(n);
+      r.mean_power_w += r.motor_mean_power_w[i];
+    }
+    r.mean_mechanical_power_w = mechanical / static_cast<double>(n);
+    r.voltage_limited_fraction = static_cast<double>(limited) / static_cast<double>(n);
+  } else {
+    r.peak_power_w = spec.standing_power;
+  }
+  r.energy_j = r.mean_power_w * r.duration_s;
+
+  r.distance_m = e.distance;
+  r.speed_m_min = e.speed;
+  r.weight_n = (model.frame_mass + model.sphere_mass) * model.spec.simulation.gravity;
+  const double travel_work = r.distance_m * r.weight_n;  // J, per unit cost of transport
+  if (r.healthy && r.distance_m >= kMinTravel && travel_work > 0) {
+    r.cost_of_transport = r.energy_j / travel_work;
+    r.motor_cost_of_transport = (r.mean_power_w - spec.standing_power) * r.duration_s / travel_work;
+  } else {
+    r.cost_of_transport = r.motor_cost_of_transport = std::numeric_limits<double>::infinity();
+  }
+  r.battery_energy_wh = BatteryEnergyWh(spec);
+  r.battery_life_h = BatteryLifeHours(r.battery_energy_wh, r.mean_power_w);
+  return r;
+}
+
+}  // namespace tetrabot::analysis

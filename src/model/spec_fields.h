@@ -96,6 +96,31 @@ void VisitSpecFields(V& v, Spec& s) {
           "assumption: up to 6.4 Hz, twice the vertical resonance");
   v.Field("genome.phase_min", s.genome.phase_min, Range{-100, 100}, "rad", "assumption");
   v.Field("genome.phase_max", s.genome.phase_max, Range{-100, 100}, "rad", "assumption: 2 pi");
+
+  v.Section("power",
+            "electrical power (analyze power): per servo a DC motor behind a gear train, "
+            "P = I^2 R + k_t I omega_m, I = motor torque / k_t, no regeneration; plus the "
+            "electronics' standing power; battery packs");
+  v.Field("power.standing_power", s.power.standing_power, Range{0, 1e4}, "W",
+          "Table III, 'not moving' (0.77 W)");
+  v.Field("power.supply_voltage", s.power.supply_voltage, Range{0, 1e4, true}, "V",
+          "II.E: the 15 V battery packs feed the servos");
+  v.Field("power.torque_constant", s.power.torque_constant, Range{0, 100, true}, "N*m/A",
+          "assumption: DX-117 class coreless motor; with the gear ratio a no-load disk speed "
+          "of 8.7 rad/s at 15 V");
+  v.Field("power.winding_resistance", s.power.winding_resistance, Range{0, 1e4}, "ohm",
+          "assumption: stall current 3 A at 15 V, stall torque 3.6 N*m at the disk (DX-117 about "
+          "3.7 N*m)");
+  v.Field("power.gear_ratio", s.power.gear_ratio, Range{0, 1e5, true}, "1",
+          "assumption: Dynamixel DX-117 gear reduction 1/192.6 (maker's data, not the paper)");
+  v.Field("power.gear_efficiency", s.power.gear_efficiency, Range{0, 1, true}, "1",
+          "assumption: a multi-stage spur gear train, both directions of power flow");
+  v.Field("power.battery_packs", s.power.battery_packs, Range{1, 1000}, "1",
+          "II.E: two battery packs in the sphere");
+  v.Field("power.battery_voltage", s.power.battery_voltage, Range{0, 1e4, true}, "V",
+          "II.E: 15 V each");
+  v.Field("power.battery_capacity", s.power.battery_capacity, Range{0, 1e8, true}, "mA*h",
+          "II.E: 2200 mAh each");
 }
 
 }  // namespace tetrabot::model::detail

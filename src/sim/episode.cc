@@ -66,6 +66,21 @@ class Stepper {
     }
   }
 
+  // torque (N*m) the servo must exert on disk i to hold or turn it against its
+  // spring, for the state of the last ApplySprings: the spring's tension along
+  // n (mount point to vertex) does the work T n . dx_mount/dtheta on the disk;
+  // the massless disk needs the opposite from its motor. Computed only when
+  // recording.
+  double MotorTorque(int i) const {
+    if (!(tension_[i] > 0.0)) return 0.0;
+    const Vec3 vertex = frame_.position + frame_.rotation * m_.vertices[i];
+    const Vec3 mount =
+        sphere_.position + sphere_.rotation * model::MountPoint(m_.mounts[i], servo_[i].angle);
+    const Vec3 n = (vertex - mount).normalized();
+    const Vec3 rate = sphere_.rotation * model::MountPointRate(m_.mounts[i], servo_[i].angle);
+    return -tension_[i] * n.dot(rate);
+  }
+
   void LoadKinematics() {
     backend_->GetKinematics(Body::kFrame, frame_);
     backend_->GetKinematics(Body::kSphere, sphere_);
@@ -135,6 +150,8 @@ class Stepper {
       s.motor_setpoint[i] = setpoint_[i];
       s.spring_length[i] = length_[i];
       s.spring_force[i] = tension_[i];
+      s.motor_torque[i] = MotorTorque(i);
+      s.motor_speed[i] = servo_[i].speed;
     }
     s.frame_contacts = last_contacts_.frame_ground;
     s.sphere_contacts = last_contacts_.sphere_ground;

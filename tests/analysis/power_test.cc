@@ -1,1 +1,154 @@
-// tests of analysis/power (in progress)
+// Tests src/analysis/power.cc: the motor model against its formula, the
+// battery arithmetic of the paper, and an end-to-end run of the demo gait and
+// of the robot at rest on the default robot.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetrabot/analysis/power.h"
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/sim/episode.h"
+
+namespace tetrabot::analysis {
+namespace {
+
+TEST(MotorPower, DrivingMatchesTheFormulaByHand) {
+  model::PowerSpec s;
+  s.torque_constant = 0.01;
+  s.winding_resistance = 4.0;
+  s.gear_ratio = 200.0;
+  s.gear_efficiency = 0.5;
+  // 0.5 N*m on the disk at 2 rad/s, power flowing into the load:
+  // tau_m = 0.5 / (200 * 0.5) = 0.005 N*m, I = 0.5 A, omega_m = 400 rad/s,
+  // V = 0.5 * 4 + 0.01 * 400 = 6 V, P = 6 * 0.5 = 3 W = I^2 R (1 W) + tau_m omega_m (2 W)
+  const MotorPoint p = MotorPower(s, 0.5, 2.0);
+  EXPECT_FALSE(p.back_driven);
+  EXPECT_DOUBLE_EQ(p.motor_torque, 0.005);
+  EXPECT_DOUBLE_EQ(p.motor_speed, 400.0);
+  EXPECT_DOUBLE_EQ(p.current, 0.5);
+  EXPECT_DOUBLE_EQ(p.voltage, 6.0);
+  EXPECT_DOUBLE_EQ(p.power, 3.0);
+  // the same turned around (both signs flipped) is the same power
+  EXPECT_DOUBLE_EQ(MotorPower(s, -0.5, -2.0).power, 3.0);
+}
+
+TEST(MotorPower, BackDrivenPassesTheGearLossTheOtherWay) {
+  model::PowerSpec s;
+  s.torque_constant = 0.01;
+  s.winding_resistance = 4.0;
+  s.gear_ratio = 200.0;
+  s.gear_efficiency = 0.5;
+  // the load turns the disk against the servo: tau_m = -2 * 0.5 / 200 = -0.005 N*m,
+  // I = -0.5 A, omega_m = 2 rad/s * 200 = 400 rad/s: I^2 R = 1 W, tau_m omega_m = -2 W,
+  // so the motor generates 1 W net, which is not returned: P = 0
+  const MotorPoint gen = MotorPower(s, -2.0, 2.0);
+  EXPECT_TRUE(gen.back_driven);
+  EXPECT_DOUBLE_EQ(gen.motor_torque, -0.005);
+  EXPECT_DOUBLE_EQ(gen.current, -0.5);
+  EXPECT_DOUBLE_EQ(gen.voltage, -0.5 * 4.0 + 0.01 * 400.0);
+  EXPECT_EQ(gen.power, 0.0);
+  // slowly back-driven: the winding loss exceeds what the load feeds back
+  // tau_m = -0.005, I = -0.5 A, omega_m = 20 rad/s: P = 1 W - 0.1 W = 0.9 W
+  EXPECT_NEAR(MotorPower(s, -2.0, 0.1).power, 0.9, 1e-12);
+}
+
+TEST(MotorPower, DiskAtRestDrawsNothingAndPowerIsNeverNegative) {
+  const model::PowerSpec s;  // the default robot's motors
+  EXPECT_EQ(MotorPower(s, 1.0, 0.0).power, 0.0);
+  EXPECT_EQ(MotorPower(s, 0.0, 3.0).power, 0.0);
+  for (double tau = -3.0; tau <= 3.0; tau += 0.25) {
+    for (double w = -7.0; w <= 7.0; w += 0.5) {
+      EXPECT_GE(MotorPower(s, tau, w).power, 0.0) << tau << " N*m, " << w << " rad/s";
+    }
+  }
+  // the default constants: stall torque at the supply voltage about the DX-117's 3.7 N*m
+  const double stall = s.supply_voltage / s.winding_resistance * s.torque_constant * s.gear_ratio *
+                       s.gear_efficiency;
+  EXPECT_NEAR(stall, 3.7, 0.2);
+}
+
+TEST(Battery, ThePapersPacksAtThreeWattsLastTwentyTwoHours) {
+  const model::PowerSpec s;  // two 15 V, 2200 mAh packs (II.E)
+  EXPECT_DOUBLE_EQ(BatteryEnergyWh(s), 66.0);
+  EXPECT_NEAR(BatteryLifeHours(BatteryEnergyWh(s), kPaperAveragePowerW), 22.0, 1e-12);
+  EXPECT_NEAR(BatteryLifeHours(66.0, 3.00), kPaperClaimedBatteryLifeH, 1e-12);
+  EXPECT_TRUE(std::isinf(BatteryLifeHours(66.0, 0.0)));
+}
+
+TEST(Episode, MotorTorqueIsTheSpringTorqueOnTheDiskReversed) {
+  // one instant by hand: the recorded torque equals -T n . (R dP/dtheta)
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const control::Controller c = control::ResolveController("demo");
+  sim::EpisodeSettings s;
+  s.duration = 0.5;
+  s.record_stride = 100;
+  std::vector<sim::Sample> traj;
+  ASSERT_TRUE(sim::RunEpisode(m, c, s, &traj).healthy());
+  const sim::Sample& x = traj.back();
+  for (int i = 0; i < model::kMotors; ++i) {
+    const model::Mat3 rf = x.frame.orientation.toRotationMatrix();
+    const model::Mat3 rs = x.sphere.orientation.toRotationMatrix();
+    const model::Vec3 vertex = x.frame.position + rf * m.vertices[i];
+    const model::Vec3 mount =
+        x.sphere.position + rs * model::MountPoint(m.mounts[i], x.motor_angle[i]);
+    const model::Vec3 n = (vertex - mount).normalized();
+    const double expected =
+        -x.spring_force[i] * n.dot(rs * model::MountPointRate(m.mounts[i], x.motor_angle[i]));
+    EXPECT_NEAR(x.motor_torque[i], expected, 1e-9 * (1 + std::abs(expected))) << i;
+    EXPECT_NEAR((vertex - mount).norm(), x.spring_length[i], 1e-9) << i;
+  }
+}
+
+TEST(AnalyzePower, NotMovingGivesExactlyTheStandingPower) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  PowerOptions o;
+  o.duration = 5.0;
+  const PowerResult r = AnalyzePower(m, control::ZeroController(1), o);
+  ASSERT_TRUE(r.healthy) << r.reason;
+  EXPECT_EQ(r.mean_power_w, 0.77);
+  EXPECT_EQ(r.peak_power_w, 0.77);
+  for (double w : r.motor_mean_power_w) EXPECT_EQ(w, 0.0);
+  EXPECT_TRUE(std::isinf(r.cost_of_transport));  // it does not travel
+  EXPECT_NEAR(r.battery_life_h, 66.0 / 0.77, 1e-9);
+}
+
+TEST(AnalyzePower, DemoOverTwentySecondsCostsMoreThanStandingAndMoves) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const PowerResult r = AnalyzePower(m, control::ResolveController("demo"));
+  ASSERT_TRUE(r.healthy) << r.reason;
+  EXPECT_DOUBLE_EQ(r.duration_s, 20.0);
+  EXPECT_DOUBLE_EQ(r.sample_rate_hz, 1000.0);  // the paper sampled at 1 kHz
+  EXPECT_TRUE(std::isfinite(r.mean_power_w));
+  EXPECT_GT(r.mean_power_w, r.standing_power_w);
+  double motors = 0;
+  for (int i = 0; i < model::kMotors; ++i) {
+    EXPECT_GE(r.motor_mean_power_w[i], 0.0);
+    EXPECT_GE(r.motor_peak_power_w[i], r.motor_mean_power_w[i]);
+    motors += r.motor_mean_power_w[i];
+  }
+  EXPECT_NEAR(r.mean_power_w, r.standing_power_w + motors, 1e-12);
+  // the electrical power covers what the motors deliver mechanically, and the gear loss
+  EXPECT_GT(motors, r.mean_mechanical_power_w);
+  EXPECT_GE(r.peak_power_w, r.mean_power_w);
+  EXPECT_NEAR(r.energy_j, r.mean_power_w * 20.0, 1e-9);
+  EXPECT_GT(r.distance_m, kMinTravel);
+  EXPECT_TRUE(std::isfinite(r.cost_of_transport));
+  EXPECT_GT(r.cost_of_transport, 0.0);
+  EXPECT_NEAR(r.cost_of_transport, r.energy_j / (r.distance_m * r.weight_n), 1e-12);
+  EXPECT_GT(r.cost_of_transport, r.motor_cost_of_transport);
+  EXPECT_NEAR(r.weight_n, (0.776 + 1.392) * 9.81, 1e-9);
+  EXPECT_NEAR(r.battery_life_h, 66.0 / r.mean_power_w, 1e-9);
+  // the figure's windows cover the episode and average to the mean
+  ASSERT_EQ(r.window_power_w.size(), 40u);
+  double sum = 0;
+  for (double w : r.window_power_w) {
+    EXPECT_GE(w, r.standing_power_w);
+    sum += w;
+  }
+  EXPECT_NEAR(sum / 40, r.mean_power_w, 1e-9);
+  EXPECT_NEAR(r.window_t.front(), 0.25, 1e-12);
+  EXPECT_NEAR(r.window_t.back(), 19.75, 1e-9);
+}
+
+}  // namespace
+}  // namespace tetrabot::analysis

@@ -683,3 +683,96 @@ TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
   ASSERT_EQ(replay.exit_code, 0) << Describe(replay);
   EXPECT_NEAR(JsonNumber(replay.out, "distance_cm"), JsonNumber(best, "fitness_cm"), 1e-9);
 }
+
+// ---------------------------------------------------------------- analyze power
+
+TEST_F(CliTest, AnalyzePowerDemoJsonHasTheTableAndTheBattery) {
+  const RunResult r = Run({"analyze", "power", "demo", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(Listing(), std::set<std::string>{}) << "nothing is written without --out";
+  EXPECT_EQ(JsonRaw(r.out, "controller"), "\"demo\"");
+  EXPECT_DOUBLE_EQ(JsonNumber(r.out, "duration_s"), 20.0);
+  const double standing = JsonNumber(r.out, "standing_power_w");
+  EXPECT_DOUBLE_EQ(standing, 0.77);
+  const double mean = JsonNumber(r.out, "mean_power_w");  // the first row: demo
+  EXPECT_TRUE(std::isfinite(mean));
+  EXPECT_GT(mean, standing);
+  const double cot = JsonNumber(r.out, "cost_of_transport");
+  EXPECT_TRUE(std::isfinite(cot) && cot > 0) << cot;
+  EXPECT_NEAR(JsonNumber(r.out, "battery_life_h"), 66.0 / mean, 1e-6 * 66.0 / mean);
+  for (const char* key : {"motor_mean_power_w", "distance_m", "speed_m_per_min", "energy_j",
+                          "motor_cost_of_transport", "table_iii"}) {
+    EXPECT_NE(r.out.find(std::string("\"") + key + "\""), std::string::npos) << key;
+  }
+  // the "not moving" row, at exactly the standing power
+  const auto rest = r.out.find("\"controller\": \"not moving\"");
+  ASSERT_NE(rest, std::string::npos) << r.out;
+  EXPECT_DOUBLE_EQ(JsonNumber(r.out.substr(rest), "mean_power_w"), 0.77);
+  EXPECT_EQ(JsonRaw(r.out.substr(rest), "cost_of_transport"), "null");
+  // the batteries: two 15 V, 2200 mAh packs, 66 W*h; 22 h at the paper's 3.00 W
+  EXPECT_DOUBLE_EQ(JsonNumber(r.out, "energy_wh"), 66.0);
+  EXPECT_NEAR(JsonNumber(r.out, "life_at_paper_average_h"), 22.0, 1e-9);
+  EXPECT_DOUBLE_EQ(JsonNumber(r.out, "claimed_battery_life_h"), 22.0);
+  EXPECT_DOUBLE_EQ(JsonNumber(r.out, "average_power_w"), 3.0);
+}
+
+TEST_F(CliTest, AnalyzePowerTableShowsThePapersTableIII) {
+  const RunResult r = Run({"analyze", "power", "demo", "--duration", "2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(r.err, "");
+  for (const char* s : {"not moving", "Table III", "3.06", "2.86", "3.11", "0.77", "(W)",
+                        "(m/min)", "(h)", "66.0 W*h", "22.0 h", "claims 22 h"}) {
+    EXPECT_NE(r.out.find(s), std::string::npos) << "'" << s << "' missing in:\n" << r.out;
+  }
+}
+
+TEST_F(CliTest, AnalyzePowerNonexistentControllerIsOneLineExitTwo) {
+  const RunResult r = Run({"analyze", "power", "nonexistent.json"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_EQ(r.out, "");
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("nonexistent.json"), std::string::npos) << r.err;
+  EXPECT_EQ(Listing(), std::set<std::string>{});
+}
+
+TEST_F(CliTest, AnalyzePowerBadArgumentsAreOneLineExitTwo) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"analyze", "power", "demo", "--duration", "0"},
+        std::vector<std::string>{"analyze", "power", "demo", "--duration", "-1"},
+        std::vector<std::string>{"analyze", "power", "demo", "--duration", "1e9"},
+        std::vector<std::string>{"analyze", "power"},
+        std::vector<std::string>{"analyze", "power", "demo", "--robot", "nonexistent.yaml"}}) {
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << args.back() << "\n" << Describe(r);
+    EXPECT_EQ(r.out, "");
+    ExpectOneLine(r.err);
+  }
+  const RunResult r = Run({"analyze", "power", "demo", "--duration", "0", "--out", "figs"});
+  EXPECT_NE(r.err.find("--duration"), std::string::npos) << r.err;
+  EXPECT_EQ(Listing(), std::set<std::string>{}) << "bad input must write nothing";
+}
+
+TEST_F(CliTest, AnalyzePowerOutWritesCsvAndSvgOnlyInsideTheDirectory) {
+  const RunResult r =
+      Run({"analyze", "power", "demo", "--duration", "2", "--json", "--out", "figs/power"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(Listing(), std::set<std::string>{"figs"});
+  std::set<std::string> written;
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "figs")) {
+    if (e.is_regular_file()) written.insert(fs::relative(e.path(), dir_).string());
+  }
+  EXPECT_EQ(written, (std::set<std::string>{"figs/power/power.csv", "figs/power/power.svg",
+                                            "figs/power/power_series.csv"}));
+  const std::string csv = ReadFile(dir_ / "figs/power/power.csv");
+  EXPECT_EQ(csv.rfind("controller,sines_per_motor,healthy,mean_power_w,", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\ndemo,2,1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nnot moving,0,1,0.770000,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\npaper gait 2,1,,2.860000"), std::string::npos) << csv;
+  const std::string series = ReadFile(dir_ / "figs/power/power_series.csv");
+  EXPECT_EQ(series.rfind("controller,t_s,power_w\n", 0), 0u);
+  EXPECT_EQ(CountLines(series), 1 + 2 * 4);  // 0.5 s windows of 2 s, two rows
+  const std::string svg = ReadFile(dir_ / "figs/power/power.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("not moving"), std::string::npos);
+}

@@ -55,7 +55,7 @@ TEST(RobotSpec, EveryFieldLineCarriesUnitAndSource) {
     ++fields;
     pos = end;
   }
-  EXPECT_EQ(fields, 36u);  // every field of spec.h
+  EXPECT_EQ(fields, 45u);  // every field of spec.h
 }
 
 TEST(RobotSpec, ExtendsDefaultChangesOnlyGivenFields) {

@@ -93,6 +93,25 @@ struct GenomeSpec {
   double phase_max = 6.283185307179586;  // rad
 };
 
+// ---------------------------------------------------------------- power
+// Electrical power of the servos and electronics (paper III.C, Table III): a
+// DC motor behind a gear train per servo, plus the electronics' standing
+// power, fed by the battery packs of II.E. Only the standing power, the
+// supply voltage and the packs are the paper's; the motor and gear constants
+// are assumptions for the Dynamixel DX-117 (a 12 V class servo, gear
+// reduction about 1/192, stall torque about 3.7 N*m), see README.
+struct PowerSpec {
+  double standing_power = 0.77;      // W, electronics and idle servos, robot at rest (Table III)
+  double supply_voltage = 15.0;      // V, servo supply (II.E: 15 V packs)
+  double torque_constant = 0.009;    // N*m/A, = back-EMF constant V*s/rad (assumption)
+  double winding_resistance = 5.0;   // ohm, motor terminal resistance (assumption)
+  double gear_ratio = 192.6;         // 1, motor turns per disk turn (assumption: DX-117 1/192.6)
+  double gear_efficiency = 0.7;      // 1, gear train, both directions of power flow (assumption)
+  int battery_packs = 2;             // 1, number of packs (II.E)
+  double battery_voltage = 15.0;     // V, nominal voltage of each pack (II.E)
+  double battery_capacity = 2200.0;  // mA*h, charge of each pack (II.E)
+};
+
 // The whole editable robot.
 struct RobotSpec {
   std::string name = "tetrabot-prototype";
@@ -104,6 +123,7 @@ struct RobotSpec {
   SimulationSpec simulation;
   HealthSpec health;
   GenomeSpec genome;
+  PowerSpec power;
 };
 
 // Throws InputError naming `source`, the field and its allowed range for the

@@ -41,6 +41,8 @@ struct Sample {
   std::array<double, model::kMotors> motor_setpoint;  // rad
   std::array<double, model::kMotors> spring_length;   // m
   std::array<double, model::kMotors> spring_force;    // N, tension
+  std::array<double, model::kMotors> motor_torque;    // N*m the servo must exert on its disk
+  std::array<double, model::kMotors> motor_speed;     // rad/s, of the disk
   int frame_contacts;                         // contact points frame - ground
   int sphere_contacts;                        // contact points sphere - ground
 };

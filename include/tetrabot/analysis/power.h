@@ -1,0 +1,108 @@
+// Electrical power, battery life and cost of transport of a gait (paper III.C,
+// Table III): the simulated spring torque on each servo's disk and the disk's
+// speed, through a DC motor model behind a gear train (the robot spec's
+// `power` section), plus the electronics' standing power, averaged over an
+// episode from rest that includes the start-up, as the paper measured it.
+//
+// Motor model, per servo, for the torque tau (N*m) the servo exerts on its disk
+// and the disk's speed omega (rad/s):
+//   omega_m = N omega                         motor speed, N the gear ratio
+//   tau_m   = tau / (N eta)  if tau omega >= 0  the motor drives the load
+//           = tau eta / N    if tau omega <  0  the load drives the motor
+//   I       = tau_m / k_t                       current
+//   V       = I R + k_t omega_m                 terminal voltage needed
+//   P       = max(0, V I) = max(0, I^2 R + tau_m omega_m)
+// eta the gear efficiency, k_t the torque constant (= back-EMF constant), R
+// the winding resistance. No regeneration: power the load feeds back is
+// dissipated, never returned to the batteries, and never offsets another
+// motor's draw. A disk at rest (omega = 0: the servo at its set point, inside
+// its dead band, or at an end stop) draws no current: the gear train holds
+// it. The ideal motor driver draws V I from the supply.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "tetrabot/control/controller.h"
+#include "tetrabot/model/model.h"
+
+namespace tetrabot::analysis {
+
+// One motor's operating point.
+struct MotorPoint {
+  double motor_torque = 0;   // N*m, at the motor shaft
+  double motor_speed = 0;    // rad/s, of the motor shaft
+  double current = 0;        // A
+  double voltage = 0;        // V, terminal voltage needed
+  double power = 0;          // W, electrical, drawn from the supply, >= 0
+  bool back_driven = false;  // the load drives the motor (tau omega < 0)
+};
+
+// The motor model above for the torque the servo exerts on its disk (N*m)
+// and the disk's speed (rad/s).
+MotorPoint MotorPower(const model::PowerSpec& spec, double disk_torque, double disk_speed);
+
+// Energy stored in the battery packs (W*h): packs * voltage * capacity. Series
+// or parallel, the energy is the same.
+double BatteryEnergyWh(const model::PowerSpec& spec);
+
+// Hours the batteries last at a mean power (W): energy / power; infinite at 0 W.
+double BatteryLifeHours(double energy_wh, double mean_power_w);
+
+// A gait that travels less than this over the episode (m) does not move: its
+// cost of transport is infinite.
+inline constexpr double kMinTravel = 0.001;
+
+struct PowerResult {
+  bool healthy = true;
+  std::string reason;         // why the episode stopped, if unhealthy
+  double duration_s = 0;      // s, simulated after t = 0
+  double sample_rate_hz = 0;  // Hz, power samples (every time step)
+
+  double standing_power_w = 0;  // W, electronics (the spec's standing power)
+  double mean_power_w = 0;      // W, total: standing + motors
+  std::array<double, model::kMotors> motor_mean_power_w{};  // W, each motor
+  std::array<double, model::kMotors> motor_peak_power_w{};  // W, each motor
+  double peak_power_w = 0;                                  // W, total, highest sample
+  double mean_mechanical_power_w = 0;   // W, delivered to the disks (tau omega > 0 summed)
+  double voltage_limited_fraction = 0;  // share of samples with a motor needing > supply voltage
+  double energy_j = 0;                  // J, mean power * duration
+
+  double distance_m = 0;   // m, horizontal, frame centre
+  double speed_m_min = 0;  // m/min
+  double weight_n = 0;     // N, whole robot
+  // energy / (distance * weight), infinite when the gait travels < kMinTravel
+  double cost_of_transport = 0;        // 1, with the standing power
+  double motor_cost_of_transport = 0;  // 1, motors only
+  double battery_energy_wh = 0;        // W*h
+  double battery_life_h = 0;           // h, at the mean power
+
+  // for the figure: power in consecutive windows of `window_s`
+  double window_s = 0;                 // s
+  std::vector<double> window_t;        // s, centre of each window
+  std::vector<double> window_power_w;  // W, total mean power in each window
+};
+
+struct PowerOptions {
+  double duration = 20.0;  // s, the paper's averaging period (III.C)
+  double window = 0.5;     // s, averaging window of the figure's series (over a few gait cycles)
+};
+
+// Runs the controller from rest (after the usual settling, motors at 0) and
+// integrates the electrical power over every time step.
+PowerResult AnalyzePower(const model::Model& model, const control::Controller& controller,
+                         const PowerOptions& options = {});
+
+// The paper's Table III (W, average over 20 s).
+struct PaperPowerRow {
+  const char* gait;
+  int sines;
+  double power_w;
+};
+inline constexpr std::array<PaperPowerRow, 4> kPaperTableIII{
+    {{"1", 10, 3.06}, {"2", 1, 2.86}, {"3", 25, 3.11}, {"not moving", 0, 0.77}}};
+inline constexpr double kPaperAveragePowerW = 3.00;      // III.C, "averaged for all measurements"
+inline constexpr double kPaperClaimedBatteryLifeH = 22;  // III.C
+
+}  // namespace tetrabot::analysis
