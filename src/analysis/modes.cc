@@ -1,6 +1,7 @@
 #include "tetrabot/analysis/modes.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>

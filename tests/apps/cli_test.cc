@@ -776,3 +776,144 @@ TEST_F(CliTest, AnalyzePowerOutWritesCsvAndSvgOnlyInsideTheDirectory) {
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("not moving"), std::string::npos);
 }
+
+// ---------------------------------------------------------------- analyze resonance
+
+TEST_F(CliTest, AnalyzeResonanceDemoJson) {
+  const RunResult r = Run({"analyze", "resonance", "demo", "--json", "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("\"paper\": \"the fittest controller evolved actuates the motors close to a "
+                       "natural frequency"),
+            std::string::npos)
+      << r.out.substr(0, 2000);
+  EXPECT_NEAR(JsonNumber(r.out, "frequency_hz"), 3.30, 0.05);  // N1, the vertical mode
+  EXPECT_GT(JsonNumber(r.out, "distance_cm"), 10.0);
+  // the first motor's drive: the genes' frequency, then the simulated angle's
+  const auto motors = r.out.substr(r.out.find("\"motors\""));
+  const double term = JsonNumber(motors, "frequency_hz");
+  EXPECT_TRUE(std::isfinite(term) && term > 0.2 && term < 40) << term;
+  const double angle = JsonNumber(motors.substr(motors.find("\"angle\"")), "frequency_hz");
+  EXPECT_NEAR(angle, term, 0.05);
+  const auto sphere = r.out.substr(r.out.find("\"overall\""));
+  const double f_sphere = JsonNumber(sphere, "frequency_hz");
+  EXPECT_TRUE(std::isfinite(f_sphere) && f_sphere > 0.2) << f_sphere;
+  EXPECT_NE(r.out.find("\"points\""), std::string::npos);
+  EXPECT_TRUE(Listing().empty()) << "nothing is written without --out";
+}
+
+TEST_F(CliTest, AnalyzeResonanceNonexistentControllerIsOneLineExitTwo) {
+  const RunResult r = Run({"analyze", "resonance", "no-such.controller.json", "--out", "figs"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_EQ(r.out, "");
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("no-such.controller.json"), std::string::npos) << r.err;
+  EXPECT_TRUE(Listing().empty());
+}
+
+TEST_F(CliTest, AnalyzeResonanceBadSweepBoundsNameTheOption) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string must;
+  };
+  const std::vector<Case> cases{
+      {{"--sweep-min", "5", "--sweep-max", "5"}, "--sweep-min"},
+      {{"--sweep-min", "6", "--sweep-max", "2"}, "--sweep-min"},
+      {{"--sweep-step", "0"}, "--sweep-step"},
+      {{"--sweep-step=-0.1"}, "--sweep-step"},
+      {{"--sweep-step", "1e-6"}, "--sweep-step"},  // millions of frequencies
+      {{"--sweep-min", "0"}, "--sweep-min"},
+      {{"--sweep-max", "1000"}, "--sweep-max"},
+      {{"--sweep-amplitude", "9"}, "--sweep-amplitude"},
+      {{"--sweep-offset", "-4"}, "--sweep-offset"},
+      {{"--duration", "1"}, "--duration"},
+      {{"--threads", "-1"}, "--threads"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"analyze", "resonance", "demo", "--out", "figs"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << c.must << "\n" << Describe(r);
+    EXPECT_EQ(r.out, "") << c.must;
+    ExpectOneLine(r.err);
+    EXPECT_NE(r.err.find(c.must), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(Listing().empty()) << "bad input must write nothing";
+}
+
+TEST_F(CliTest, AnalyzeResonanceOutWritesOnlyInsideTheDirectory) {
+  const RunResult r = Run({"analyze", "resonance", "demo", "--out", "figs/res", "--sweep-min", "3",
+                           "--sweep-max", "3.5", "--sweep-step", "0.25", "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("the paper: the fittest controller evolved"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("spring length (simulated)"), std::string::npos) << r.out;
+  EXPECT_EQ(Listing(), std::set<std::string>{"figs"});
+  std::set<std::string> written;
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "figs")) {
+    if (e.is_regular_file()) written.insert(fs::relative(e.path(), dir_).string());
+  }
+  EXPECT_EQ(written, (std::set<std::string>{"figs/res/resonance.csv", "figs/res/resonance_spectra.csv",
+                                            "figs/res/resonance_spectra.svg",
+                                            "figs/res/resonance_sweep.csv",
+                                            "figs/res/resonance_sweep.svg"}));
+  const std::string sweep = ReadFile(dir_ / "figs/res/resonance_sweep.csv");
+  EXPECT_EQ(sweep.rfind("frequency_hz,healthy,distance_cm,sphere_peak_to_peak_mm,", 0), 0u) << sweep;
+  EXPECT_EQ(std::count(sweep.begin(), sweep.end(), '\n'), 1 + 3);  // 3, 3.25, 3.5 Hz
+  const std::string summary = ReadFile(dir_ / "figs/res/resonance.csv");
+  EXPECT_NE(summary.find("\nnatural,N1 vertical,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\nangle,motor0,"), std::string::npos) << summary;
+  for (const char* svg : {"figs/res/resonance_sweep.svg", "figs/res/resonance_spectra.svg"}) {
+    EXPECT_NE(ReadFile(dir_ / svg).find("<svg"), std::string::npos) << svg;
+  }
+}
+
+// ---------------------------------------------------------------- analyze modes, directions, rolling
+
+TEST_F(CliTest, AnalyzeModesWritesItsFilesOnlyIntoOut) {
+  const RunResult r = Run({"analyze", "modes", "--duration", "5", "--out", "figs"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("equation (4)"), std::string::npos) << r.out;
+  EXPECT_EQ(Listing(), std::set<std::string>{"figs"});
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir_ / "figs")) files.insert(e.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"modes.csv", "modes.svg"}));
+  EXPECT_EQ(ReadFile(dir_ / "figs/modes.svg").rfind("<svg", 0), 0u);
+  const RunResult j = Run({"analyze", "modes", "--duration", "5", "--json"});
+  ASSERT_EQ(j.exit_code, 0) << Describe(j);
+  EXPECT_NEAR(JsonNumber(j.out, "sphere"), 5.119, 0.001);  // eq. (4)
+}
+
+TEST_F(CliTest, AnalyzeBadArgumentsGiveOneLineAndExitTwo) {
+  Write("file.txt", "not a directory");
+  const std::vector<std::vector<std::string>> cases{
+      {"analyze", "modes", "--duration", "1"},
+      {"analyze", "modes", "--out", "file.txt"},
+      {"analyze", "directions", "nonexistent.json"},
+      {"analyze", "directions", "demo", "--duration", "0"},
+      {"analyze", "rolling", "--directions", "2"},
+      {"analyze", "rolling", "--dt", "0.5"},
+      {"analyze", "nothing"},
+  };
+  for (const auto& args : cases) {
+    const std::set<std::string> before = Listing();
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    ExpectOneLine(r.err);
+    EXPECT_EQ(Listing(), before);
+  }
+}
+
+TEST_F(CliTest, AnalyzeDirectionsAndRollingEndToEnd) {
+  RunResult r = Run({"analyze", "directions", "demo", "--duration", "2", "--json", "--out", "d"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("\"gaps_deg\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "d/directions.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "d/directions.csv"));
+  r = Run({"analyze", "rolling", "--directions", "8", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const double v = JsonNumber(r.out, "min_threshold_m_per_s");
+  EXPECT_GT(v, JsonNumber(r.out, "energy_bound_frame_m_per_s"));
+  EXPECT_LT(v, 10.0);
+  EXPECT_NE(r.out.find("\"ode_check\""), std::string::npos);
+}
