@@ -68,6 +68,8 @@ int Rolling(const RollingArgs& a) {
     j["energy_bound_frame_m_per_s"] = r.energy_bound_frame;
     j["energy_bound_both_m_per_s"] = r.energy_bound_both;
     j["paper_m_per_s"] = r.paper_threshold;
+    j["edge_min_normal_reaction_N"] = r.edge.min_normal;
+    j["edge_friction_needed"] = r.edge.max_friction;
     nlohmann::ordered_json curve = nlohmann::ordered_json::array();
     for (size_t i = 0; i < r.psi_deg.size(); ++i) {
       curve.push_back({{"direction_deg", r.psi_deg[i]}, {"threshold_m_per_s", Finite(r.threshold[i])}});
@@ -93,7 +95,12 @@ int Rolling(const RollingArgs& a) {
     std::printf("  the same with dt / 2 (error control)      %.3f m/s\n", r.min_threshold_half_dt);
     std::printf("  the paper (Matlab, Lagrange multipliers)  %.1f m/s\n", r.paper_threshold);
     std::printf("  energy bound, the frame's centroid lifted %.3f m/s\n", r.energy_bound_frame);
-    std::printf("  energy bound, both bodies lifted rigidly  %.3f m/s\n\n", r.energy_bound_both);
+    std::printf("  energy bound, both bodies lifted rigidly  %.3f m/s\n", r.energy_bound_both);
+    std::printf("  what the fixed edge must supply at that threshold (Lagrange multipliers):\n");
+    std::printf("    smallest normal reaction                %+.1f N%s\n", r.edge.min_normal,
+                r.edge.min_normal < 0 ? "  (negative: it must pull the frame down; the robot lifts off)" : "");
+    std::printf("    friction coefficient needed             %.1f (the paper's contact: mu = %.1f)\n\n",
+                r.edge.max_friction, m.spec.contact.mu);
     std::printf("  the full ODE simulation, the sphere launched at that speed from rest:\n");
     std::printf("    direction    speed      mu    outcome   max tilt   airborne   edge slides\n");
     for (size_t i = 0; i < checks.size(); ++i) {

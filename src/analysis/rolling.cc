@@ -166,6 +166,9 @@ RollingResult AnalyzeRolling(const model::Model& m, const RollingOptions& o) {
   RollingOptions half = o;
   half.dt = o.dt / 2;
   r.min_threshold_half_dt = Threshold(model, r.min_psi_deg * kPi / 180, half);
+  if (std::isfinite(r.min_threshold)) {
+    r.edge = EdgeReaction(m, r.min_threshold, r.min_psi_deg * kPi / 180, o);
+  }
   // energy bounds: the sphere's kinetic energy equal to the lift to the tipping angle
   r.energy_bound_frame = std::sqrt(2 * model.LiftToTip(false) / m.sphere_mass);
   r.energy_bound_both = std::sqrt(2 * model.LiftToTip(true) / m.sphere_mass);
@@ -215,6 +218,135 @@ RollingCheck CheckRollingInOde(const model::Model& base, double speed, double ps
     c.outcome = "neither";
   }
   return c;
+}
+
+}  // namespace tetrabot::analysis
+
+namespace tetrabot::analysis {
+
+using Vec5 = Eigen::Matrix<double, 5, 1>;
+
+ConstrainedRollingModel::ConstrainedRollingModel(const model::Model& m) : m_(m) {
+  const double h = m.spec.frame.vertex_radius + m.centroid_to_vertex / 3.0;
+  centroid_ = Eigen::Vector3d(0, 0, h);
+  pivot_ = centroid_ + 0.5 * (m.vertices[2] + m.vertices[3]);
+  for (const model::Vec3& v : m.vertices) vertex_.push_back(v);
+  for (const model::Mount& mt : m.mounts) mount_.push_back(model::MountPoint(mt, 0.0));
+  inertia_ = m.frame_inertia(1, 1) + m.sphere_inertia(1, 1);
+}
+
+ConstrainedRollingModel::State ConstrainedRollingModel::From(const RollingState& r) const {
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(r.q[0], Eigen::Vector3d(0, -1, 0)).toRotationMatrix();
+  const Eigen::Vector3d c = pivot_ + rot * (centroid_ - pivot_);
+  const Eigen::Vector3d cd = Eigen::Vector3d(0, -1, 0).cross(rot * (centroid_ - pivot_)) * r.qd[0];
+  State s;
+  s.q << c.x(), c.z(), r.q[0], r.q[1], r.q[2];
+  s.qd << cd.x(), cd.z(), r.qd[0], r.qd[1], r.qd[2];
+  return s;
+}
+
+RollingState ConstrainedRollingModel::Reduced(const State& s) const {
+  RollingState r;
+  r.q = Eigen::Vector3d(s.q[2], s.q[3], s.q[4]);
+  r.qd = Eigen::Vector3d(s.qd[2], s.qd[3], s.qd[4]);
+  return r;
+}
+
+void ConstrainedRollingModel::Solve(const State& s, Vec5& qdd, Eigen::Vector2d& reaction) const {
+  const Eigen::Vector3d axis(0, -1, 0);
+  const double eta = s.q[2], etad = s.qd[2];
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(eta, axis).toRotationMatrix();
+  const Eigen::Vector3d c(s.q[0], 0, s.q[1]), cv(s.qd[0], 0, s.qd[1]);
+  const Eigen::Vector3d sphere(s.q[3], 0, s.q[4]), sv(s.qd[3], 0, s.qd[4]);
+  const double g = m_.spec.simulation.gravity;
+  // generalised forces: gravity and springs
+  Vec5 f = Vec5::Zero();
+  f[1] = -m_.frame_mass * g;
+  f[4] = -m_.sphere_mass * g;
+  for (int i = 0; i < model::kMotors; ++i) {
+    const Eigen::Vector3d arm = rot * (vertex_[i] - mount_[i]);
+    const Eigen::Vector3d d = c + arm - sphere;
+    const double len = d.norm();
+    const Eigen::Vector3d n = d / len;
+    const Eigen::Vector3d dd_deta = axis.cross(arm);
+    const double rate = n.dot(cv + dd_deta * etad - sv);
+    const double t = model::SpringTension(len, rate, m_.spring_stiffness, m_.spring_rest_length,
+                                          m_.spring_damping);
+    f[0] -= t * n.x();
+    f[1] -= t * n.z();
+    f[2] -= t * n.dot(dd_deta);
+    f[3] += t * n.x();
+    f[4] += t * n.z();
+  }
+  // the edge point of the frame, b relative to the centroid: Phi = c + R b - pivot = 0
+  const Eigen::Vector3d b = rot * (pivot_ - centroid_);
+  const Eigen::Vector3d db = axis.cross(b);         // d(R b)/d eta
+  const Eigen::Vector3d ddb = axis.cross(db);       // d2(R b)/d eta2
+  Eigen::Matrix<double, 2, 5> jac = Eigen::Matrix<double, 2, 5>::Zero();
+  jac(0, 0) = 1;
+  jac(1, 1) = 1;
+  jac(0, 2) = db.x();
+  jac(1, 2) = db.z();
+  const Eigen::Vector3d phi = c + b - pivot_;
+  const Eigen::Vector3d phid = cv + db * etad;
+  const double a = 20.0;
+  const Eigen::Vector2d rhs(-ddb.x() * etad * etad - 2 * a * phid.x() - a * a * phi.x(),
+                            -ddb.z() * etad * etad - 2 * a * phid.z() - a * a * phi.z());
+  Eigen::Matrix<double, 7, 7> k = Eigen::Matrix<double, 7, 7>::Zero();
+  const double mass[5] = {m_.frame_mass, m_.frame_mass, inertia_, m_.sphere_mass, m_.sphere_mass};
+  for (int i = 0; i < 5; ++i) k(i, i) = mass[i];
+  k.block<5, 2>(0, 5) = -jac.transpose();
+  k.block<2, 5>(5, 0) = jac;
+  Eigen::Matrix<double, 7, 1> r;
+  r << f, rhs;
+  const Eigen::Matrix<double, 7, 1> x = k.partialPivLu().solve(r);
+  qdd = x.head<5>();
+  reaction = x.tail<2>();  // the force the edge exerts on the frame, world x and z
+}
+
+void ConstrainedRollingModel::Step(State& s, double dt) const {
+  auto deriv = [&](const State& x) {
+    Vec5 qdd;
+    Eigen::Vector2d lambda;
+    Solve(x, qdd, lambda);
+    return std::make_pair(x.qd, qdd);
+  };
+  auto add = [](const State& x, const std::pair<Vec5, Vec5>& k, double h) {
+    State y;
+    y.q = x.q + h * k.first;
+    y.qd = x.qd + h * k.second;
+    return y;
+  };
+  const auto k1 = deriv(s);
+  const auto k2 = deriv(add(s, k1, dt / 2));
+  const auto k3 = deriv(add(s, k2, dt / 2));
+  const auto k4 = deriv(add(s, k3, dt));
+  s.q += dt / 6 * (k1.first + 2 * k2.first + 2 * k3.first + k4.first);
+  s.qd += dt / 6 * (k1.second + 2 * k2.second + 2 * k3.second + k4.second);
+}
+
+EdgeDemand EdgeReaction(const model::Model& m, double speed, double psi, const RollingOptions& o) {
+  const RollingModel reduced(m, false);
+  const ConstrainedRollingModel constrained(m);
+  RollingState r = reduced.Rest();
+  r.qd[1] = -speed * std::cos(psi);
+  r.qd[2] = speed * std::sin(psi);
+  ConstrainedRollingModel::State s = constrained.From(r);
+  EdgeDemand d;
+  d.min_normal = std::numeric_limits<double>::infinity();
+  // friction is read where the edge carries at least a tenth of the robot's weight
+  const double min_load = 0.1 * (m.frame_mass + m.sphere_mass) * m.spec.simulation.gravity;
+  const int steps = static_cast<int>(std::ceil(o.horizon / o.dt));
+  for (int k = 0; k < steps; ++k) {
+    Vec5 qdd;
+    Eigen::Vector2d lambda;
+    constrained.Solve(s, qdd, lambda);
+    d.min_normal = std::min(d.min_normal, lambda.y());
+    if (lambda.y() > min_load) d.max_friction = std::max(d.max_friction, std::abs(lambda.x()) / lambda.y());
+    if (s.q[2] >= reduced.tip_angle()) break;
+    constrained.Step(s, o.dt);
+  }
+  return d;
 }
 
 }  // namespace tetrabot::analysis

@@ -82,6 +82,38 @@ TEST(Rolling, ThresholdGrowsWithFrameMass) {
   }
 }
 
+TEST(Rolling, LagrangeMultipliersGiveTheSameMotion) {
+  // the frame as a free planar body held at the edge by multipliers, against
+  // the reduced generalised coordinates: one system, two formulations
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const RollingModel reduced(m, false);
+  const ConstrainedRollingModel constrained(m);
+  RollingState r = reduced.Rest();
+  r.qd[1] = -2.0;
+  r.qd[2] = 1.5;
+  ConstrainedRollingModel::State c = constrained.From(r);
+  double worst = 0;
+  for (int k = 0; k < 5000; ++k) {
+    reduced.Step(r, 1e-4);
+    constrained.Step(c, 1e-4);
+    worst = std::max(worst, (constrained.Reduced(c).q - r.q).norm());
+  }
+  EXPECT_GT(r.q[0], 0.5);  // it tipped a long way
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(Rolling, TheEdgeWouldHaveToPullAndGripBeyondTheContact) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  RollingOptions o;
+  o.directions = 12;
+  const RollingResult r = AnalyzeRolling(m, o);
+  // at the threshold the fixed edge must pull the frame down at some moment
+  // (the robot would lift off) and grip harder than mu = 5 allows: the
+  // paper's "the friction to enforce the assumed constraint is not available"
+  EXPECT_LT(r.edge.min_normal, 0.0);
+  EXPECT_GT(r.edge.max_friction, m.spec.contact.mu);
+}
+
 TEST(Rolling, OdeCheckClassifiesWhatTheFrameDid) {
   const model::Model m = model::Compile(model::RobotSpec{});
   // a gentle push does nothing; the simplified model's horizontal threshold makes ODE move

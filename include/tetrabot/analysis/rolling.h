@@ -63,6 +63,47 @@ class RollingModel {
   double r_ = 0, beta_ = 0, tip_angle_ = 0, inertia_ = 0;
 };
 
+// The same system with the frame a free planar body (centroid X, Z and
+// rotation eta) held at the edge by two Lagrange multipliers, the edge's
+// reaction force: M q'' = Q + J^T lambda, J q'' = -J' q' - 2a Phi' - a^2 Phi
+// (Baumgarte, a = 20 /s). Coordinates (X, Z, eta, x_s, z_s). Without the
+// ground it moves exactly as RollingModel with ground = false (a test), and
+// lambda tells what the fixed edge must supply.
+class ConstrainedRollingModel {
+ public:
+  explicit ConstrainedRollingModel(const model::Model& m);
+  struct State {
+    Eigen::Matrix<double, 5, 1> q, qd;
+  };
+  // from the reduced model's state
+  State From(const RollingState& s) const;
+  // eta, x_s, z_s of a state
+  RollingState Reduced(const State& s) const;
+  // accelerations and the edge's reaction (N, world x and z) on the frame
+  void Solve(const State& s, Eigen::Matrix<double, 5, 1>& qdd, Eigen::Vector2d& reaction) const;
+  void Step(State& s, double dt) const;
+
+ private:
+  const model::Model& m_;
+  Eigen::Vector3d pivot_, centroid_;       // world, at rest
+  std::vector<Eigen::Vector3d> vertex_;    // relative to the centroid, at rest
+  std::vector<Eigen::Vector3d> mount_;     // relative to the sphere centre, at rest
+  double inertia_ = 0;                     // frame + sphere rotation about the centroid axis
+};
+
+// What the fixed edge must supply while the sphere launched at `speed` in
+// direction psi tips the frame (simplified model, no ground): the smallest
+// normal reaction (negative: the edge would have to pull the frame down, so
+// the robot lifts off) and the largest friction coefficient |tangential| /
+// normal while the normal reaction carries at least 10 % of the robot's weight.
+struct EdgeDemand {
+  double min_normal = 0;        // N
+  double max_friction = 0;      // 1
+};
+struct RollingOptions;
+EdgeDemand EdgeReaction(const model::Model& m, double speed, double psi_rad,
+                        const RollingOptions& o);
+
 struct RollingOptions {
   double dt = 2e-4;            // s, RK4 step
   double horizon = 1.0;        // s simulated per trial
@@ -86,6 +127,7 @@ struct RollingResult {
   double energy_bound_both = 0;            // m/s
   double tip_angle_deg = 0;
   double paper_threshold = 1.4;            // m/s, III.D
+  EdgeDemand edge;                          // at the most favourable threshold
 };
 
 // Whether the sphere launched from rest with velocity `speed` in direction psi
