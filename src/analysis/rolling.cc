@@ -18,6 +18,29 @@ Eigen::Matrix3d Rotation(double eta) { return Eigen::AngleAxisd(eta, kAxis).toRo
 
 }  // namespace
 
+namespace detail {
+
+// One classic RK4 step of dt for a state of positions q and velocities qd,
+// with accelerations accel(state).
+template <class State, class Accel>
+void Rk4Step(State& s, double dt, const Accel& accel) {
+  auto deriv = [&](const State& x) { return std::make_pair(x.qd, accel(x)); };
+  auto add = [](const State& x, const auto& k, double h) {
+    State y = x;
+    y.q = x.q + h * k.first;
+    y.qd = x.qd + h * k.second;
+    return y;
+  };
+  const auto k1 = deriv(s);
+  const auto k2 = deriv(add(s, k1, dt / 2));
+  const auto k3 = deriv(add(s, k2, dt / 2));
+  const auto k4 = deriv(add(s, k3, dt));
+  s.q += dt / 6 * (k1.first + 2 * k2.first + 2 * k3.first + k4.first);
+  s.qd += dt / 6 * (k1.second + 2 * k2.second + 2 * k3.second + k4.second);
+}
+
+}  // namespace detail
+
 RollingModel::RollingModel(const model::Model& m, bool ground) : m_(m), ground_(ground) {
   const double h = m.spec.frame.vertex_radius + m.centroid_to_vertex / 3.0;  // centroid at rest
   const Vector3d centre(0, 0, h);
@@ -74,19 +97,7 @@ Vector3d RollingModel::Acceleration(const RollingState& s) const {
 }
 
 void RollingModel::Step(RollingState& s, double dt) const {
-  auto deriv = [&](const RollingState& x) { return std::make_pair(x.qd, Acceleration(x)); };
-  auto add = [](const RollingState& x, const std::pair<Vector3d, Vector3d>& k, double h) {
-    RollingState y;
-    y.q = x.q + h * k.first;
-    y.qd = x.qd + h * k.second;
-    return y;
-  };
-  const auto k1 = deriv(s);
-  const auto k2 = deriv(add(s, k1, dt / 2));
-  const auto k3 = deriv(add(s, k2, dt / 2));
-  const auto k4 = deriv(add(s, k3, dt));
-  s.q += dt / 6 * (k1.first + 2 * k2.first + 2 * k3.first + k4.first);
-  s.qd += dt / 6 * (k1.second + 2 * k2.second + 2 * k3.second + k4.second);
+  detail::Rk4Step(s, dt, [this](const RollingState& x) { return Acceleration(x); });
   if (ground_ && s.q[0] < 0.0) {  // the frame lands back on its face: an inelastic impact
     s.q[0] = 0.0;
     s.qd[0] = 0.0;
@@ -305,24 +316,12 @@ void ConstrainedRollingModel::Solve(const State& s, Vec5& qdd, Eigen::Vector2d& 
 }
 
 void ConstrainedRollingModel::Step(State& s, double dt) const {
-  auto deriv = [&](const State& x) {
+  detail::Rk4Step(s, dt, [this](const State& x) {
     Vec5 qdd;
     Eigen::Vector2d lambda;
     Solve(x, qdd, lambda);
-    return std::make_pair(x.qd, qdd);
-  };
-  auto add = [](const State& x, const std::pair<Vec5, Vec5>& k, double h) {
-    State y;
-    y.q = x.q + h * k.first;
-    y.qd = x.qd + h * k.second;
-    return y;
-  };
-  const auto k1 = deriv(s);
-  const auto k2 = deriv(add(s, k1, dt / 2));
-  const auto k3 = deriv(add(s, k2, dt / 2));
-  const auto k4 = deriv(add(s, k3, dt));
-  s.q += dt / 6 * (k1.first + 2 * k2.first + 2 * k3.first + k4.first);
-  s.qd += dt / 6 * (k1.second + 2 * k2.second + 2 * k3.second + k4.second);
+    return qdd;
+  });
 }
 
 EdgeDemand EdgeReaction(const model::Model& m, double speed, double psi, const RollingOptions& o) {
