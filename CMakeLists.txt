@@ -5,6 +5,7 @@ option(TETRABOT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TETRABOT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(TETRABOT_WERROR "Treat warnings as errors" OFF)
 option(TETRABOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TETRABOT_MPI "Distributed evaluation over MPI (where an MPI is found)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +22,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+if(TETRABOT_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: building without --mpi")
+    set(TETRABOT_MPI OFF)
+  endif()
+endif()
 
 add_library(tetrabot_warnings INTERFACE)
 target_compile_options(tetrabot_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -69,6 +77,11 @@ add_library(tetrabot
   src/io/svg.cc
 )
 add_library(tetrabot::tetrabot ALIAS tetrabot)
+if(TETRABOT_MPI)
+  target_sources(tetrabot PRIVATE src/optimise/mpi_evaluator.cc)
+  target_link_libraries(tetrabot PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(tetrabot PUBLIC TETRABOT_HAVE_MPI)
+endif()
 target_include_directories(tetrabot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetrabot
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -29,4 +29,7 @@ target_compile_definitions(tetrabot_cli_tests PRIVATE
   TETRABOT_CLI="$<TARGET_FILE:tetrabot_cli>"
   TETRABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tetrabot_cli_tests tetrabot_cli)
+if(TETRABOT_MPI)
+  target_compile_definitions(tetrabot_cli_tests PRIVATE TETRABOT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 gtest_discover_tests(tetrabot_cli_tests DISCOVERY_TIMEOUT 60)

@@ -12,6 +12,9 @@
 #include "tetrabot/io/error.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/optimise/run.h"
+#ifdef TETRABOT_HAVE_MPI
+#include "tetrabot/optimise/mpi_evaluator.h"
+#endif
 
 namespace tetrabot::cli {
 namespace {
@@ -38,6 +41,7 @@ struct EvolveOptions {
   std::string out;
   std::string resume;
   bool quiet = false;
+  bool mpi = false;
   bool robot_given = false;
   bool config_given = false;
 };
@@ -89,6 +93,29 @@ int Run(const EvolveOptions& o) {
 
   optimise::RunOptions options;
   options.threads = o.threads;
+#ifdef TETRABOT_HAVE_MPI
+  // under mpirun: rank 0 runs the algorithm and writes the run directory,
+  // the other ranks only evaluate (and write nothing)
+  std::unique_ptr<optimise::MpiSession> mpi;
+  std::unique_ptr<optimise::MpiEvaluator> mpi_evaluator;
+  if (o.mpi) {
+    mpi = std::make_unique<optimise::MpiSession>();
+    if (mpi->rank() != 0) {
+      optimise::RunMpiWorker(*mpi, o.threads);
+      return kExitOk;
+    }
+    mpi_evaluator = std::make_unique<optimise::MpiEvaluator>(*mpi, o.threads);
+    options.evaluator = mpi_evaluator.get();
+    options.on_start = [&](const model::RobotSpec& robot, const optimise::EvolveConfig& c) {
+      mpi_evaluator->Start(model::ToYaml(robot), c.sines_per_motor, c.duration);
+    };
+  }
+#else
+  if (o.mpi) {
+    throw io::InputError("--mpi: this tetrabot was built without MPI (install libopenmpi-dev "
+                         "and configure with -DTETRABOT_MPI=ON)");
+  }
+#endif
   options.progress = MakeProgress(o.quiet);
   options.interrupt = &g_interrupt;
   std::signal(SIGINT, OnSignal);
@@ -177,6 +204,8 @@ void AddEvolve(CLI::App& app, Action& action) {
   sub->add_option("--out", o->out, "new run directory (default: runs/evolve-DATE-TIME)");
   sub->add_option("--resume", o->resume, "continue the run in this directory");
   sub->add_flag("--quiet", o->quiet, "no progress display");
+  sub->add_flag("--mpi", o->mpi,
+                "distribute evaluations over MPI ranks (run under mpirun; --threads per rank)");
   sub->callback([o, sub, &action] {
     o->robot_given = sub->count("--robot") > 0;
     o->config_given = sub->count("--config") > 0;

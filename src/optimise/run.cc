@@ -109,9 +109,11 @@ class Run {
         options_(options),
         model_(std::make_shared<const model::Model>(model::Compile(robot, dir + "/robot.yaml"))),
         problem_(model_, config.sines_per_motor, config.duration),
-        evaluator_(MakeEvaluator(options.threads)),
-        cached_(*evaluator_, config.cache_capacity),
-        optimiser_(MakeOptimiser(config, problem_)) {}
+        owned_evaluator_(options.evaluator ? nullptr : MakeEvaluator(options.threads)),
+        cached_(options.evaluator ? *options.evaluator : *owned_evaluator_, config.cache_capacity),
+        optimiser_(MakeOptimiser(config, problem_)) {
+    if (options.on_start) options.on_start(robot, config);
+  }
 
   void Begin() {
     io::WriteFileAtomically(dir_ + "/config.yaml", ToYaml(config_));
@@ -332,7 +334,7 @@ class Run {
   RunOptions options_;
   std::shared_ptr<const model::Model> model_;
   Problem problem_;
-  std::unique_ptr<Evaluator> evaluator_;
+  std::unique_ptr<Evaluator> owned_evaluator_;
   CachedEvaluator cached_;
   std::unique_ptr<Optimiser> optimiser_;
   std::vector<HistoryRow> history_;

@@ -917,3 +917,85 @@ TEST_F(CliTest, AnalyzeDirectionsAndRollingEndToEnd) {
   EXPECT_LT(v, 10.0);
   EXPECT_NE(r.out.find("\"ode_check\""), std::string::npos);
 }
+
+// ---------------------------------------------------------------- evolve --mpi
+
+#ifdef TETRABOT_MPIEXEC
+
+namespace {
+
+// mpirun as root (CI) and with more ranks than cores
+void AllowMpirunHere() {
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  setenv("OMPI_MCA_rmaps_base_oversubscribe", "yes", 1);
+}
+
+// runs `mpirun -np N tetrabot ARGS` in `cwd` through the shell, its output
+// captured in files that are removed again
+RunResult RunMpi(int ranks, const std::vector<std::string>& args, const fs::path& cwd) {
+  AllowMpirunHere();
+  std::string cmd = "cd '" + cwd.string() + "' && " + TETRABOT_MPIEXEC + " -np " +
+                    std::to_string(ranks) + " " + TETRABOT_CLI;
+  for (const auto& a : args) cmd += " '" + a + "'";
+  const fs::path out_file = cwd / ".mpi-out", err_file = cwd / ".mpi-err";
+  cmd += " >'" + out_file.string() + "' 2>'" + err_file.string() + "'";
+  RunResult r;
+  const int status = std::system(cmd.c_str());
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = ReadFile(out_file);
+  r.err = ReadFile(err_file);
+  fs::remove(out_file);
+  fs::remove(err_file);
+  return r;
+}
+
+size_t Count(const std::string& s, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_F(CliTest, EvolveUnderMpiIsByteIdenticalAndResumesWithAnotherRankCount) {
+  Write("evolve.yaml", SmallEvolveConfig(6));
+  RunResult one = Run({"evolve", "--config", "evolve.yaml", "--out", "one", "--quiet"});
+  ASSERT_EQ(one.exit_code, 0) << Describe(one);
+  RunResult three = RunMpi(3, {"evolve", "--config", "evolve.yaml", "--out", "three", "--quiet",
+                               "--mpi", "--threads", "1"}, dir_);
+  ASSERT_EQ(three.exit_code, 0) << Describe(three);
+  for (const char* f : {"history.csv", "best.json", "population.json"}) {
+    EXPECT_EQ(ReadFile(dir_ / "three" / f), ReadFile(dir_ / "one" / f)) << f;
+  }
+  // only rank 0 writes: the run directory holds exactly the run's files
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir_ / "three")) files.insert(e.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"best.json", "checkpoint.json", "config.yaml",
+                                          "history.csv", "population.json", "result.json",
+                                          "robot.yaml", "timing.csv"}));
+  // half the run on 3 ranks, the rest on 2 ranks with 2 threads each
+  Write("half.yaml", SmallEvolveConfig(3));
+  RunResult a = RunMpi(3, {"evolve", "--config", "half.yaml", "--out", "parts", "--quiet", "--mpi",
+                           "--threads", "1"}, dir_);
+  ASSERT_EQ(a.exit_code, 0) << Describe(a);
+  RunResult b = RunMpi(2, {"evolve", "--resume", "parts", "--max-generations", "6", "--quiet",
+                           "--mpi", "--threads", "2"}, dir_);
+  ASSERT_EQ(b.exit_code, 0) << Describe(b);
+  for (const char* f : {"history.csv", "best.json", "population.json"}) {
+    EXPECT_EQ(ReadFile(dir_ / "parts" / f), ReadFile(dir_ / "one" / f)) << f;
+  }
+}
+
+TEST_F(CliTest, EvolveUnderMpiBadInputStopsEveryRank) {
+  fs::create_directories(dir_ / "busy");
+  Write("busy/keep.txt", "mine");
+  const RunResult r = RunMpi(3, {"evolve", "--out", "busy", "--quiet", "--mpi"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  // one message, from rank 0 (mpirun may add its own summary after it)
+  EXPECT_NE(r.err.find("tetrabot: error: busy: --out"), std::string::npos) << r.err;
+  EXPECT_EQ(Count(r.err, "tetrabot: error:"), 1u) << r.err;
+  EXPECT_EQ(ReadFile(dir_ / "busy/keep.txt"), "mine");
+}
+
+#endif  // TETRABOT_MPIEXEC

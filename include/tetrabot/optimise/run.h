@@ -50,6 +50,10 @@ struct RunOptions {
   int threads = 0;                               // 0: every core
   ProgressFn progress;                           // called after every generation
   const std::atomic<bool>* interrupt = nullptr;  // set to stop after the current generation
+  // an evaluator to use instead of a thread pool of `threads` (e.g. MPI), and
+  // a hook called with the run's robot and config before the first evaluation
+  Evaluator* evaluator = nullptr;
+  std::function<void(const model::RobotSpec&, const EvolveConfig&)> on_start;
 };
 
 // Throws io::InputError unless `dir` is absent or an empty directory.

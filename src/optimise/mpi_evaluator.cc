@@ -1,0 +1,193 @@
+#include "tetrabot/optimise/mpi_evaluator.h"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "tetrabot/model/model.h"
+#include "tetrabot/model/spec_io.h"
+
+namespace tetrabot::optimise {
+namespace {
+
+constexpr int kTagWork = 1;     // rank 0 -> worker: [count, index..., genes...]
+constexpr int kTagResult = 2;   // worker -> rank 0: [count, index..., fitness..., healthy...]
+constexpr int kTagStop = 3;     // rank 0 -> worker: the run is over
+constexpr int kTagHello = 4;    // worker -> rank 0: [threads]
+
+// Waits for a request without spinning a core: MPI_Test with short sleeps.
+void Wait(MPI_Request& request, MPI_Status* status) {
+  int done = 0;
+  auto pause = std::chrono::microseconds(20);
+  for (;;) {
+    MPI_Test(&request, &done, status);
+    if (done) return;
+    std::this_thread::sleep_for(pause);
+    if (pause < std::chrono::microseconds(2000)) pause *= 2;
+  }
+}
+
+// Probes for a message from `source` (or any) without spinning; returns its status.
+MPI_Status WaitProbe(int source, int tag) {
+  int flag = 0;
+  MPI_Status status;
+  auto pause = std::chrono::microseconds(20);
+  for (;;) {
+    MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &status);
+    if (flag) return status;
+    std::this_thread::sleep_for(pause);
+    if (pause < std::chrono::microseconds(2000)) pause *= 2;
+  }
+}
+
+std::vector<double> Receive(const MPI_Status& probe) {
+  int count = 0;
+  MPI_Get_count(&probe, MPI_DOUBLE, &count);
+  std::vector<double> data(count);
+  MPI_Request req;
+  MPI_Irecv(data.data(), count, MPI_DOUBLE, probe.MPI_SOURCE, probe.MPI_TAG, MPI_COMM_WORLD, &req);
+  Wait(req, MPI_STATUS_IGNORE);
+  return data;
+}
+
+void Send(const std::vector<double>& data, int dest, int tag) {
+  MPI_Request req;
+  MPI_Isend(data.data(), static_cast<int>(data.size()), MPI_DOUBLE, dest, tag, MPI_COMM_WORLD,
+            &req);
+  Wait(req, MPI_STATUS_IGNORE);
+}
+
+// the job, broadcast from rank 0: [go, sines, duration] then the YAML text
+struct Job {
+  bool go = false;
+  int sines = 0;
+  double duration = 0;
+  std::string robot_yaml;
+};
+
+void BroadcastJob(Job& job) {
+  double head[4] = {job.go ? 1.0 : 0.0, static_cast<double>(job.sines), job.duration,
+                    static_cast<double>(job.robot_yaml.size())};
+  MPI_Request req;
+  MPI_Ibcast(head, 4, MPI_DOUBLE, 0, MPI_COMM_WORLD, &req);
+  Wait(req, MPI_STATUS_IGNORE);
+  job.go = head[0] != 0.0;
+  job.sines = static_cast<int>(head[1]);
+  job.duration = head[2];
+  job.robot_yaml.resize(static_cast<size_t>(head[3]));
+  if (!job.go) return;
+  MPI_Ibcast(job.robot_yaml.data(), static_cast<int>(job.robot_yaml.size()), MPI_CHAR, 0,
+             MPI_COMM_WORLD, &req);
+  Wait(req, MPI_STATUS_IGNORE);
+}
+
+}  // namespace
+
+MpiSession::MpiSession() {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiSession::~MpiSession() { MPI_Finalize(); }
+
+void MpiSession::Abort(const std::string& why) {
+  std::fprintf(stderr, "tetrabot: error: %s; stopping every rank\n", why.c_str());
+  MPI_Abort(MPI_COMM_WORLD, 1);
+  std::abort();
+}
+
+MpiEvaluator::MpiEvaluator(const MpiSession& session, int threads)
+    : session_(session), threads_(threads) {
+  if (session.size() == 1) local_ = MakeEvaluator(threads);
+}
+
+MpiEvaluator::~MpiEvaluator() {
+  if (session_.size() == 1) return;
+  if (!started_) {
+    Job none;  // bad input before the job: tell the workers there is none
+    BroadcastJob(none);
+    return;
+  }
+  for (int w = 1; w < session_.size(); ++w) Send({}, w, kTagStop);
+}
+
+void MpiEvaluator::Start(const std::string& robot_yaml, int sines, double duration) {
+  if (started_ || session_.size() == 1) return;
+  Job job{true, sines, duration, robot_yaml};
+  BroadcastJob(job);
+  started_ = true;
+  for (int w = 1; w < session_.size(); ++w) {
+    const std::vector<double> hello = Receive(WaitProbe(w, kTagHello));
+    remote_workers_ += static_cast<int>(hello.at(0));
+  }
+}
+
+int MpiEvaluator::workers() const { return local_ ? local_->workers() : remote_workers_; }
+
+std::vector<Evaluation> MpiEvaluator::Evaluate(const Problem& p, const std::vector<Genome>& genomes) {
+  if (local_) return local_->Evaluate(p, genomes);
+  std::vector<Evaluation> out(genomes.size());
+  if (genomes.empty()) return out;
+  const size_t chunk = std::max(1, remote_workers_ / (session_.size() - 1));  // one per thread
+  size_t next = 0;
+  int outstanding = 0;
+  auto give = [&](int worker) {
+    if (next >= genomes.size()) return;
+    const size_t n = std::min(chunk, genomes.size() - next);
+    std::vector<double> msg{static_cast<double>(n)};
+    for (size_t i = 0; i < n; ++i) msg.push_back(static_cast<double>(next + i));
+    for (size_t i = 0; i < n; ++i) msg.insert(msg.end(), genomes[next + i].begin(), genomes[next + i].end());
+    next += n;
+    Send(msg, worker, kTagWork);
+    ++outstanding;
+  };
+  for (int w = 1; w < session_.size(); ++w) give(w);
+  while (outstanding > 0) {
+    const MPI_Status probe = WaitProbe(MPI_ANY_SOURCE, kTagResult);
+    const std::vector<double> msg = Receive(probe);
+    --outstanding;
+    const size_t n = static_cast<size_t>(msg.at(0));
+    for (size_t i = 0; i < n; ++i) {
+      const size_t index = static_cast<size_t>(msg.at(1 + i));
+      out.at(index) = {msg.at(1 + n + i), msg.at(1 + 2 * n + i) != 0.0};
+    }
+    give(probe.MPI_SOURCE);  // the rank that finished gets the next item at once
+  }
+  return out;
+}
+
+void RunMpiWorker(const MpiSession& session, int threads) {
+  Job job;
+  BroadcastJob(job);
+  if (!job.go) return;
+  const auto model = std::make_shared<const model::Model>(
+      model::Compile(model::ParseRobotSpec(job.robot_yaml, "robot from rank 0")));
+  const Problem problem(model, job.sines, job.duration);
+  const std::unique_ptr<Evaluator> evaluator = MakeEvaluator(threads);
+  Send({static_cast<double>(evaluator->workers())}, 0, kTagHello);
+  const int length = problem.dimension();
+  for (;;) {
+    const MPI_Status probe = WaitProbe(0, MPI_ANY_TAG);
+    const std::vector<double> msg = Receive(probe);
+    if (probe.MPI_TAG == kTagStop) return;
+    const size_t n = static_cast<size_t>(msg.at(0));
+    std::vector<Genome> genomes(n);
+    for (size_t i = 0; i < n; ++i) {
+      const double* g = msg.data() + 1 + n + i * length;
+      genomes[i].assign(g, g + length);
+    }
+    const std::vector<Evaluation> evals = evaluator->Evaluate(problem, genomes);
+    std::vector<double> reply{static_cast<double>(n)};
+    for (size_t i = 0; i < n; ++i) reply.push_back(msg[1 + i]);
+    for (const Evaluation& e : evals) reply.push_back(e.fitness);
+    for (const Evaluation& e : evals) reply.push_back(e.healthy ? 1.0 : 0.0);
+    Send(reply, 0, kTagResult);
+  }
+  (void)session;
+}
+
+}  // namespace tetrabot::optimise
