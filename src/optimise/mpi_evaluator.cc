@@ -145,7 +145,11 @@ std::vector<Evaluation> MpiEvaluator::Evaluate(const Problem& p, const std::vect
     Send(msg, worker, kTagWork);
     ++outstanding;
   };
-  for (int w = 1; w < session_.size(); ++w) give(w);
+  // two items in flight per worker: the next waits in its queue while it
+  // computes, so no worker idles for a round trip
+  for (int round = 0; round < 2; ++round) {
+    for (int w = 1; w < session_.size(); ++w) give(w);
+  }
   while (outstanding > 0) {
     const MPI_Status probe = WaitProbe(MPI_ANY_SOURCE, kTagResult);
     const std::vector<double> msg = Receive(probe);
