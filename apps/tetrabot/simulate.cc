@@ -81,6 +81,7 @@ int Run(const SimulateOptions& o) {
     j["healthy"] = r.healthy();
     j["status"] = sim::ToString(r.status);
     j["reason"] = r.reason;
+    j["solver_warnings"] = r.solver_warnings;
     j["distance_cm"] = r.distance * 100.0;
     j["speed_m_per_min"] = r.speed;
     j["heading_deg"] = r.heading;
@@ -111,6 +112,10 @@ int Run(const SimulateOptions& o) {
                   100 * r.frame_contact_fraction, 100 * r.airborne_fraction,
                   100 * r.sphere_ground_fraction);
       std::printf("max hop     %.2f cm\n", r.max_hop * 100.0);
+      if (r.solver_warnings > 0) {
+        std::printf("solver      %ld recoverable ODE warnings (e.g. LCP internal error)\n",
+                    r.solver_warnings);
+      }
     } else {
       std::printf("status      UNHEALTHY (%s): %s\n", sim::ToString(r.status), r.reason.c_str());
     }

@@ -268,6 +268,7 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
   }
   r.steps = k;
   r.duration = k * dt;
+  r.solver_warnings = backend.solver_warnings();
   r.frame_final = backend.GetState(Body::kFrame);
   r.sphere_final = backend.GetState(Body::kSphere);
   if (!healthy) {

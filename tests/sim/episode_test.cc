@@ -213,6 +213,23 @@ TEST(Episode, PermutingBaseMotorsRotatesTheGait) {
   EXPECT_NEAR(r2.frame_final.position.y(), -r1.frame_final.position.y(), 1e-6);
 }
 
+TEST(Episode, SolverWarningsAreCountedNotPrinted) {
+  // a hard sideways launch of the sphere: ODE's LCP solver meets one
+  // degenerate pivot on its way ("LCP internal error", recovered); the
+  // episode stays healthy and carries the count
+  const model::Model m = model::Compile(model::RobotSpec{});
+  EpisodeSettings s;
+  s.duration = 1.5;
+  s.sphere_velocity = model::Vec3(-2.263, 0, 0);
+  ::testing::internal::CaptureStderr();
+  const EpisodeResult r = RunEpisode(m, control::ZeroController(1), s);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_TRUE(r.healthy());
+  EXPECT_EQ(r.solver_warnings, 1);
+  // at rest nothing troubles the solver
+  EXPECT_EQ(RunEpisode(m, control::ZeroController(1), EpisodeSettings{}).solver_warnings, 0);
+}
+
 TEST(Episode, StatusNames) {
   EXPECT_STREQ(ToString(Status::kOk), "ok");
   EXPECT_STREQ(ToString(Status::kNonFinite), "non-finite");

@@ -59,6 +59,9 @@ class Backend {
   virtual void AddForceAtPoint(Body b, const Vec3& force, const Vec3& point) = 0;
   // Collides, creates contacts, steps the world by the scene's dt.
   virtual ContactStats Step() = 0;
+  // Warnings the engine raised while stepping this world (e.g. ODE's
+  // recoverable "LCP internal error"): counted, never printed.
+  virtual long solver_warnings() const = 0;
 };
 
 // An ODE world for `model` and `scene`. Safe to call from any thread; each

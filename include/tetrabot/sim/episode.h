@@ -54,6 +54,7 @@ struct EpisodeResult {
   int steps = 0;               // steps taken after t = 0
   double dt = 0.0;             // s, the step used
   double duration = 0.0;       // s, simulated time after t = 0
+  long solver_warnings = 0;    // recoverable warnings of the physics engine, settling included
 
   // locomotion (zero when unhealthy: a blown-up run never scores)
   double distance = 0.0;           // m, horizontal, frame centre, start to end

@@ -169,11 +169,15 @@ class OdeBackend final : public Backend {
 
   ContactStats Step() override {
     stats_ = {};
+    const long before = t_ode_messages;
     dSpaceCollide(space_.get(), this, &OdeBackend::NearCallback);
     dWorldStep(world_.get(), scene_.dt);
     dJointGroupEmpty(contacts_.get());
+    warnings_ += t_ode_messages - before;
     return stats_;
   }
+
+  long solver_warnings() const override { return warnings_; }
 
  private:
   dBodyID Id(Body b) const { return b == Body::kFrame ? frame_ : sphere_; }
@@ -224,6 +228,7 @@ class OdeBackend final : public Backend {
   dSurfaceParameters surface_{};
   int max_contacts_ = 4;
   ContactStats stats_;
+  long warnings_ = 0;
 };
 
 }  // namespace
