@@ -14,7 +14,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -24,6 +23,7 @@
 #include <type_traits>
 
 #include "tetrabot/io/error.h"
+#include "tetrabot/io/number.h"
 
 namespace tetrabot::io::yaml {
 
@@ -36,12 +36,7 @@ struct Range {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// shortest text that reads back to the same double
-inline std::string Shortest(double x) {
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
+using io::Shortest;
 
 inline std::string Num(double x) {
   std::ostringstream s;

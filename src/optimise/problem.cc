@@ -9,10 +9,7 @@ Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
   sim::EpisodeSettings settings;
   settings.duration = duration;
   fitness_ = [model = std::move(model), settings, n = sines_per_motor](const Genome& g) {
-    control::Controller c;
-    c.sines_per_motor = n;
-    c.genome = g;
-    const sim::EpisodeResult r = sim::RunEpisode(*model, c, settings);
+    const sim::EpisodeResult r = sim::RunEpisode(*model, control::Controller{n, g}, settings);
     if (!r.healthy()) return Evaluation{kUnhealthyFitness, false};
     return Evaluation{r.distance, true};
   };
@@ -24,10 +21,7 @@ Problem::Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn
       fitness_(std::move(fitness)) {}
 
 control::Controller Problem::ControllerOf(const Genome& genome) const {
-  control::Controller c;
-  c.sines_per_motor = sines_;
-  c.genome = genome;
-  return c;
+  return control::Controller{sines_, genome};
 }
 
 Evaluation Problem::Evaluate(const Genome& genome) const {

@@ -1,6 +1,5 @@
 #include "tetrabot/optimise/run.h"
 
-#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -9,6 +8,7 @@
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
+#include "tetrabot/io/number.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/spec_io.h"
 
@@ -37,11 +37,7 @@ struct TimingRow {
   int workers;
 };
 
-std::string Shortest(double x) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
+using io::Shortest;
 
 std::string HistoryCsv(const std::vector<HistoryRow>& rows) {
   std::string out =

@@ -1,19 +1,8 @@
 #include "tetrabot/sim/trajectory.h"
 
-#include <charconv>
+#include "tetrabot/io/number.h"
 
 namespace tetrabot::sim {
-namespace {
-
-// shortest round-trip text of a double
-void Put(std::string& out, double x) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, x);
-  out.append(buf, res.ptr);
-}
-
-}  // namespace
-
 std::string TrajectoryCsv(const std::vector<Sample>& samples) {
   std::string out =
       "t,frame_x,frame_y,frame_z,frame_qw,frame_qx,frame_qy,frame_qz,frame_vx,frame_vy,frame_vz,"
@@ -40,12 +29,12 @@ std::string TrajectoryCsv(const std::vector<Sample>& samples) {
     for (double x : row) {
       if (!first) out += ',';
       first = false;
-      Put(out, x);
+      io::AppendShortest(out, x);
     }
     for (const auto* arr : {&s.motor_angle, &s.motor_setpoint, &s.spring_length, &s.spring_force}) {
       for (double x : *arr) {
         out += ',';
-        Put(out, x);
+        io::AppendShortest(out, x);
       }
     }
     out += ',' + std::to_string(s.frame_contacts) + ',' + std::to_string(s.sphere_contacts) + '\n';
