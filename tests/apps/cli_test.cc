@@ -5,350 +5,11 @@
 // Bad input must give exit code 2, exactly one line on stderr naming the file,
 // the field and (where one applies) the allowed range, and must leave no
 // output file and no temporary file behind.
-#include <gtest/gtest.h>
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <algorithm>
-#include <cerrno>
-#include <chrono>
-#include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <set>
-#include <sstream>
-#include <string>
-#include <vector>
-
-#ifndef TETRABOT_CLI
-#error "TETRABOT_CLI must be defined as the path of the tetrabot binary"
-#endif
-#ifndef TETRABOT_SOURCE_DIR
-#error "TETRABOT_SOURCE_DIR must be defined as the project source directory"
-#endif
+#include "cli_fixture.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-
-struct RunResult {
-  int exit_code = -1;  // the exit status, or 128 + signal number
-  std::string out;
-  std::string err;
-};
-
-// Runs the CLI with `args` in directory `cwd`, capturing stdout and stderr
-// through pipes (so that nothing is written into `cwd` but what the CLI
-// writes). Kills the process after 60 s.
-RunResult RunCli(const std::vector<std::string>& args, const fs::path& cwd) {
-  RunResult r;
-  int out_pipe[2];
-  int err_pipe[2];
-  if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) {
-    ADD_FAILURE() << "pipe: " << std::strerror(errno);
-    return r;
-  }
-  std::vector<std::string> argv_s;
-  argv_s.push_back(TETRABOT_CLI);
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  const pid_t pid = fork();
-  if (pid < 0) {
-    ADD_FAILURE() << "fork: " << std::strerror(errno);
-    return r;
-  }
-  if (pid == 0) {
-    if (chdir(cwd.c_str()) != 0) _exit(126);
-    dup2(out_pipe[1], STDOUT_FILENO);
-    dup2(err_pipe[1], STDERR_FILENO);
-    close(out_pipe[0]);
-    close(out_pipe[1]);
-    close(err_pipe[0]);
-    close(err_pipe[1]);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  close(out_pipe[1]);
-  close(err_pipe[1]);
-
-  const auto start = std::chrono::steady_clock::now();
-  bool out_open = true;
-  bool err_open = true;
-  bool killed = false;
-  char buf[65536];
-  while (out_open || err_open) {
-    pollfd fds[2];
-    nfds_t n = 0;
-    int out_idx = -1;
-    int err_idx = -1;
-    if (out_open) {
-      out_idx = static_cast<int>(n);
-      fds[n++] = {out_pipe[0], POLLIN, 0};
-    }
-    if (err_open) {
-      err_idx = static_cast<int>(n);
-      fds[n++] = {err_pipe[0], POLLIN, 0};
-    }
-    const int ready = poll(fds, n, 1000);
-    if (ready < 0 && errno != EINTR) break;
-    if (!killed && std::chrono::steady_clock::now() - start > std::chrono::seconds(60)) {
-      kill(pid, SIGKILL);
-      killed = true;
-      ADD_FAILURE() << "tetrabot ran for more than 60 s; killed";
-    }
-    if (ready <= 0) continue;
-    auto drain = [&](int idx, int fd, std::string& into, bool& open) {
-      if (idx < 0 || !(fds[idx].revents & (POLLIN | POLLHUP | POLLERR))) return;
-      const ssize_t got = read(fd, buf, sizeof buf);
-      if (got > 0) {
-        into.append(buf, static_cast<size_t>(got));
-      } else if (got == 0 || errno != EINTR) {
-        open = false;
-      }
-    };
-    drain(out_idx, out_pipe[0], r.out, out_open);
-    drain(err_idx, err_pipe[0], r.err, err_open);
-  }
-  close(out_pipe[0]);
-  close(err_pipe[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFEXITED(status)) {
-    r.exit_code = WEXITSTATUS(status);
-  } else if (WIFSIGNALED(status)) {
-    r.exit_code = 128 + WTERMSIG(status);
-  }
-  return r;
-}
-
-std::string Describe(const RunResult& r) {
-  return "exit code " + std::to_string(r.exit_code) + "\n--- stderr ---\n" + r.err +
-         "--- stdout (first 2000 chars) ---\n" + r.out.substr(0, 2000);
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string SourceFile(const std::string& rel) {
-  const fs::path p = fs::path(TETRABOT_SOURCE_DIR) / rel;
-  EXPECT_TRUE(fs::exists(p)) << p;
-  return ReadFile(p);
-}
-
-// The first number after "key": in a JSON text (enough for the CLI's output,
-// whose keys of interest are unique or come first).
-double JsonNumber(const std::string& json, const std::string& key) {
-  const std::string k = "\"" + key + "\": ";
-  const auto at = json.find(k);
-  if (at == std::string::npos) {
-    ADD_FAILURE() << "no key '" << key << "' in JSON:\n" << json;
-    return std::nan("");
-  }
-  return std::strtod(json.c_str() + at + k.size(), nullptr);
-}
-
-std::string JsonRaw(const std::string& json, const std::string& key) {
-  const std::string k = "\"" + key + "\": ";
-  const auto at = json.find(k);
-  if (at == std::string::npos) return "";
-  const auto begin = at + k.size();
-  const auto end = json.find_first_of(",\n", begin);
-  return json.substr(begin, end - begin);
-}
-
-// Difference of two angles in degrees, folded into [0, 180].
-double AngleGap(double a, double b) {
-  double d = std::fmod(std::fabs(a - b), 360.0);
-  return d > 180.0 ? 360.0 - d : d;
-}
-
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string item;
-  std::istringstream in(s);
-  while (std::getline(in, item, sep)) out.push_back(item);
-  return out;
-}
-
-// Line `path` ("section.key") of a YAML spec as printed by `robot default`:
-// returns the index of the line or -1.
-int FindFieldLine(const std::vector<std::string>& lines, const std::string& path) {
-  const auto dot = path.find('.');
-  const std::string section = path.substr(0, dot) + ":";
-  const std::string key = "  " + path.substr(dot + 1) + ":";
-  bool in_section = false;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    const std::string& l = lines[i];
-    if (!l.empty() && l[0] != ' ' && l[0] != '#') in_section = (l == section);
-    if (in_section && l.rfind(key, 0) == 0) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-std::string Join(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines) out += l + "\n";
-  return out;
-}
-
-// The spec with field `path` set to `value` (the comment is kept).
-std::string WithField(const std::string& yaml, const std::string& path, const std::string& value) {
-  auto lines = Split(yaml, '\n');
-  const int i = FindFieldLine(lines, path);
-  EXPECT_GE(i, 0) << "no field " << path << " in the default spec";
-  if (i < 0) return yaml;
-  const std::string key = "  " + path.substr(path.find('.') + 1) + ": ";
-  const auto hash = lines[i].find("  #");
-  const std::string comment = hash == std::string::npos ? "" : lines[i].substr(hash);
-  lines[i] = key + value + comment;
-  return Join(lines);
-}
-
-// The spec with the line of field `path` renamed to `new_key`.
-std::string WithKeyRenamed(const std::string& yaml, const std::string& path,
-                           const std::string& new_key) {
-  auto lines = Split(yaml, '\n');
-  const int i = FindFieldLine(lines, path);
-  EXPECT_GE(i, 0) << "no field " << path << " in the default spec";
-  if (i < 0) return yaml;
-  const std::string old_key = "  " + path.substr(path.find('.') + 1) + ":";
-  lines[i] = "  " + new_key + ":" + lines[i].substr(old_key.size());
-  return Join(lines);
-}
-
-// The spec with the line of field `path` removed.
-std::string WithoutField(const std::string& yaml, const std::string& path) {
-  auto lines = Split(yaml, '\n');
-  const int i = FindFieldLine(lines, path);
-  EXPECT_GE(i, 0) << "no field " << path << " in the default spec";
-  if (i < 0) return yaml;
-  lines.erase(lines.begin() + i);
-  return Join(lines);
-}
-
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "'" << from << "' not found";
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-
-class CliTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::string base = std::string("tetrabot-cli-") + std::to_string(getpid()) + "-" +
-                             info->test_suite_name() + "-" + info->name();
-    for (int i = 0;; ++i) {
-      dir_ = fs::temp_directory_path() / (base + "-" + std::to_string(i));
-      std::error_code ec;
-      if (fs::create_directory(dir_, ec)) break;
-      ASSERT_LT(i, 100) << "cannot create a temporary directory under "
-                        << fs::temp_directory_path();
-    }
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  RunResult Run(const std::vector<std::string>& args) { return RunCli(args, dir_); }
-
-  void Write(const std::string& name, const std::string& text) {
-    std::ofstream out(dir_ / name, std::ios::binary);
-    out << text;
-    ASSERT_TRUE(out.good()) << name;
-  }
-
-  std::set<std::string> Listing() const {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.insert(e.path().filename().string());
-    return names;
-  }
-
-  // The complete default spec, as `tetrabot robot default` prints it.
-  static const std::string& DefaultSpec() {
-    static const std::string spec = [] {
-      const RunResult r = RunCli({"robot", "default"}, fs::temp_directory_path());
-      EXPECT_EQ(r.exit_code, 0) << Describe(r);
-      EXPECT_EQ(r.err, "");
-      return r.out;
-    }();
-    return spec;
-  }
-
-  // Runs `args` + `--trajectory out.csv` and checks the bad-input contract:
-  // exit code 2, nothing on stdout, one line on stderr containing every
-  // string in `must_name`, no out.csv and no other new file.
-  void ExpectBadInput(std::vector<std::string> args, const std::vector<std::string>& must_name) {
-    args.push_back("--trajectory");
-    args.push_back("out.csv");
-    const std::set<std::string> before = Listing();
-    const RunResult r = Run(args);
-    EXPECT_EQ(r.exit_code, 2) << Describe(r);
-    EXPECT_EQ(r.out, "") << Describe(r);
-    ExpectOneLine(r.err);
-    for (const auto& s : must_name) {
-      EXPECT_NE(r.err.find(s), std::string::npos)
-          << "stderr should contain '" << s << "'; it is: " << r.err;
-    }
-    EXPECT_FALSE(fs::exists(dir_ / "out.csv")) << "partial output left behind";
-    EXPECT_EQ(Listing(), before) << "stray files left in the directory";
-  }
-
-  static void ExpectOneLine(const std::string& err) {
-    EXPECT_FALSE(err.empty()) << "no message on stderr";
-    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1)
-        << "stderr should be exactly one line; it is:\n" << err;
-    EXPECT_TRUE(!err.empty() && err.back() == '\n') << "stderr should end with a newline: " << err;
-  }
-
-  // Writes the (edited) robot spec `yaml` as `name` and checks that simulate rejects it.
-  void BadRobot(const std::string& name, const std::string& yaml,
-                const std::vector<std::string>& must_name) {
-    ASSERT_NE(yaml, DefaultSpec()) << "the edit changed nothing";
-    Write(name, yaml);
-    std::vector<std::string> expect = must_name;
-    expect.insert(expect.begin(), name);
-    ExpectBadInput({"simulate", "--robot", name, "--controller", "demo"}, expect);
-  }
-
-  void BadController(const std::string& name, const std::string& json,
-                     const std::vector<std::string>& must_name) {
-    Write(name, json);
-    std::vector<std::string> expect = must_name;
-    expect.insert(expect.begin(), name);
-    ExpectBadInput({"simulate", "--controller", name}, expect);
-  }
-
-  static std::string DemoController() { return SourceFile("scenarios/demo.controller.json"); }
-
-  // The JSON of `simulate --controller demo --json` plus `extra`; expects success.
-  std::string SimulateJson(const std::vector<std::string>& extra) {
-    std::vector<std::string> args{"simulate", "--controller", "demo", "--json"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    const RunResult r = Run(args);
-    EXPECT_EQ(r.exit_code, 0) << Describe(r);
-    EXPECT_EQ(r.err, "");
-    return r.out;
-  }
-
-  fs::path dir_;
-};
+using namespace tetrabot_cli_test;  // NOLINT(google-build-using-namespace)
 
 // ---------------------------------------------------------------- bad input
 
@@ -403,7 +64,8 @@ TEST_F(CliTest, ControllerGenomeWrongLength) {
   for (int i = 0; i < 31; ++i) genome += (i ? ", " : "") + std::string("0.5");
   BadController("short-genome.controller.json",
                 "{\"format\": \"tetrabot-controller\", \"version\": 1, \"type\": \"sine-sum\",\n"
-                " \"sines_per_motor\": 2,\n \"genome\": [" + genome + "]}\n",
+                " \"sines_per_motor\": 2,\n \"genome\": [" +
+                    genome + "]}\n",
                 {"'genome'", "31", "32"});
 }
 
@@ -421,8 +83,7 @@ TEST_F(CliTest, ControllerWrongType) {
 
 TEST_F(CliTest, ControllerMalformedJson) {
   const std::string demo = DemoController();
-  BadController("truncated.controller.json", demo.substr(0, demo.size() / 2),
-                {"malformed JSON"});
+  BadController("truncated.controller.json", demo.substr(0, demo.size() / 2), {"malformed JSON"});
 }
 
 TEST_F(CliTest, DtZeroOnCommandLine) {
@@ -507,8 +168,10 @@ TEST_F(CliTest, TrajectoryCsv) {
   ASSERT_FALSE(lines.empty());
   const auto header = Split(lines[0], ',');
   std::vector<std::string> want{"t"};
-  for (const char* c : {"x", "y", "z", "qw", "qx", "qy", "qz"}) want.push_back(std::string("frame_") + c);
-  for (const char* c : {"x", "y", "z", "qw", "qx", "qy", "qz"}) want.push_back(std::string("sphere_") + c);
+  for (const char* c : {"x", "y", "z", "qw", "qx", "qy", "qz"})
+    want.push_back(std::string("frame_") + c);
+  for (const char* c : {"x", "y", "z", "qw", "qx", "qy", "qz"})
+    want.push_back(std::string("sphere_") + c);
   for (const char* c : {"angle", "setpoint"}) {
     for (int i = 0; i < 4; ++i) want.push_back("motor" + std::to_string(i) + "_" + c);
   }
@@ -603,10 +266,14 @@ TEST_F(CliTest, EvolveBadConfigNamesTheFieldAndWritesNothing) {
   };
   const std::string head = "format: tetrabot-evolve\nversion: 1\nextends: default\n";
   const Case cases[] = {
-      {"ga:\n  mutation_rate: 1.5\n", {}, "'ga.mutation_rate': 1.5 is out of range, allowed [0, 1]"},
+      {"ga:\n  mutation_rate: 1.5\n",
+       {},
+       "'ga.mutation_rate': 1.5 is out of range, allowed [0, 1]"},
       {"ga:\n  population: 1\n", {}, "'ga.population'"},
       {"ga:\n  survivors: 49\n", {}, "'ga.survivors'"},
-      {"algorithm: annealing\n", {}, "'algorithm': 'annealing' is not allowed, allowed ga, hillclimb"},
+      {"algorithm: annealing\n",
+       {},
+       "'algorithm': 'annealing' is not allowed, allowed ga, hillclimb"},
       {"", {"--algorithm", "annealing"}, "'algorithm'"},
       {"ga:\n  mutatoin_rate: 0.1\n", {}, "unknown field 'ga.mutatoin_rate'"},
   };
@@ -639,8 +306,8 @@ TEST_F(CliTest, EvolveResumeWithOtherSinesIsRefusedAndTheRunUntouched) {
 
 TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
   Write("evolve.yaml", SmallEvolveConfig(16));
-  RunResult whole = Run({"evolve", "--config", "evolve.yaml", "--out", "whole", "--quiet",
-                         "--threads", "2"});
+  RunResult whole =
+      Run({"evolve", "--config", "evolve.yaml", "--out", "whole", "--quiet", "--threads", "2"});
   ASSERT_EQ(whole.exit_code, 0) << Describe(whole);
   EXPECT_NE(whole.out.find("stopped     generation-cap after 16 generations"), std::string::npos)
       << whole.out;
@@ -670,7 +337,8 @@ TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
   EXPECT_FALSE(fs::exists(dir_ / "killed/result.json"));
   const RunResult resumed = Run({"evolve", "--resume", "killed", "--quiet", "--threads", "1"});
   ASSERT_EQ(resumed.exit_code, 0) << Describe(resumed);
-  for (const char* f : {"history.csv", "best.json", "population.json", "config.yaml", "robot.yaml"}) {
+  for (const char* f :
+       {"history.csv", "best.json", "population.json", "config.yaml", "robot.yaml"}) {
     EXPECT_EQ(ReadFile(dir_ / "killed" / f), ReadFile(dir_ / "whole" / f)) << f;
   }
   for (const auto& e : fs::directory_iterator(dir_ / "killed")) {
@@ -721,8 +389,8 @@ TEST_F(CliTest, AnalyzePowerTableShowsThePapersTableIII) {
   const RunResult r = Run({"analyze", "power", "demo", "--duration", "2"});
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   EXPECT_EQ(r.err, "");
-  for (const char* s : {"not moving", "Table III", "3.06", "2.86", "3.11", "0.77", "(W)",
-                        "(m/min)", "(h)", "66.0 W*h", "22.0 h", "claims 22 h"}) {
+  for (const char* s : {"not moving", "Table III", "3.06", "2.86", "3.11", "0.77", "(W)", "(m/min)",
+                        "(h)", "66.0 W*h", "22.0 h", "claims 22 h"}) {
     EXPECT_NE(r.out.find(s), std::string::npos) << "'" << s << "' missing in:\n" << r.out;
   }
 }
@@ -853,12 +521,13 @@ TEST_F(CliTest, AnalyzeResonanceOutWritesOnlyInsideTheDirectory) {
   for (const auto& e : fs::recursive_directory_iterator(dir_ / "figs")) {
     if (e.is_regular_file()) written.insert(fs::relative(e.path(), dir_).string());
   }
-  EXPECT_EQ(written, (std::set<std::string>{"figs/res/resonance.csv", "figs/res/resonance_spectra.csv",
-                                            "figs/res/resonance_spectra.svg",
-                                            "figs/res/resonance_sweep.csv",
-                                            "figs/res/resonance_sweep.svg"}));
+  EXPECT_EQ(written,
+            (std::set<std::string>{"figs/res/resonance.csv", "figs/res/resonance_spectra.csv",
+                                   "figs/res/resonance_spectra.svg", "figs/res/resonance_sweep.csv",
+                                   "figs/res/resonance_sweep.svg"}));
   const std::string sweep = ReadFile(dir_ / "figs/res/resonance_sweep.csv");
-  EXPECT_EQ(sweep.rfind("frequency_hz,healthy,distance_cm,sphere_peak_to_peak_mm,", 0), 0u) << sweep;
+  EXPECT_EQ(sweep.rfind("frequency_hz,healthy,distance_cm,sphere_peak_to_peak_mm,", 0), 0u)
+      << sweep;
   EXPECT_EQ(std::count(sweep.begin(), sweep.end(), '\n'), 1 + 3);  // 3, 3.25, 3.5 Hz
   const std::string summary = ReadFile(dir_ / "figs/res/resonance.csv");
   EXPECT_NE(summary.find("\nnatural,N1 vertical,"), std::string::npos) << summary;
@@ -868,7 +537,8 @@ TEST_F(CliTest, AnalyzeResonanceOutWritesOnlyInsideTheDirectory) {
   }
 }
 
-// ---------------------------------------------------------------- analyze modes, directions, rolling
+// ---------------------------------------------------------------- analyze modes, directions,
+// rolling
 
 TEST_F(CliTest, AnalyzeModesWritesItsFilesOnlyIntoOut) {
   const RunResult r = Run({"analyze", "modes", "--duration", "5", "--out", "figs"});
@@ -876,7 +546,8 @@ TEST_F(CliTest, AnalyzeModesWritesItsFilesOnlyIntoOut) {
   EXPECT_NE(r.out.find("equation (4)"), std::string::npos) << r.out;
   EXPECT_EQ(Listing(), std::set<std::string>{"figs"});
   std::set<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir_ / "figs")) files.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir_ / "figs"))
+    files.insert(e.path().filename().string());
   EXPECT_EQ(files, (std::set<std::string>{"modes.csv", "modes.svg"}));
   EXPECT_EQ(ReadFile(dir_ / "figs/modes.svg").rfind("<svg", 0), 0u);
   const RunResult j = Run({"analyze", "modes", "--duration", "5", "--json"});
@@ -962,25 +633,32 @@ TEST_F(CliTest, EvolveUnderMpiIsByteIdenticalAndResumesWithAnotherRankCount) {
   Write("evolve.yaml", SmallEvolveConfig(6));
   RunResult one = Run({"evolve", "--config", "evolve.yaml", "--out", "one", "--quiet"});
   ASSERT_EQ(one.exit_code, 0) << Describe(one);
-  RunResult three = RunMpi(3, {"evolve", "--config", "evolve.yaml", "--out", "three", "--quiet",
-                               "--mpi", "--threads", "1"}, dir_);
+  RunResult three = RunMpi(
+      3,
+      {"evolve", "--config", "evolve.yaml", "--out", "three", "--quiet", "--mpi", "--threads", "1"},
+      dir_);
   ASSERT_EQ(three.exit_code, 0) << Describe(three);
   for (const char* f : {"history.csv", "best.json", "population.json"}) {
     EXPECT_EQ(ReadFile(dir_ / "three" / f), ReadFile(dir_ / "one" / f)) << f;
   }
   // only rank 0 writes: the run directory holds exactly the run's files
   std::set<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir_ / "three")) files.insert(e.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{"best.json", "checkpoint.json", "config.yaml",
-                                          "history.csv", "population.json", "result.json",
-                                          "robot.yaml", "timing.csv"}));
+  for (const auto& e : fs::directory_iterator(dir_ / "three"))
+    files.insert(e.path().filename().string());
+  EXPECT_EQ(files,
+            (std::set<std::string>{"best.json", "checkpoint.json", "config.yaml", "history.csv",
+                                   "population.json", "result.json", "robot.yaml", "timing.csv"}));
   // half the run on 3 ranks, the rest on 2 ranks with 2 threads each
   Write("half.yaml", SmallEvolveConfig(3));
-  RunResult a = RunMpi(3, {"evolve", "--config", "half.yaml", "--out", "parts", "--quiet", "--mpi",
-                           "--threads", "1"}, dir_);
+  RunResult a = RunMpi(
+      3,
+      {"evolve", "--config", "half.yaml", "--out", "parts", "--quiet", "--mpi", "--threads", "1"},
+      dir_);
   ASSERT_EQ(a.exit_code, 0) << Describe(a);
-  RunResult b = RunMpi(2, {"evolve", "--resume", "parts", "--max-generations", "6", "--quiet",
-                           "--mpi", "--threads", "2"}, dir_);
+  RunResult b = RunMpi(2,
+                       {"evolve", "--resume", "parts", "--max-generations", "6", "--quiet", "--mpi",
+                        "--threads", "2"},
+                       dir_);
   ASSERT_EQ(b.exit_code, 0) << Describe(b);
   for (const char* f : {"history.csv", "best.json", "population.json"}) {
     EXPECT_EQ(ReadFile(dir_ / "parts" / f), ReadFile(dir_ / "one" / f)) << f;
