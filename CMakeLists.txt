@@ -50,7 +50,16 @@ add_custom_command(
   DEPENDS ${TETRABOT_SCENARIO_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenarios.cmake
   COMMENT "Embedding scenarios/" VERBATIM)
 
+# ---- the source commit, for the provenance of experiment results
+set(TETRABOT_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cc)
+add_custom_target(tetrabot_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${TETRABOT_BUILD_INFO}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${TETRABOT_BUILD_INFO}
+  COMMENT "Recording the source commit" VERBATIM)
+
 add_library(tetrabot
+  ${TETRABOT_BUILD_INFO}
   src/io/files.cc
   src/scenarios/scenarios.cc
   ${TETRABOT_EMBEDDED}
@@ -74,8 +83,16 @@ add_library(tetrabot
   src/analysis/rolling.cc
   src/analysis/resonance.cc
   src/analysis/power.cc
+  src/analysis/gait.cc
   src/io/svg.cc
+  src/experiment/spec.cc
+  src/experiment/run.cc
+  src/experiment/optimisers.cc
+  src/experiment/gaits.cc
+  src/experiment/surfaces.cc
+  src/experiment/robot.cc
 )
+add_dependencies(tetrabot tetrabot_build_info)
 add_library(tetrabot::tetrabot ALIAS tetrabot)
 if(TETRABOT_MPI)
   target_sources(tetrabot PRIVATE src/optimise/mpi_evaluator.cc)
@@ -96,6 +113,7 @@ add_executable(tetrabot_cli
   apps/tetrabot/analyze_rolling.cc
   apps/tetrabot/analyze_resonance.cc
   apps/tetrabot/analyze_power.cc
+  apps/tetrabot/experiment.cc
 )
 set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
 target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_warnings CLI11::CLI11

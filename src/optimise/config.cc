@@ -36,6 +36,8 @@ void VisitConfig(V& v, C& c) {
           "tries without improvement that count as a local maximum");
   v.Field("hillclimb.batch", c.hillclimb.batch, Range{1, 1e4}, "1",
           "mutants per step, the best taken; 1 is the classic climber");
+  v.Choice("hillclimb.at_local_maximum", c.hillclimb.at_local_maximum, {"stop", "continue"},
+           "stop the run at the first local maximum, or continue to a budget or cap");
   v.Section("stop", "caps besides convergence");
   v.Field("stop.max_generations", c.stop.max_generations, Range{0, 1e9}, "1",
           "0 = none; the default keeps the main job under 15 min on 2 cores");

@@ -154,6 +154,7 @@ class HillClimber final : public Optimiser {
   }
 
   std::string Finished() const override {
+    if (hc_.at_local_maximum == "continue") return "";
     return tries_ >= hc_.patience ? "local-maximum" : "";
   }
 

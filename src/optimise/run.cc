@@ -65,8 +65,10 @@ std::string TimingCsv(const std::vector<TimingRow>& rows) {
 }
 
 json CountsJson(const EvaluationCounts& c) {
-  return {{"evaluations", c.evaluations}, {"simulations", c.simulations},
-          {"cache_hits", c.cache_hits}, {"unhealthy", c.unhealthy}};
+  return {{"evaluations", c.evaluations},
+          {"simulations", c.simulations},
+          {"cache_hits", c.cache_hits},
+          {"unhealthy", c.unhealthy}};
 }
 
 EvaluationCounts CountsFromJson(const json& j) {
@@ -79,8 +81,8 @@ EvaluationCounts CountsFromJson(const json& j) {
 }
 
 json SummaryJson(const Summary& s) {
-  return {{"best", s.best}, {"mean", s.mean}, {"median", s.median}, {"worst", s.worst},
-          {"converged", s.converged}, {"unhealthy", s.unhealthy}};
+  return {{"best", s.best},   {"mean", s.mean},           {"median", s.median},
+          {"worst", s.worst}, {"converged", s.converged}, {"unhealthy", s.unhealthy}};
 }
 
 Summary SummaryFromJson(const json& j) {
@@ -155,8 +157,7 @@ class Run {
     } catch (const json::exception& e) {
       throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
     }
-    if (history_.empty() ||
-        history_.back().generation != optimiser_->generation()) {
+    if (history_.empty() || history_.back().generation != optimiser_->generation()) {
       throw InputError(path + ": malformed checkpoint: history does not end at its generation");
     }
     sims_at_start_ = cached_.counts().simulations;
@@ -186,6 +187,7 @@ class Run {
       if (optimiser_->generation() != before) Record();  // else it found it had finished
     }
     finished_ = reason == "interrupted" ? "" : reason;
+    WriteFiles();
     WriteCheckpoint();
     return Result(reason);
   }
@@ -215,8 +217,11 @@ class Run {
         session > 0 ? static_cast<double>(cached_.counts().simulations - sims_at_start_) / session
                     : 0.0;
     timing_.push_back({optimiser_->generation(), Elapsed(), rate, cached_.workers()});
-    WriteFiles();
-    WriteCheckpoint();
+    if (options_.write_interval_s <= 0 || Elapsed() - last_write_s_ >= options_.write_interval_s) {
+      WriteFiles();
+      WriteCheckpoint();
+      last_write_s_ = Elapsed();
+    }
     if (options_.progress) {
       Progress p;
       p.generation = optimiser_->generation();
@@ -242,7 +247,8 @@ class Run {
     }
     const auto sims = cached_.counts().simulations - sims_at_start_;
     if (s.eval_budget > 0 && sims > 0) {
-      take(static_cast<double>(std::max<std::int64_t>(0, s.eval_budget - cached_.counts().simulations)) *
+      take(static_cast<double>(
+               std::max<std::int64_t>(0, s.eval_budget - cached_.counts().simulations)) *
            session / static_cast<double>(sims));
     }
     if (s.time_budget > 0) take(std::max(0.0, s.time_budget - Elapsed()));
@@ -272,13 +278,16 @@ class Run {
     }
     json history = json::array();
     for (const HistoryRow& r : history_) {
-      history.push_back({{"generation", r.generation}, {"counts", CountsJson(r.counts)},
+      history.push_back({{"generation", r.generation},
+                         {"counts", CountsJson(r.counts)},
                          {"summary", SummaryJson(r.summary)}});
     }
     json timing = json::array();
     for (const TimingRow& r : timing_) {
-      timing.push_back({{"generation", r.generation}, {"wall_s", r.elapsed_s},
-                        {"simulations_per_s", r.simulations_per_s}, {"workers", r.workers}});
+      timing.push_back({{"generation", r.generation},
+                        {"wall_s", r.elapsed_s},
+                        {"simulations_per_s", r.simulations_per_s},
+                        {"workers", r.workers}});
     }
     json j = {{"format", kCheckpointFormat},
               {"version", kCheckpointVersion},
@@ -337,6 +346,7 @@ class Run {
   std::vector<TimingRow> timing_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double elapsed_before_ = 0;
+  double last_write_s_ = -1e300;  // Elapsed() at the last write of the run directory
   std::int64_t sims_at_start_ = 0;
   int gens_at_start_ = 0;
   std::string finished_;
@@ -351,8 +361,10 @@ void CheckNewRunDirectory(const std::string& dir) {
     throw InputError(dir + ": --out: exists and is not a directory");
   }
   if (!fs::is_empty(dir, ec)) {
-    throw InputError(dir + ": --out: the run directory exists and is not empty; continue it "
-                           "with --resume " + dir + " or choose another --out");
+    throw InputError(dir +
+                     ": --out: the run directory exists and is not empty; continue it "
+                     "with --resume " +
+                     dir + " or choose another --out");
   }
 }
 

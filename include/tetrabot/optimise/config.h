@@ -22,6 +22,9 @@ struct GaConfig {
 struct HillClimbConfig {
   int patience = 500;   // tries without improvement that make a local maximum
   int batch = 1;        // mutants evaluated per step (the best is taken); 1 = classic
+  // at a local maximum: "stop" the run, or "continue" climbing (until a
+  // budget or cap), e.g. to give it the same budget as a GA run
+  std::string at_local_maximum = "stop";
 };
 
 // When a run stops (besides convergence or a local maximum).

@@ -54,6 +54,12 @@ struct RunOptions {
   // a hook called with the run's robot and config before the first evaluation
   Evaluator* evaluator = nullptr;
   std::function<void(const model::RobotSpec&, const EvolveConfig&)> on_start;
+  // s of wall time between writes of the run directory; 0 writes after every
+  // generation. A hill climber's generation is one simulation, and rewriting
+  // a long history after each would cost more than the simulation. The final
+  // state is always written, and a resume from an older checkpoint repeats the
+  // same generations, so the results do not depend on it.
+  double write_interval_s = 0;
 };
 
 // Throws io::InputError unless `dir` is absent or an empty directory.

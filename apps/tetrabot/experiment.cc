@@ -1,0 +1,73 @@
+// tetrabot experiment: the paper's experiments from experiments/*.yaml, end to
+// end, into one output directory (see include/tetrabot/experiment/experiment.h).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "commands.h"
+#include "tetrabot/experiment/experiment.h"
+
+namespace tetrabot::cli {
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+
+extern "C" void OnExperimentSignal(int) {
+  g_interrupt.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second signal ends the process at once
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+struct ExperimentCliOptions {
+  std::vector<std::string> files;
+  std::string out;
+  std::string scale = "quick";
+  int threads = 0;
+  bool resume = false;
+  bool quiet = false;
+};
+
+int Run(const ExperimentCliOptions& o) {
+  experiment::ExperimentOptions opts;
+  opts.scale = o.scale;
+  opts.threads = o.threads;
+  opts.resume = o.resume;
+  opts.progress = !o.quiet;
+  opts.interrupt = &g_interrupt;
+  opts.command = "tetrabot experiment";
+  for (const auto& f : o.files) opts.command += " " + f;
+  opts.command += " --out " + o.out + " --scale " + o.scale;
+  std::signal(SIGINT, OnExperimentSignal);
+  std::signal(SIGTERM, OnExperimentSignal);
+  const experiment::ExperimentsResult r = experiment::RunExperiments(o.files, o.out, opts);
+  if (r.interrupted) {
+    std::fprintf(stderr, "interrupted: continue with the same command and --resume\n");
+    return 130;
+  }
+  std::printf("experiments done in %s:", o.out.c_str());
+  for (const auto& n : r.done) std::printf(" %s", n.c_str());
+  std::printf("\nreport: tetrabot report %s\n", o.out.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddExperiment(CLI::App& app, Action& action) {
+  auto opts = std::make_shared<ExperimentCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "experiment", "run experiment files (experiments/*.yaml) into one output directory");
+  sub->add_option("files", opts->files, "experiment YAML files")->required();
+  sub->add_option("--out", opts->out, "output directory (one subdirectory per experiment)")
+      ->required();
+  sub->add_option("--scale", opts->scale,
+                  "a scale the files define: quick (minutes), paper (the paper's settings), ...")
+      ->capture_default_str();
+  sub->add_option("--threads", opts->threads,
+                  "threads, 0 = every core (results do not depend on it)")
+      ->capture_default_str();
+  sub->add_flag("--resume", opts->resume, "continue the experiments in --out");
+  sub->add_flag("--quiet", opts->quiet, "no progress line");
+  sub->callback([opts, &action] { action = [opts] { return Run(*opts); }; });
+}
+
+}  // namespace tetrabot::cli

@@ -1,0 +1,121 @@
+// Experiments (`tetrabot experiment`): the paper's experiments as YAML files
+// in experiments/, run end to end into an output directory that `tetrabot
+// report` turns into a report.
+//
+// File format (strict: unknown keys, wrong types and values out of range are
+// errors naming the file and the key):
+//
+//   format: tetrabot-experiment
+//   version: 1
+//   name: optimisers              # [a-z0-9-]+, the subdirectory of --out it writes
+//   kind: optimisers              # optimisers | best-gait | prototype-gait | surfaces | robot
+//   title: "..."                  # for the report
+//   description: "..."            # optional
+//   robot: default                # a built-in robot or a spec file (relative to this file)
+//   settings: {...}               # the kind's settings at the paper's scale
+//   scales:                       # named overrides of settings; quick and paper required
+//     paper: {}
+//     quick: {population: 30}
+//
+// Controllers in settings are a built-in name, a controller file (relative to
+// the experiment file), or the fittest of an earlier experiment's runs:
+// {best_of: optimisers} or {best_of: optimisers, sines: 2}.
+//
+// Output, for each experiment, DIR/NAME/:
+//   experiment.yaml   the file as given (byte for byte)
+//   provenance.json   command, scale, tetrabot version and source commit
+//   runs/...          the evolution runs (optimisers), resumable
+//   result.json       the experiment's numbers (deterministic: the same files,
+//                     scale and seed give the same bytes, whatever --threads
+//                     or interruptions)
+//   timing.json       wall time (not deterministic)
+//   *.svg, *.csv      figures and their data
+#pragma once
+#include <atomic>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace tetrabot::experiment {
+
+inline constexpr const char* kExperimentFormat = "tetrabot-experiment";
+inline constexpr int kExperimentFormatVersion = 1;
+
+// A controller an experiment uses.
+struct ControllerRef {
+  std::string name;     // a built-in or a resolved file path; empty when best_of is set
+  std::string best_of;  // the experiment whose fittest run's controller is meant
+  int sines = 0;        // with best_of: only runs of this many sines (0: any)
+  std::string Label() const;
+};
+
+// One settings value: a number, a list of numbers, a string, or controllers.
+struct Value {
+  std::string key_path;  // where it came from, e.g. "scales.quick.population"
+  std::vector<double> numbers;
+  bool is_list = false;
+  std::string text;
+  std::vector<ControllerRef> controllers;
+};
+
+struct Experiment {
+  std::string file;  // as given
+  std::string text;  // the file's bytes
+  std::string name;
+  std::string kind;
+  std::string title;
+  std::string description;
+  std::string robot;                      // a built-in name or a resolved path
+  std::string scale;                      // the chosen scale
+  std::vector<std::string> scales;        // every scale the file defines
+  std::map<std::string, Value> settings;  // resolved: settings with the scale's overrides
+  std::vector<std::string> depends;       // experiments its controllers come from
+
+  // typed access for the kinds; each throws io::InputError naming the file and key
+  double Number(const std::string& key, double lo, double hi) const;
+  int Integer(const std::string& key, int lo, int hi) const;
+  std::vector<double> Numbers(const std::string& key, double lo, double hi) const;
+  std::vector<int> Integers(const std::string& key, int lo, int hi) const;
+  ControllerRef Controller(const std::string& key) const;
+  std::vector<ControllerRef> Controllers(const std::string& key) const;
+};
+
+// Reads and validates an experiment file for `scale` (throws io::InputError).
+Experiment LoadExperiment(const std::string& path, const std::string& scale);
+Experiment ParseExperiment(const std::string& text, const std::string& path,
+                           const std::string& scale);
+
+struct ExperimentOptions {
+  std::string scale = "quick";
+  int threads = 0;       // 0: every core. The results do not depend on it.
+  bool resume = false;   // continue what DIR holds (else each DIR/NAME must be new)
+  bool progress = true;  // one progress line on stderr
+  std::string command;   // the command line, for provenance
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+struct ExperimentsResult {
+  bool interrupted = false;
+  std::vector<std::string> done;  // experiment names completed
+};
+
+// Runs the experiments in `files` (ordered so that each runs after those its
+// controllers come from) into `out`. Every file is checked before anything
+// is written.
+ExperimentsResult RunExperiments(const std::vector<std::string>& files, const std::string& out,
+                                 const ExperimentOptions& options);
+
+// The fittest controller of a completed experiment's runs, as JSON text
+// (throws io::InputError when `dir` has no such run).
+struct FoundController {
+  std::string json;    // controller file text
+  std::string source;  // e.g. "optimisers/runs/ga-n2-s3/best.json"
+  double fitness_cm = 0;
+  int sines = 0;
+};
+FoundController BestOf(const std::string& out, const ControllerRef& ref,
+                       const std::string& needed_by);
+
+}  // namespace tetrabot::experiment

@@ -1,0 +1,58 @@
+// Experiment kind "robot": the robot's own numbers the paper states (natural
+// frequencies, the tipping speed of III.D, power at rest and battery life).
+#include "kinds.h"
+#include "tetrabot/analysis/power.h"
+#include "tetrabot/analysis/resonance.h"
+#include "tetrabot/analysis/rolling.h"
+
+namespace tetrabot::experiment {
+
+Json RunRobot(Context& c) {
+  const Experiment& e = c.experiment;
+  const double gait_power = e.Number("paper_gait_power_w", 0, 1000);
+  c.board.Begin(e.name, 3);
+  c.board.Set("modes", "natural frequencies");
+  const std::vector<analysis::NaturalFrequency> natural =
+      analysis::NaturalFrequencies(c.model, true);
+  Json nat = Json::array();
+  for (const auto& n : natural) {
+    nat.push_back(Json{{"label", n.label}, {"source", n.source}, {"frequency_hz", n.frequency_hz}});
+  }
+  c.board.Done("modes");
+  if (c.Interrupted()) throw Interrupted{};
+
+  c.board.Set("rolling", "tipping threshold");
+  analysis::RollingOptions ro;
+  ro.directions = e.Integer("rolling_directions", 4, 3600);
+  const analysis::RollingResult roll = analysis::AnalyzeRolling(c.model, ro);
+  c.board.Done("rolling");
+  if (c.Interrupted()) throw Interrupted{};
+
+  c.board.Set("rest", "power at rest");
+  analysis::PowerOptions po;
+  po.duration = e.Number("power_duration", 1, 3600);
+  const analysis::PowerResult rest =
+      analysis::AnalyzePower(c.model, control::ZeroController(1), po);
+  c.board.Done("rest");
+  const double energy = analysis::BatteryEnergyWh(c.model.spec.power);
+  return Json{
+      {"settings", Json{{"rolling_directions", ro.directions},
+                        {"power_duration_s", po.duration},
+                        {"paper_gait_power_w", gait_power}}},
+      {"natural", nat},
+      {"eq4", Json{{"sphere_hz", c.model.eq4_sphere_hz}, {"frame_hz", c.model.eq4_frame_hz}}},
+      {"rolling", Json{{"threshold_m_per_s", roll.min_threshold},
+                       {"direction_deg", roll.min_psi_deg},
+                       {"threshold_half_dt_m_per_s", roll.min_threshold_half_dt},
+                       {"energy_bound_frame_m_per_s", roll.energy_bound_frame},
+                       {"energy_bound_both_m_per_s", roll.energy_bound_both},
+                       {"edge_min_normal_n", roll.edge.min_normal},
+                       {"edge_max_friction", roll.edge.max_friction}}},
+      {"rest", Json{{"mean_power_w", rest.mean_power_w}, {"speed_m_per_min", rest.speed_m_min}}},
+      {"battery",
+       Json{{"energy_wh", energy},
+            {"life_at_paper_gait_power_h", analysis::BatteryLifeHours(energy, gait_power)},
+            {"life_at_rest_h", analysis::BatteryLifeHours(energy, rest.mean_power_w)}}}};
+}
+
+}  // namespace tetrabot::experiment

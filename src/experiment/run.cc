@@ -1,0 +1,351 @@
+// Running experiment files into an output directory: checks, order,
+// provenance, resume, and the one progress display.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "kinds.h"
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/io/files.h"
+#include "tetrabot/model/spec_io.h"
+#include "tetrabot/version.h"
+
+namespace tetrabot::experiment {
+
+namespace fs = std::filesystem;
+using io::InputError;
+
+// ---------------------------------------------------------------- progress
+
+struct ProgressBoard::Impl {
+  bool enabled = false;
+  bool tty = false;
+  std::mutex mutex;
+  std::string experiment;
+  int total = 0;
+  int done = 0;
+  std::vector<std::pair<std::string, std::string>> running;  // unit, state
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last{};
+};
+
+ProgressBoard::ProgressBoard(bool enabled) : impl_(std::make_unique<Impl>()) {
+  impl_->enabled = enabled;
+  impl_->tty = ::isatty(STDERR_FILENO) != 0;
+}
+
+ProgressBoard::~ProgressBoard() = default;
+
+void ProgressBoard::Begin(const std::string& experiment, int units) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->experiment = experiment;
+  impl_->total = units;
+  impl_->done = 0;
+  impl_->running.clear();
+  impl_->start = std::chrono::steady_clock::now();
+  Print(true);
+}
+
+void ProgressBoard::Set(const std::string& unit, const std::string& state) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  bool found = false;
+  for (auto& [u, s] : impl_->running) {
+    if (u == unit) {
+      s = state;
+      found = true;
+    }
+  }
+  if (!found) impl_->running.emplace_back(unit, state);
+  Print(false);
+}
+
+void ProgressBoard::Done(const std::string& unit) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::erase_if(impl_->running, [&](const auto& p) { return p.first == unit; });
+  ++impl_->done;
+  Print(true);
+}
+
+void ProgressBoard::End() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (impl_->enabled && impl_->tty) std::fprintf(stderr, "\n");
+}
+
+void ProgressBoard::Print(bool force) {
+  Impl& m = *impl_;
+  if (!m.enabled) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - m.last).count();
+  // on a terminal the line is rewritten in place; in a log, a line at most
+  // every 30 s (and at the start of each experiment)
+  if (!m.tty && force && m.done > 0 && m.done < m.total) force = false;
+  if (!force && since < (m.tty ? 0.5 : 30.0)) return;
+  m.last = now;
+  const int elapsed = static_cast<int>(std::chrono::duration<double>(now - m.start).count());
+  std::string line =
+      "[" + m.experiment + "] " + std::to_string(m.done) + "/" + std::to_string(m.total) + " done";
+  for (const auto& [u, s] : m.running) line += " | " + u + ": " + s;
+  char t[32];
+  std::snprintf(t, sizeof t, " | %dm%02ds", elapsed / 60, elapsed % 60);
+  line += t;
+  if (m.tty) {
+    if (line.size() > 200) line = line.substr(0, 197) + "...";
+    std::fprintf(stderr, "\r%s\033[K", line.c_str());
+  } else {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  std::fflush(stderr);
+}
+
+// ---------------------------------------------------------------- helpers
+
+void ParallelFor(int n, int threads, const std::function<void(int)>& task) {
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (;;) {
+      const int i = next.fetch_add(1);
+      if (i >= n) return;
+      try {
+        task(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next.store(n);
+      }
+    }
+  };
+  const int k = std::max(1, std::min(threads, n));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < k; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+Json ResolvedController::ToJson() const {
+  return Json{{"label", label},
+              {"source", source},
+              {"sines_per_motor", controller.sines_per_motor},
+              {"controller", Json::parse(control::ToJson(controller))}};
+}
+
+FoundController BestOf(const std::string& out, const ControllerRef& ref,
+                       const std::string& needed_by) {
+  const std::string path = out + "/" + ref.best_of + "/result.json";
+  if (!fs::exists(path)) {
+    throw InputError(needed_by + ": best_of '" + ref.best_of + "' needs the finished experiment " +
+                     ref.best_of + " in " + out + " (run experiments/" + ref.best_of +
+                     ".yaml into the same --out first, or give both files)");
+  }
+  Json j;
+  try {
+    j = Json::parse(io::ReadTextFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": malformed result: " + std::string(e.what()));
+  }
+  if (j.value("kind", "") != "optimisers" || !j.contains("runs")) {
+    throw InputError(needed_by + ": best_of '" + ref.best_of + "': not an optimisers experiment (" +
+                     path + ")");
+  }
+  FoundController best;
+  bool found = false;
+  for (const auto& r : j["runs"]) {
+    if (ref.sines > 0 && r["sines"].get<int>() != ref.sines) continue;
+    const double f = r["best_cm"].get<double>();
+    if (!found || f > best.fitness_cm) {
+      found = true;
+      best.fitness_cm = f;
+      best.sines = r["sines"].get<int>();
+      best.source = ref.best_of + "/" + r["best"].get<std::string>();
+    }
+  }
+  if (!found) {
+    throw InputError(needed_by + ": best_of '" + ref.best_of + "': no run with " +
+                     std::to_string(ref.sines) + " sines in " + path);
+  }
+  best.json = io::ReadTextFile(out + "/" + best.source);
+  return best;
+}
+
+ResolvedController ResolveRef(const Context& c, const ControllerRef& ref) {
+  ResolvedController r;
+  r.label = ref.Label();
+  if (ref.best_of.empty()) {
+    r.controller = control::ResolveController(ref.name);
+    r.source = ref.name;
+  } else {
+    const FoundController f = BestOf(c.out, ref, c.experiment.file);
+    r.controller = control::ParseController(f.json, c.out + "/" + f.source);
+    r.source = f.source;
+  }
+  return r;
+}
+
+namespace {
+
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+bool IsEmptyDir(const fs::path& p) { return fs::is_directory(p) && fs::is_empty(p); }
+
+Json RunKind(Context& c) {
+  const std::string& k = c.experiment.kind;
+  if (k == "optimisers") return RunOptimisers(c);
+  if (k == "best-gait") return RunBestGait(c);
+  if (k == "prototype-gait") return RunPrototypeGait(c);
+  if (k == "surfaces") return RunSurfaces(c);
+  return RunRobot(c);
+}
+
+}  // namespace
+
+ExperimentsResult RunExperiments(const std::vector<std::string>& files, const std::string& out,
+                                 const ExperimentOptions& options) {
+  // ---- every check before anything is written
+  if (files.empty()) throw InputError("experiment: no experiment file given");
+  std::vector<Experiment> all;
+  for (const std::string& f : files) {
+    Experiment e = LoadExperiment(f, options.scale);
+    for (const Experiment& other : all) {
+      if (other.name == e.name) {
+        throw InputError(f + ": name: '" + e.name + "' is also the name of " + other.file);
+      }
+    }
+    all.push_back(std::move(e));
+  }
+  // dependency order: an experiment after those its controllers come from
+  std::vector<Experiment> ordered;
+  std::vector<bool> placed(all.size(), false);
+  while (ordered.size() < all.size()) {
+    bool progress = false;
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (placed[i]) continue;
+      bool ready = true;
+      for (const std::string& d : all[i].depends) {
+        for (size_t j = 0; j < all.size(); ++j) {
+          if (all[j].name == d && !placed[j]) ready = false;
+        }
+      }
+      if (ready) {
+        ordered.push_back(all[i]);
+        placed[i] = true;
+        progress = true;
+      }
+    }
+    if (!progress) throw InputError(files[0] + ": best_of: the experiments depend on each other");
+  }
+  for (const Experiment& e : ordered) {
+    for (const std::string& d : e.depends) {
+      const bool given = std::any_of(ordered.begin(), ordered.end(),
+                                     [&](const Experiment& x) { return x.name == d; });
+      if (!given && !fs::exists(out + "/" + d + "/result.json")) {
+        throw InputError(e.file + ": best_of '" + d + "' needs the finished experiment " + d +
+                         " in " + out + " (run experiments/" + d +
+                         ".yaml into the same --out first, or give both files)");
+      }
+    }
+    const fs::path dir = fs::path(out) / e.name;
+    if (fs::exists(dir) && !IsEmptyDir(dir)) {
+      if (!options.resume) {
+        throw InputError(dir.string() + ": not empty (holds an earlier run of " + e.name +
+                         "; use --resume to continue it, or another --out)");
+      }
+      const fs::path stored = dir / "experiment.yaml";
+      if (!fs::exists(stored) || io::ReadTextFile(stored.string()) != e.text) {
+        throw InputError(e.file + ": differs from " + stored.string() + ", the file the run in " +
+                         dir.string() + " began with");
+      }
+      const Json prov = Json::parse(io::ReadTextFile((dir / "provenance.json").string()));
+      if (prov.value("scale", "") != e.scale) {
+        throw InputError("--scale: " + e.scale + " differs from the scale of the run in " +
+                         dir.string() + " (" + prov.value("scale", "") + ")");
+      }
+    }
+    model::Compile(model::ResolveRobotSpec(e.robot), e.file + ": robot " + e.robot);
+  }
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw InputError("--out: " + out + " is not a directory");
+  }
+
+  // ---- run
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  ProgressBoard board(options.progress);
+  ExperimentsResult result;
+  for (const Experiment& e : ordered) {
+    const fs::path dir = fs::path(out) / e.name;
+    fs::create_directories(dir);
+    if (!fs::exists(dir / "provenance.json")) {
+      io::WriteFileAtomically((dir / "experiment.yaml").string(), e.text);
+      Json prov{{"format", "tetrabot-provenance"},
+                {"version", 1},
+                {"command", options.command},
+                {"file", e.file},
+                {"scale", e.scale},
+                {"tetrabot_version", Version()},
+                {"source_commit", SourceCommit()},
+                {"started_utc", UtcNow()}};
+      io::WriteFileAtomically((dir / "provenance.json").string(), prov.dump(2) + "\n");
+    }
+    if (fs::exists(dir / "result.json")) {
+      result.done.push_back(e.name);
+      continue;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    Context c{e,
+              dir.string(),
+              out,
+              threads,
+              options.interrupt,
+              board,
+              model::Compile(model::ResolveRobotSpec(e.robot), e.robot)};
+    Json body;
+    try {
+      body = RunKind(c);
+    } catch (const Interrupted&) {
+      board.End();
+      result.interrupted = true;
+      return result;
+    }
+    board.End();
+    Json j{{"format", "tetrabot-experiment-result"},
+           {"version", 1},
+           {"experiment", e.name},
+           {"kind", e.kind},
+           {"title", e.title},
+           {"description", e.description},
+           {"scale", e.scale},
+           {"robot", e.robot}};
+    for (auto& [k, v] : body.items()) j[k] = v;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double before = 0;
+    if (fs::exists(dir / "timing.json")) {
+      before = Json::parse(io::ReadTextFile((dir / "timing.json").string())).value("wall_s", 0.0);
+    }
+    io::WriteFileAtomically(
+        (dir / "timing.json").string(),
+        Json{{"wall_s", before + wall}, {"threads", threads}, {"finished_utc", UtcNow()}}.dump(2) +
+            "\n");
+    io::WriteFileAtomically((dir / "result.json").string(), j.dump(2) + "\n");
+    result.done.push_back(e.name);
+  }
+  return result;
+}
+
+}  // namespace tetrabot::experiment
