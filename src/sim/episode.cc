@@ -44,9 +44,10 @@ class Stepper {
   void ApplySprings() {
     const double k = m_.spring_stiffness, l0 = m_.spring_rest_length, c = m_.spring_damping;
     for (int i = 0; i < model::kMotors; ++i) {
-      const Vec3 vertex = frame_.position + frame_.rotation * m_.vertices[i];
-      const Vec3 mount_arm = sphere_.rotation * model::MountPoint(m_.mounts[i], servo_[i].angle);
-      const Vec3 mount = sphere_.position + mount_arm;
+      const model::SpringEnds ends = Ends(i);
+      const Vec3& vertex = ends.vertex;
+      const Vec3& mount_arm = ends.mount_arm;
+      const Vec3& mount = ends.mount;
       const Vec3 d = vertex - mount;
       const double len = d.norm();
       const Vec3 n = d / len;
@@ -73,12 +74,16 @@ class Stepper {
   // recording.
   double MotorTorque(int i) const {
     if (!(tension_[i] > 0.0)) return 0.0;
-    const Vec3 vertex = frame_.position + frame_.rotation * m_.vertices[i];
-    const Vec3 mount =
-        sphere_.position + sphere_.rotation * model::MountPoint(m_.mounts[i], servo_[i].angle);
-    const Vec3 n = (vertex - mount).normalized();
+    const model::SpringEnds ends = Ends(i);
+    const Vec3 n = (ends.vertex - ends.mount).normalized();
     const Vec3 rate = sphere_.rotation * model::MountPointRate(m_.mounts[i], servo_[i].angle);
     return -tension_[i] * n.dot(rate);
+  }
+
+  // spring i's ends for the current state and motor angle
+  model::SpringEnds Ends(int i) const {
+    return model::SpringEndsAt(m_, i, frame_.position, frame_.rotation, sphere_.position,
+                               sphere_.rotation, servo_[i].angle);
   }
 
   void LoadKinematics() {

@@ -103,6 +103,26 @@ struct Model {
   double eq4_frame_hz;                       // Hz
 };
 
+// The two ends of spring i in world coordinates, for the frame and sphere at
+// the given poses (position m, rotation body to world) and motor i at angle
+// theta: the frame end is the vertex centre, the sphere end the mount point on
+// the disk rim. The one place that says where a spring attaches (the episode's
+// forces and the replay's drawing both use it).
+struct SpringEnds {
+  Vec3 vertex;     // m, world
+  Vec3 mount_arm;  // m, world direction from the sphere's centre to the mount point
+  Vec3 mount;      // m, world
+};
+inline SpringEnds SpringEndsAt(const Model& m, int i, const Vec3& frame_position,
+                               const Mat3& frame_rotation, const Vec3& sphere_position,
+                               const Mat3& sphere_rotation, double theta) {
+  SpringEnds e;
+  e.vertex = frame_position + frame_rotation * m.vertices[i];
+  e.mount_arm = sphere_rotation * MountPoint(m.mounts[i], theta);
+  e.mount = sphere_position + e.mount_arm;
+  return e;
+}
+
 // ODE's ERP and CFM that give the contact's stiffness kp and damping kd at
 // time step dt: ERP = dt kp / (dt kp + kd), CFM = 1 / (dt kp + kd).
 struct ErpCfm {
