@@ -9,6 +9,7 @@ add_executable(tetrabot_tests
   sim/spring_test.cc
   sim/episode_test.cc
   sim/determinism_test.cc
+  sim/replay_test.cc
   optimise/operators_test.cc
   optimise/algorithm_test.cc
   optimise/run_test.cc
@@ -23,7 +24,7 @@ target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::g
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)
 
 # end-to-end tests of the CLI binary (exit codes, messages, files)
-add_executable(tetrabot_cli_tests apps/cli_test.cc)
+add_executable(tetrabot_cli_tests apps/cli_test.cc apps/view_cli_test.cc)
 target_link_libraries(tetrabot_cli_tests PRIVATE tetrabot_warnings GTest::gtest_main)
 target_compile_definitions(tetrabot_cli_tests PRIVATE
   TETRABOT_CLI="$<TARGET_FILE:tetrabot_cli>"
@@ -33,3 +34,19 @@ if(TETRABOT_MPI)
   target_compile_definitions(tetrabot_cli_tests PRIVATE TETRABOT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 gtest_discover_tests(tetrabot_cli_tests DISCOVERY_TIMEOUT 60)
+
+# the viewer's pages (links tetrabot_viewer, so it is apart from tetrabot_tests,
+# which the sanitizer build makes without npm)
+add_executable(tetrabot_viewer_tests viewer/viewer_test.cc)
+target_link_libraries(tetrabot_viewer_tests PRIVATE tetrabot_viewer tetrabot_warnings
+                      GTest::gtest_main)
+gtest_discover_tests(tetrabot_viewer_tests DISCOVERY_TIMEOUT 60)
+
+# the viewer in a real browser: headless Debian chromium driven by
+# playwright-core (installed into the build directory with the viewer's packages)
+find_program(TETRABOT_CHROMIUM NAMES chromium chromium-browser)
+add_test(NAME viewer_browser
+         COMMAND ${TETRABOT_NODE} ${PROJECT_SOURCE_DIR}/tests/web/viewer_test.mjs
+                 --build ${PROJECT_BINARY_DIR} --cli $<TARGET_FILE:tetrabot_cli>
+                 --chromium ${TETRABOT_CHROMIUM})
+set_tests_properties(viewer_browser PROPERTIES TIMEOUT 300)

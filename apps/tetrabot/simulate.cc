@@ -2,15 +2,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
+#include "tetrabot/io/number.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/sim/episode.h"
+#include "tetrabot/sim/replay.h"
 #include "tetrabot/sim/trajectory.h"
 
 namespace tetrabot::cli {
@@ -24,16 +26,30 @@ struct SimulateOptions {
   std::string trajectory;
   int stride = 1;
   std::string permute;
+  std::string replay;        // replay file for `tetrabot view`
+  double replay_fps = 60.0;  // frames per simulated second in the replay
   bool json = false;
 };
 
-void CheckRange(const char* option, double x, double lo, double hi, bool open_lo, const char* unit) {
+void CheckRange(const char* option, double x, double lo, double hi, bool open_lo,
+                const char* unit) {
   const bool ok = (open_lo ? x > lo : x >= lo) && x <= hi;
   if (!ok) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "%s: %g is out of range, allowed %s%g, %g] %s", option, x,
                   open_lo ? "(" : "[", lo, hi, unit);
     throw io::InputError(buf);
+  }
+}
+
+// a replay is for watching: longer episodes would make files of gigabytes
+constexpr double kMaxReplayDuration = 3600.0;  // s
+
+void CheckWritable(const std::string& file) {
+  const std::filesystem::path p(file);
+  const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(dir)) {
+    throw io::InputError(file + ": cannot write: directory " + dir.string() + " does not exist");
   }
 }
 
@@ -46,28 +62,54 @@ int Run(const SimulateOptions& o) {
   // ---- check every input before simulating anything
   const model::RobotSpec spec = model::ResolveRobotSpec(o.robot);
   control::Controller controller = control::ResolveController(o.controller);
-  if (!o.permute.empty()) controller.permutation = control::ParsePermutation(o.permute, "--permute");
+  if (!o.permute.empty())
+    controller.permutation = control::ParsePermutation(o.permute, "--permute");
   CheckRange("--duration", o.duration, 0.0, 86400.0, true, "s");
   if (o.dt) CheckRange("--dt", *o.dt, 0.0, 0.02, true, "s");
   if (o.stride < 1) throw io::InputError("--trajectory-stride: must be >= 1");
-  if (!o.trajectory.empty()) {
-    const std::filesystem::path p(o.trajectory);
-    const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-    if (!std::filesystem::is_directory(dir)) {
-      throw io::InputError(o.trajectory + ": cannot write: directory " + dir.string() +
-                           " does not exist");
+  if (!o.trajectory.empty()) CheckWritable(o.trajectory);
+  if (!o.replay.empty()) {
+    CheckRange("--replay-fps", o.replay_fps, 0.0, 1000.0, true, "frames/s");
+    if (o.duration > kMaxReplayDuration) {
+      throw io::InputError("--replay: --duration " + io::Shortest(o.duration) +
+                           " s is too long for a replay, allowed up to " +
+                           io::Shortest(kMaxReplayDuration) + " s");
     }
+    CheckWritable(o.replay);
   }
   const model::Model model = model::Compile(spec, o.robot);
 
   sim::EpisodeSettings settings;
   settings.duration = o.duration;
   settings.dt = o.dt;
-  settings.record_stride = o.trajectory.empty() ? 0 : o.stride;
+  // a replay picks its frames from every step; the CSV takes every stride-th of them
+  const bool record = !o.trajectory.empty() || !o.replay.empty();
+  settings.record_stride = !o.replay.empty() ? 1 : o.trajectory.empty() ? 0 : o.stride;
   std::vector<sim::Sample> samples;
   const sim::EpisodeResult r =
-      sim::RunEpisode(model, controller, settings, o.trajectory.empty() ? nullptr : &samples);
-  if (!o.trajectory.empty()) io::WriteFileAtomically(o.trajectory, sim::TrajectoryCsv(samples));
+      sim::RunEpisode(model, controller, settings, record ? &samples : nullptr);
+  size_t replay_frames = 0;
+  if (!o.replay.empty() && !samples.empty()) {
+    sim::ReplayOptions ro;
+    ro.fps = o.replay_fps;
+    ro.robot = o.robot;
+    ro.controller = o.controller;
+    ro.title = o.controller + " on " + o.robot;
+    if (controller.permutation != control::kIdentityPermutation) {
+      ro.title += ", motors " + PermutationText(controller.permutation);
+    }
+    const sim::Replay replay = sim::MakeReplay(model, samples, r, ro);
+    replay_frames = replay.frames.size();
+    io::WriteFileAtomically(o.replay, sim::ToJson(replay));
+  }
+  if (!o.trajectory.empty()) {
+    if (settings.record_stride != o.stride) {
+      std::vector<sim::Sample> strided;
+      for (size_t i = 0; i < samples.size(); i += o.stride) strided.push_back(samples[i]);
+      samples.swap(strided);
+    }
+    io::WriteFileAtomically(o.trajectory, sim::TrajectoryCsv(samples));
+  }
 
   if (o.json) {
     nlohmann::ordered_json j;
@@ -95,6 +137,10 @@ int Run(const SimulateOptions& o) {
     const auto& p = r.frame_final.position;
     j["end_position_m"] = {p.x(), p.y(), p.z()};
     if (!o.trajectory.empty()) j["trajectory"] = o.trajectory;
+    if (!o.replay.empty()) {
+      j["replay"] = o.replay;
+      j["replay_frames"] = replay_frames;
+    }
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("robot       %s (%s)\n", o.robot.c_str(), spec.name.c_str());
@@ -108,9 +154,10 @@ int Run(const SimulateOptions& o) {
       std::printf("speed       %.3f m/min\n", r.speed);
       std::printf("heading     %.1f deg (direction of travel), frame yaw %+.1f deg\n", r.heading,
                   r.yaw);
-      std::printf("contact     frame on ground %.1f %%, airborne %.1f %%, sphere on ground %.1f %%\n",
-                  100 * r.frame_contact_fraction, 100 * r.airborne_fraction,
-                  100 * r.sphere_ground_fraction);
+      std::printf(
+          "contact     frame on ground %.1f %%, airborne %.1f %%, sphere on ground %.1f %%\n",
+          100 * r.frame_contact_fraction, 100 * r.airborne_fraction,
+          100 * r.sphere_ground_fraction);
       std::printf("max hop     %.2f cm\n", r.max_hop * 100.0);
       if (r.solver_warnings > 0) {
         std::printf("solver      %ld recoverable ODE warnings (e.g. LCP internal error)\n",
@@ -121,6 +168,12 @@ int Run(const SimulateOptions& o) {
     }
     if (!o.trajectory.empty()) {
       std::printf("trajectory  %s (%zu rows)\n", o.trajectory.c_str(), samples.size());
+    }
+    if (!o.replay.empty() && replay_frames > 0) {
+      std::printf("replay      %s (%zu frames; tetrabot view %s -o page.html)\n", o.replay.c_str(),
+                  replay_frames, o.replay.c_str());
+    } else if (!o.replay.empty()) {
+      std::printf("replay      not written: the simulation failed before t = 0\n");
     }
   }
   return r.healthy() ? kExitOk : kExitUnhealthy;
@@ -145,6 +198,10 @@ void AddSimulate(CLI::App& app, Action& action) {
       ->capture_default_str();
   sub->add_option("--permute", opts->permute,
                   "motor i is driven by controller channel P[i], e.g. 0,2,3,1");
+  sub->add_option("--replay", opts->replay,
+                  "write a replay (JSON) of the episode for `tetrabot view` to this file");
+  sub->add_option("--replay-fps", opts->replay_fps, "frames per simulated second in the replay")
+      ->capture_default_str();
   sub->add_flag("--json", opts->json, "print the result as JSON");
   sub->callback([opts, &action] { action = [opts] { return Run(*opts); }; });
 }

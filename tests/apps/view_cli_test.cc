@@ -1,0 +1,132 @@
+// End-to-end tests of `simulate --replay` and `tetrabot view`: the replay
+// file, the self-contained page, and the bad-input contract (exit 2, one
+// line, nothing written). The page in a real browser: tests/web.
+#include "cli_fixture.h"
+
+namespace tetrabot_cli_test {
+namespace {
+
+class ViewCliTest : public CliTest {
+ protected:
+  // simulate the demo for `seconds` with --replay `name`; expects success
+  std::string Replay(const std::string& name, const std::string& seconds = "1",
+                     std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"simulate", "--controller", "demo", "--duration",
+                                  seconds,    "--replay",     name,   "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, 0) << Describe(r);
+    EXPECT_EQ(r.err, "");
+    return r.out;
+  }
+
+  // `args` must fail as bad input naming every string in `must_name`, and
+  // leave the directory as it was
+  void ExpectRefused(const std::vector<std::string>& args,
+                     const std::vector<std::string>& must_name) {
+    const std::set<std::string> before = Listing();
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    EXPECT_EQ(r.out, "") << Describe(r);
+    ExpectOneLine(r.err);
+    for (const auto& s : must_name) {
+      EXPECT_NE(r.err.find(s), std::string::npos) << "stderr should name '" << s << "': " << r.err;
+    }
+    EXPECT_EQ(Listing(), before) << "files written or left behind";
+  }
+};
+
+TEST_F(ViewCliTest, SimulateWritesAVersionedReplay) {
+  const std::string out = Replay("a.replay.json");
+  EXPECT_EQ(JsonRaw(out, "replay"), "\"a.replay.json\"");
+  EXPECT_EQ(JsonNumber(out, "replay_frames"), 61);  // 1 s at 60 frames/s, both ends
+  const std::string text = ReadFile(dir_ / "a.replay.json");
+  EXPECT_EQ(text.rfind(R"({"format":"tetrabot-replay","version":[1,0],)", 0), 0u)
+      << text.substr(0, 80);
+  EXPECT_NE(text.find(R"("controller":"demo")"), std::string::npos);
+  EXPECT_NE(text.find(R"("frames":{"count":61,)"), std::string::npos);
+  // the text output says where it went
+  const RunResult r = Run({"simulate", "--controller", "demo", "--duration", "0.5", "--replay",
+                           "b.replay.json", "--replay-fps", "30"});
+  EXPECT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("replay      b.replay.json (16 frames"), std::string::npos) << r.out;
+}
+
+TEST_F(ViewCliTest, AReplayDoesNotChangeTheTrajectoryCsv) {
+  const RunResult a = Run({"simulate", "--controller", "demo", "--duration", "0.5", "--trajectory",
+                           "a.csv", "--trajectory-stride", "7"});
+  ASSERT_EQ(a.exit_code, 0) << Describe(a);
+  Replay("r.replay.json", "0.5", {"--trajectory", "b.csv", "--trajectory-stride", "7"});
+  const std::string csv = ReadFile(dir_ / "a.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 72);  // header, steps 0, 7, ..., 497
+  EXPECT_EQ(ReadFile(dir_ / "b.csv"), csv);
+}
+
+TEST_F(ViewCliTest, ViewWritesOneSelfContainedPage) {
+  Replay("a.replay.json");
+  const RunResult r = Run({"view", "a.replay.json", "-o", "a.html"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("wrote a.html"), std::string::npos) << r.out;
+  const std::string page = ReadFile(dir_ / "a.html");
+  EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(page.find("<title>Tetrabot: demo on default</title>"), std::string::npos);
+  // the replay is inside, as JSON, and nothing is loaded from elsewhere
+  EXPECT_NE(page.find(R"({"format":"tetrabot-replay","version":[1,0],)"), std::string::npos);
+  EXPECT_EQ(page.find("<script src"), std::string::npos);
+  EXPECT_EQ(page.find("<link"), std::string::npos);
+  EXPECT_EQ(page.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(page.find("href=\"http"), std::string::npos);
+  EXPECT_LT(page.size(), 3'000'000u);
+  EXPECT_EQ(Listing(), (std::set<std::string>{"a.replay.json", "a.html"}));
+}
+
+TEST_F(ViewCliTest, CompareEmbedsEveryReplay) {
+  Replay("a.replay.json");
+  Replay("b.replay.json", "1", {"--permute", "0,2,3,1"});
+  const RunResult r = Run({"view", "--compare", "a.replay.json", "b.replay.json", "-o", "c.html"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string page = ReadFile(dir_ / "c.html");
+  size_t blocks = 0;
+  for (size_t at = page.find("class=\"tetrabot-replay\""); at != std::string::npos;
+       at = page.find("class=\"tetrabot-replay\"", at + 1)) {
+    ++blocks;
+  }
+  EXPECT_EQ(blocks, 2u);
+  EXPECT_NE(page.find("demo on default vs demo on default, motors 0,2,3,1"), std::string::npos);
+}
+
+TEST_F(ViewCliTest, BadInputWritesNothing) {
+  Replay("a.replay.json");
+  Write("demo.controller.json", DemoController());
+  std::string newer = ReadFile(dir_ / "a.replay.json");
+  newer.replace(newer.find("\"version\":[1,0]"), 15, "\"version\":[2,0]");
+  Write("newer.replay.json", newer);
+  Write("broken.replay.json", "{\"format\":\"tetrabot-replay\",\"version\":[1,0]");
+  ExpectRefused({"view", "missing.replay.json", "-o", "x.html"}, {"missing.replay.json"});
+  ExpectRefused({"view", "demo.controller.json", "-o", "x.html"},
+                {"demo.controller.json", "not a tetrabot replay"});
+  ExpectRefused({"view", "newer.replay.json", "-o", "x.html"},
+                {"newer.replay.json", "version 2.0", "1.x"});
+  ExpectRefused({"view", "broken.replay.json", "-o", "x.html"}, {"broken.replay.json"});
+  ExpectRefused({"view", "a.replay.json", "-o", "no/such/dir/x.html"}, {"no/such/dir"});
+  ExpectRefused({"view", "a.replay.json", "a.replay.json", "-o", "x.html"}, {"--compare"});
+  ExpectRefused({"view", "--compare", "a.replay.json", "-o", "x.html"}, {"--compare"});
+  ExpectRefused({"view", "--compare", "a.replay.json", "newer.replay.json", "-o", "x.html"},
+                {"newer.replay.json"});
+  ExpectRefused({"view", "a.replay.json"}, {"--out"});
+}
+
+TEST_F(ViewCliTest, SimulateRefusesABadReplayRequestBeforeSimulating) {
+  ExpectRefused({"simulate", "--controller", "demo", "--replay", "no/dir/a.replay.json",
+                 "--trajectory", "t.csv"},
+                {"no/dir/a.replay.json", "does not exist"});
+  ExpectRefused(
+      {"simulate", "--controller", "demo", "--replay", "a.replay.json", "--replay-fps", "0"},
+      {"--replay-fps", "(0, 1000]"});
+  ExpectRefused(
+      {"simulate", "--controller", "demo", "--replay", "a.replay.json", "--duration", "7200"},
+      {"--replay", "3600"});
+}
+
+}  // namespace
+}  // namespace tetrabot_cli_test
