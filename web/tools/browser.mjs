@@ -1,0 +1,123 @@
+// Shared by the browser tests (tests/web), the load benchmark (bench) and the
+// screenshot script (web/tools/screenshots.mjs): headless Debian chromium
+// driven by playwright-core from a build directory's node_modules, with no
+// network, and a small PNG decoder for pixel checks.
+import { createRequire } from 'node:module';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import zlib from 'node:zlib';
+
+export const CHROMIUM_FLAGS = [
+  '--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+  // WebGL without a GPU: SwiftShader through ANGLE
+  '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+];
+
+// Command-line options "--name value" as an object.
+export function parseArgs(argv) {
+  const out = {};
+  for (let i = 0; i < argv.length; ++i) {
+    if (!argv[i].startsWith('--')) throw new Error(`unexpected argument ${argv[i]}`);
+    out[argv[i].slice(2)] = argv[i + 1];
+    ++i;
+  }
+  return out;
+}
+
+// playwright-core from a build directory (`cmake` installs web/'s packages into BUILD/web).
+export function loadPlaywright(buildDir) {
+  const require = createRequire(path.join(path.resolve(buildDir), 'web', 'node_modules', 'x.js'));
+  return require('playwright-core');
+}
+
+// A fresh chromium with an empty profile; close() removes the profile.
+export async function launch(buildDir, chromiumPath = '/usr/bin/chromium') {
+  const { chromium } = loadPlaywright(buildDir);
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'tetrabot-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: chromiumPath,
+    headless: true,
+    args: CHROMIUM_FLAGS,
+    viewport: { width: 1000, height: 640 },
+  });
+  return {
+    context,
+    async close() {
+      await context.close();
+      fs.rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+// A page that records console errors, page errors and every request; every
+// request other than the page's own file is aborted.
+export async function openPage(context, file) {
+  const url = 'file://' + path.resolve(file);
+  const page = await context.newPage();
+  const log = { errors: [], requests: [] };
+  page.on('console', (m) => { if (m.type() === 'error') log.errors.push(m.text()); });
+  page.on('pageerror', (e) => log.errors.push(String(e)));
+  page.on('request', (r) => log.requests.push(r.url()));
+  await page.route('**/*', (route) =>
+    route.request().url() === url ? route.continue() : route.abort());
+  return { page, url, log };
+}
+
+// Waits until the viewer has started (or shown an error).
+export async function waitForViewer(page, timeout = 20000) {
+  await page.waitForFunction(
+    () => window.tetrabotViewer && (window.tetrabotViewer.ready || window.tetrabotViewer.error),
+    null, { timeout });
+  return page.evaluate(() => ({ ready: window.tetrabotViewer.ready, error: window.tetrabotViewer.error }));
+}
+
+// Decodes an 8-bit RGB or RGBA, non-interlaced PNG (what chromium writes).
+export function decodePng(buf) {
+  let at = 8;
+  let width = 0, height = 0, channels = 0;
+  const idat = [];
+  while (at < buf.length) {
+    const len = buf.readUInt32BE(at);
+    const type = buf.toString('ascii', at + 4, at + 8);
+    const data = buf.subarray(at + 8, at + 8 + len);
+    if (type === 'IHDR') {
+      width = data.readUInt32BE(0);
+      height = data.readUInt32BE(4);
+      const colourType = data[9];
+      if (data[8] !== 8 || data[12] !== 0 || (colourType !== 2 && colourType !== 6)) {
+        throw new Error('decodePng: only 8-bit RGB(A) non-interlaced');
+      }
+      channels = colourType === 6 ? 4 : 3;
+    } else if (type === 'IDAT') {
+      idat.push(data);
+    }
+    at += 12 + len;
+  }
+  const raw = zlib.inflateSync(Buffer.concat(idat));
+  const stride = width * channels;
+  const px = Buffer.alloc(height * stride);
+  for (let y = 0; y < height; ++y) {
+    const filter = raw[y * (stride + 1)];
+    const src = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    const row = px.subarray(y * stride, (y + 1) * stride);
+    const up = y > 0 ? px.subarray((y - 1) * stride, y * stride) : Buffer.alloc(stride);
+    for (let x = 0; x < stride; ++x) {
+      const a = x >= channels ? row[x - channels] : 0;
+      const b = up[x];
+      const c = x >= channels ? up[x - channels] : 0;
+      let v = src[x];
+      if (filter === 1) v += a;
+      else if (filter === 2) v += b;
+      else if (filter === 3) v += (a + b) >> 1;
+      else if (filter === 4) {
+        const p = a + b - c;
+        const pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
+        v += pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      }
+      row[x] = v & 255;
+    }
+  }
+  return { width, height, channels, pixels: px };
+}
