@@ -19,6 +19,7 @@ void AddSimulate(CLI::App& app, Action& action);
 void AddRobot(CLI::App& app, Action& action);
 void AddEvolve(CLI::App& app, Action& action);
 void AddAnalyze(CLI::App& app, Action& action);
+void AddView(CLI::App& app, Action& action);
 void AddExperiment(CLI::App& app, Action& action);
 void AddReport(CLI::App& app, Action& action);
 
