@@ -70,6 +70,7 @@ add_library(tetrabot
   src/control/controller_io.cc
   src/sim/episode.cc
   src/sim/trajectory.cc
+  src/sim/replay.cc
   src/sim/ode/ode_backend.cc
   src/optimise/config.cc
   src/optimise/problem.cc
@@ -104,6 +105,61 @@ target_link_libraries(tetrabot
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE tetrabot_warnings PkgConfig::ODE yaml-cpp TBB::tbb)
 
+# ---- the 3D viewer (web/): npm packages installed from the lock file into this
+# build directory (never into the source tree, so two build directories do not
+# race), bundled by esbuild into one script, embedded into tetrabot_viewer.
+# Only tetrabot_viewer and what links it (the CLI) need npm.
+find_program(TETRABOT_NPM npm)
+find_program(TETRABOT_NODE node)
+if(NOT TETRABOT_NPM OR NOT TETRABOT_NODE)
+  message(FATAL_ERROR "node and npm not found: run scripts/setup (Debian packages nodejs npm)")
+endif()
+set(TETRABOT_WEB_BUILD ${CMAKE_CURRENT_BINARY_DIR}/web)
+set(TETRABOT_WEB_MODULES ${TETRABOT_WEB_BUILD}/node_modules)
+file(MAKE_DIRECTORY ${TETRABOT_WEB_BUILD})
+set(TETRABOT_NPM_STAMP ${TETRABOT_WEB_BUILD}/npm-ci.stamp)
+add_custom_command(
+  OUTPUT ${TETRABOT_NPM_STAMP}
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/web/package.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/web/package-lock.json ${TETRABOT_WEB_BUILD}
+  COMMAND ${TETRABOT_NPM} ci --ignore-scripts --prefer-offline --no-audit --no-fund
+          --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E touch ${TETRABOT_NPM_STAMP}
+  WORKING_DIRECTORY ${TETRABOT_WEB_BUILD}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/package.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/web/package-lock.json
+  COMMENT "Installing the viewer's npm packages (web/package-lock.json)" VERBATIM)
+file(GLOB TETRABOT_VIEWER_JS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/src/*.js)
+set(TETRABOT_VIEWER_BUNDLE ${TETRABOT_WEB_BUILD}/viewer.bundle.js)
+add_custom_command(
+  OUTPUT ${TETRABOT_VIEWER_BUNDLE}
+  COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${TETRABOT_WEB_MODULES} ${TETRABOT_NODE}
+          ${TETRABOT_WEB_MODULES}/esbuild/bin/esbuild ${CMAKE_CURRENT_SOURCE_DIR}/web/src/main.js
+          --bundle --format=iife --minify --target=es2020 --legal-comments=eof
+          --log-level=warning --outfile=${TETRABOT_VIEWER_BUNDLE}
+  DEPENDS ${TETRABOT_VIEWER_JS} ${TETRABOT_NPM_STAMP}
+  COMMENT "Bundling the viewer (web/src, three.js)" VERBATIM)
+set(TETRABOT_VIEWER_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_bundle.cc)
+add_custom_command(
+  OUTPUT ${TETRABOT_VIEWER_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DIN=${TETRABOT_VIEWER_BUNDLE} -DOUT=${TETRABOT_VIEWER_EMBEDDED}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake
+  DEPENDS ${TETRABOT_VIEWER_BUNDLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake
+  COMMENT "Embedding the viewer bundle" VERBATIM)
+add_library(tetrabot_viewer STATIC src/viewer/viewer.cc ${TETRABOT_VIEWER_EMBEDDED})
+target_link_libraries(tetrabot_viewer PUBLIC tetrabot PRIVATE tetrabot_warnings)
+
+# tetrabot report: reads run and experiment directories, writes pages (with
+# the viewer, so it links tetrabot_viewer)
+add_library(tetrabot_report STATIC
+  src/report/report.cc
+  src/report/document.cc
+  src/report/claims.cc
+  src/report/experiment_report.cc
+  src/report/run_report.cc
+)
+target_link_libraries(tetrabot_report PUBLIC tetrabot tetrabot_viewer PRIVATE tetrabot_warnings)
+
 add_executable(tetrabot_cli
   apps/tetrabot/main.cc
   apps/tetrabot/simulate.cc
@@ -113,10 +169,12 @@ add_executable(tetrabot_cli
   apps/tetrabot/analyze_rolling.cc
   apps/tetrabot/analyze_resonance.cc
   apps/tetrabot/analyze_power.cc
+  apps/tetrabot/view.cc
   apps/tetrabot/experiment.cc
+  apps/tetrabot/report.cc
 )
 set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
-target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_warnings CLI11::CLI11
+target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_viewer tetrabot_report tetrabot_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 
 if(TETRABOT_BUILD_TESTS)

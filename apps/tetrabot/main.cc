@@ -14,7 +14,9 @@ int main(int argc, char** argv) {
   tetrabot::cli::AddRobot(app, action);
   tetrabot::cli::AddEvolve(app, action);
   tetrabot::cli::AddAnalyze(app, action);
+  tetrabot::cli::AddView(app, action);
   tetrabot::cli::AddExperiment(app, action);
+  tetrabot::cli::AddReport(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

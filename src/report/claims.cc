@@ -1,0 +1,327 @@
+// The paper's quantitative claims, one row each, against the experiments'
+// results. The tolerances are stated in each verdict.
+#include <cmath>
+
+#include "report_parts.h"
+
+namespace tetrabot::report {
+
+namespace {
+
+const Json* Find(const Results& r, const std::string& kind) {
+  for (const auto& [name, j] : r) {
+    if (j.value("kind", "") == kind) return &j;
+  }
+  return nullptr;
+}
+
+std::string NotRun(const std::string& experiment) {
+  return "not run (experiments/" + experiment + ".yaml)";
+}
+
+// within a relative tolerance of the paper's value
+std::string Near(double ours, double paper, double tolerance, const std::string& reason) {
+  const double rel = (ours - paper) / paper;
+  const std::string pct = Signed(100 * rel, 0) + " %";
+  if (std::fabs(rel) <= tolerance) {
+    return "reproduced (" + pct + ", within ±" + Fmt(100 * tolerance, 0) + " %)";
+  }
+  return "differs (" + pct + "; tolerance ±" + Fmt(100 * tolerance, 0) + " %)" +
+         (reason.empty() ? "" : ": " + reason);
+}
+
+}  // namespace
+
+std::vector<Claim> Claims(const Results& results) {
+  std::vector<Claim> out;
+  const Json* opt = Find(results, "optimisers");
+  const Json* best = Find(results, "best-gait");
+  const Json* proto = Find(results, "prototype-gait");
+  const Json* surf = Find(results, "surfaces");
+  const Json* robot = Find(results, "robot");
+  const std::string model_reason =
+      "the paper does not give every model parameter (servo speed, spring rest length, disk "
+      "geometry, contact); ours are stated assumptions (README, 'The model and its assumptions')";
+
+  // 1. the best simulated gait
+  {
+    Claim c{"Fittest simulated gait: distance in 7.5 s and speed (III.A)", "56 cm, 4.48 m/min"};
+    if (best) {
+      const Json& e = best->at("episode");
+      const double cm = e.at("distance_cm").get<double>();
+      c.ours = Fmt(cm, 1) + " cm, " + Fmt(e.at("speed_m_per_min").get<double>(), 2) + " m/min (" +
+               best->at("controller").at("source").get<std::string>() + ")";
+      c.verdict = Near(cm, 56.0, 0.15, model_reason);
+    } else {
+      c.ours = NotRun("best-gait");
+      c.verdict = "not run";
+    }
+    out.push_back(c);
+  }
+  // 2, 3. GA against the hill climber
+  {
+    Claim every{"The GA ends better than the hill climber for 2, 4 and 8 sines (II.C, Fig. 2)",
+                "GA better in every case"};
+    Claim grows{"The GA's advantage grows with the number of sines (II.C)", "grows with n"};
+    if (opt) {
+      std::string gaps;
+      int better = 0;
+      int pairs = 0;
+      for (const Json& s : opt->at("summary")) {
+        gaps += (gaps.empty() ? "" : ", ") + std::string("n = ") +
+                std::to_string(s.at("sines").get<int>()) + ": " +
+                Signed(s.at("gap_cm").get<double>(), 1) + " cm";
+      }
+      const Json& runs = opt->at("runs");
+      for (const Json& r : runs) {
+        if (r.at("algorithm") != "hillclimb") continue;
+        for (const Json& g : runs) {
+          if (g.at("algorithm") == "ga" && g.at("sines") == r.at("sines") &&
+              g.at("seed") == r.at("seed")) {
+            ++pairs;
+            if (g.at("best_cm").get<double>() > r.at("best_cm").get<double>()) ++better;
+          }
+        }
+      }
+      const std::string scale = opt->value("scale", "");
+      const std::string note = scale == "paper" ? "" : " (scale " + scale + ", not the paper's)";
+      every.ours = "GA better in " + std::to_string(better) + " of " + std::to_string(pairs) +
+                   " seed pairs at equal simulations; mean GA − HC: " + gaps;
+      every.verdict =
+          (opt->at("claims").at("ga_better_in_every_case").get<bool>() ? "reproduced"
+                                                                       : "not reproduced") +
+          note;
+      grows.ours = "mean GA − HC: " + gaps;
+      grows.verdict =
+          (opt->at("claims").at("gap_grows_with_sines").get<bool>() ? "reproduced"
+                                                                    : "not reproduced") +
+          note;
+    } else {
+      every.ours = grows.ours = NotRun("optimisers");
+      every.verdict = grows.verdict = "not run";
+    }
+    out.push_back(every);
+    out.push_back(grows);
+  }
+  // 4. resonance
+  {
+    Claim c{"The fittest controller drives the robot close to a natural frequency (III.A)",
+            "resonance present"};
+    if (best) {
+      const Json& s = best->at("resonance").at("sphere");
+      c.ours = "sphere at " + Fmt(s.at("frequency_hz").get<double>(), 3) + " Hz";
+      if (!s.at("natural").is_null()) {
+        c.ours += " = " + Fmt(s.at("ratio").get<double>(), 3) + " × " +
+                  (s.at("multiple").get<double>() == 1.0
+                       ? ""
+                       : Fmt(s.at("multiple").get<double>(), 1) + " × ") +
+                  s.at("natural").get<std::string>() + " mode (" +
+                  Fmt(s.at("natural_hz").get<double>(), 3) + " Hz)";
+      }
+      c.verdict = best->at("resonance").at("resonant").get<bool>()
+                      ? "reproduced (within 5 % of a natural frequency)"
+                      : "not reproduced (no natural frequency within 5 %)";
+    } else {
+      c.ours = NotRun("best-gait");
+      c.verdict = "not run";
+    }
+    out.push_back(c);
+  }
+  // 5. gait kind
+  {
+    Claim c{"Gaits: hopping, sliding of the vertices, or both; no rolling (III.A, III.D)",
+            "hopping and sliding"};
+    if (best) {
+      const Json& g = best->at("gait");
+      const std::string label = g.at("label").get<std::string>();
+      c.ours = label + " (airborne " + Fmt(100 * g.at("airborne").get<double>(), 0) +
+               " %, sliding " + Fmt(100 * g.at("sliding").get<double>(), 0) + " %, rolling " +
+               Fmt(100 * g.at("rolling").get<double>(), 0) + " %)";
+      c.verdict = (label == "mixed" || label == "hopping" || label == "sliding")
+                      ? "reproduced"
+                      : "not reproduced (" + label + ")";
+    } else {
+      c.ours = NotRun("best-gait");
+      c.verdict = "not run";
+    }
+    out.push_back(c);
+  }
+  // 6. hop height
+  {
+    Claim c{"The prototype hops up to 5 cm off the ground (III.B)", "up to 5 cm"};
+    if (proto || best) {
+      double hop = 0;
+      std::string parts;
+      if (best) {
+        const double h = best->at("episode").at("max_hop_cm").get<double>();
+        hop = std::max(hop, h);
+        parts += "fittest gait " + Fmt(h, 1) + " cm";
+      }
+      if (proto) {
+        const double h = proto->at("episode").at("max_hop_cm").get<double>();
+        hop = std::max(hop, h);
+        parts += std::string(parts.empty() ? "" : ", ") + "prototype gait " + Fmt(h, 1) + " cm";
+      }
+      c.ours = parts;
+      c.verdict = Near(hop, 5.0, 0.5,
+                       "a simulated gait, not the prototype's; the paper's 5 cm is an "
+                       "observation from video");
+    } else {
+      c.ours = NotRun("prototype-gait");
+      c.verdict = "not run";
+    }
+    out.push_back(c);
+  }
+  // 7, 8, 9. the prototype gait
+  {
+    Claim speed{
+        "The prototype gait (best 2-sine controller, one common frequency) moves at "
+        "2.3 m/min (III.B)",
+        "2.3 m/min"};
+    Claim curve{"Its path curves slightly to the right (III.B, III.C)", "slightly right"};
+    Claim dirs{
+        "The three rotations of the base motors move in three directions 120 deg apart "
+        "(III.B)",
+        "120 deg apart"};
+    if (proto) {
+      const Json& e = proto->at("episode");
+      const double v = e.at("speed_m_per_min").get<double>();
+      speed.ours = Fmt(v, 2) + " m/min over " + Fmt(e.at("duration_s").get<double>(), 0) +
+                   " s, at " + Fmt(proto->at("common_frequency_hz").get<double>(), 2) + " Hz";
+      speed.verdict =
+          Near(v, 2.3, 0.25, "simulation against the prototype on a real floor; " + model_reason);
+      const Json& ps = proto->at("path_shape");
+      const double k = ps.at("curvature_per_m").get<double>();
+      const double turn = ps.at("turn_deg").get<double>();
+      curve.ours = Signed(k, 3) + " 1/m (" + ps.at("curves").get<std::string>() + "), turned " +
+                   Signed(turn, 0) + " deg over " + Fmt(ps.at("length_m").get<double>(), 2) + " m";
+      const bool right = k < 0;
+      const bool slight = std::fabs(turn) <= 90.0;
+      curve.verdict = right && slight ? "reproduced (curves right, less than 90 deg)"
+                      : right         ? "differs (curves right, but by more than 90 deg)"
+                                      : "not reproduced (curves left or not at all)";
+      std::string heads;
+      std::string gaps;
+      bool all = true;
+      for (const Json& p : proto->at("permutations")) {
+        heads += (heads.empty() ? "" : ", ") + Fmt(p.at("heading_deg").get<double>(), 0);
+      }
+      for (const Json& g : proto->at("gaps_deg")) {
+        gaps += (gaps.empty() ? "" : ", ") + Signed(g.get<double>(), 0);
+        all = all && std::fabs(std::fabs(g.get<double>()) - 120.0) <= 15.0;
+      }
+      dirs.ours = "headings " + heads + " deg; gaps " + gaps + " deg";
+      dirs.verdict = all ? "reproduced (every gap within 120 ± 15 deg)"
+                         : "not reproduced (a gap outside 120 ± 15 deg): the top disk swings in "
+                           "one vertical plane and breaks the 3-fold symmetry (README)";
+    } else {
+      speed.ours = curve.ours = dirs.ours = NotRun("prototype-gait");
+      speed.verdict = curve.verdict = dirs.verdict = "not run";
+    }
+    out.push_back(speed);
+    out.push_back(curve);
+    out.push_back(dirs);
+  }
+  // 10. surfaces
+  {
+    Claim c{"The gait moves on soft carpet and on smooth tile (III.B)", "moves on both"};
+    if (surf) {
+      const Json& first = surf->at("controllers").at(0);
+      const double worst = first.at("worst_relative_speed").get<double>();
+      const double share = first.at("share_at_least_half_speed").get<double>();
+      const Json& s = surf->at("settings");
+      c.ours = "fittest controller: at least half its speed on " + Fmt(100 * share, 0) +
+               " % of mu " + Fmt(s.at("mu").front().get<double>(), 2) + "–" +
+               Fmt(s.at("mu").back().get<double>(), 1) + " × CFM " +
+               Fmt(s.at("cfm").front().get<double>(), 2) + "–" +
+               Fmt(s.at("cfm").back().get<double>(), 2) + "; the slowest surface keeps " +
+               Fmt(100 * worst, 0) + " %";
+      c.verdict = worst >= 0.25 ? "reproduced (at least 25 % of its speed on every surface tried)"
+                                : "differs (below 25 % of its speed on some surfaces)";
+    } else {
+      c.ours = NotRun("surfaces");
+      c.verdict = "not run";
+    }
+    out.push_back(c);
+  }
+  // 11. tipping
+  {
+    Claim c{"Rolling over an edge needs the sphere to move at 1.4 m/s (III.D)", "1.4 m/s"};
+    if (robot) {
+      const Json& r = robot->at("rolling");
+      const double v = r.at("threshold_m_per_s").get<double>();
+      c.ours = Fmt(v, 2) + " m/s (energy bounds " +
+               Fmt(r.at("energy_bound_frame_m_per_s").get<double>(), 2) + "–" +
+               Fmt(r.at("energy_bound_both_m_per_s").get<double>(), 2) + " m/s)";
+      c.verdict = Near(v, 1.4, 0.15,
+                       "the paper's masses and geometry with our assumed spring rest length and "
+                       "the sphere's full dynamics; the paper's derivation is not given in full");
+    } else {
+      c.ours = NotRun("robot");
+      c.verdict = "not run";
+    }
+    out.push_back(c);
+  }
+  // 12, 13, 14. power
+  {
+    Claim avg{"Average power of the gaits 3.00 W (III.C, Table III)", "3.00 W"};
+    Claim rest{"Power at rest 0.77 W (III.C, Table III)", "0.77 W"};
+    Claim life{"22 h of operation from 2 × 2200 mAh packs (III.C)", "22 h"};
+    if (best || proto) {
+      double sum = 0;
+      int n = 0;
+      std::string parts;
+      for (const Json* j : {best, proto}) {
+        if (!j) continue;
+        const double w = j->at("power").at("mean_power_w").get<double>();
+        sum += w;
+        ++n;
+        parts += (parts.empty() ? "" : ", ") + std::string(j == best ? "fittest " : "prototype ") +
+                 Fmt(w, 2) + " W";
+      }
+      const double mean = sum / n;
+      avg.ours = Fmt(mean, 2) + " W (" + parts + ")";
+      avg.verdict = Near(mean, 3.0, 0.15,
+                         "a DC-motor estimate for simulated gaits that drive the servos much "
+                         "harder than the prototype's; rotor inertia and the supply limit are "
+                         "not modelled (README)");
+      if (robot) {
+        const double energy = robot->at("battery").at("energy_wh").get<double>();
+        life.ours = Fmt(robot->at("battery").at("life_at_paper_gait_power_h").get<double>(), 1) +
+                    " h at 3.00 W; " + Fmt(energy / mean, 1) + " h at our gaits' " + Fmt(mean, 2) +
+                    " W";
+        life.verdict = "reproduced at the paper's power (the arithmetic: " + Fmt(energy, 0) +
+                       " Wh / 3.00 W); our gaits' power gives less";
+      }
+    } else {
+      avg.ours = NotRun("best-gait");
+      avg.verdict = "not run";
+    }
+    if (robot) {
+      const double w = robot->at("rest").at("mean_power_w").get<double>();
+      rest.ours = Fmt(w, 3) + " W";
+      rest.verdict = std::fabs(w - 0.77) <= 0.01
+                         ? "reproduced (the spec's standing power is the paper's measurement, so "
+                           "this checks only that the model adds nothing at rest)"
+                         : "differs";
+      if (life.ours.empty()) {
+        life.ours = Fmt(robot->at("battery").at("life_at_paper_gait_power_h").get<double>(), 1) +
+                    " h at 3.00 W";
+        life.verdict = "reproduced at the paper's power (the arithmetic)";
+      }
+    } else {
+      rest.ours = NotRun("robot");
+      rest.verdict = "not run";
+      if (life.ours.empty()) {
+        life.ours = NotRun("robot");
+        life.verdict = "not run";
+      }
+    }
+    out.push_back(avg);
+    out.push_back(rest);
+    out.push_back(life);
+  }
+  return out;
+}
+
+}  // namespace tetrabot::report

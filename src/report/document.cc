@@ -1,0 +1,238 @@
+#include "document.h"
+
+namespace tetrabot::report {
+
+std::string EscapeHtml(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// `code` spans to <code>, the rest escaped
+std::string InlineHtml(const std::string& s) {
+  std::string out;
+  bool code = false;
+  std::string run;
+  for (char c : s) {
+    if (c == '`') {
+      out += EscapeHtml(run);
+      run.clear();
+      out += code ? "</code>" : "<code>";
+      code = !code;
+    } else {
+      run += c;
+    }
+  }
+  out += EscapeHtml(run);
+  if (code) out += "</code>";
+  return out;
+}
+
+std::string Cell(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') {
+      out += "\\|";
+    } else if (c == '\n') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// the SVG without its XML declaration, to inline in HTML
+std::string InlineSvg(const std::string& svg) {
+  const auto at = svg.find("<svg");
+  return at == std::string::npos ? svg : svg.substr(at);
+}
+
+constexpr const char* kStyle = R"(
+body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
+h1{font-size:1.7em;border-bottom:2px solid #ddd;padding-bottom:.2em}
+h2{font-size:1.35em;margin-top:2em;border-bottom:1px solid #eee}
+h3{font-size:1.1em;margin-top:1.5em}
+table{border-collapse:collapse;margin:.8em 0;font-size:.92em}
+th,td{border:1px solid #ccc;padding:.3em .6em;text-align:left;vertical-align:top}
+th{background:#f3f3f3}
+tr:nth-child(even) td{background:#fafafa}
+code,pre{font-family:ui-monospace,SFMono-Regular,Menlo,monospace;font-size:.9em;background:#f5f5f5}
+pre{padding:.6em;overflow-x:auto}
+figure{margin:1em 0}
+figcaption{font-size:.9em;color:#555}
+svg{max-width:100%;height:auto}
+td.v-reproduced{background:#e5f5e0!important}
+td.v-not-reproduced{background:#fde0dd!important}
+td.v-differs{background:#fff3cd!important}
+)";
+
+}  // namespace
+
+void Document::Heading(int level, const std::string& text) {
+  blocks_.push_back({Block::kHeading, level, text});
+}
+
+void Document::Paragraph(const std::string& text) {
+  blocks_.push_back({Block::kParagraph, 0, text});
+}
+
+void Document::Bullets(const std::vector<std::string>& items) {
+  Block b{Block::kBullets};
+  b.items = items;
+  blocks_.push_back(b);
+}
+
+void Document::Table(const std::vector<std::string>& header,
+                     const std::vector<std::vector<std::string>>& rows) {
+  Block b{Block::kTable};
+  b.items = header;
+  b.rows = rows;
+  blocks_.push_back(b);
+}
+
+void Document::Figure(const std::string& file, const std::string& svg, const std::string& caption) {
+  Block b{Block::kFigure, 0, caption, file};
+  blocks_.push_back(b);
+  files_.push_back({file, svg});
+}
+
+void Document::Html(const std::string& html, const std::string& markdown) {
+  blocks_.push_back({Block::kHtml, 0, html, markdown});
+}
+
+void Document::Code(const std::string& text) { blocks_.push_back({Block::kCode, 0, text}); }
+
+std::string Document::Markdown() const {
+  std::string out = "# " + title_ + "\n\n";
+  for (const Block& b : blocks_) {
+    switch (b.kind) {
+      case Block::kHeading:
+        out += std::string(static_cast<size_t>(b.level), '#') + " " + b.text + "\n\n";
+        break;
+      case Block::kParagraph:
+        out += b.text + "\n\n";
+        break;
+      case Block::kBullets:
+        for (const auto& i : b.items) out += "- " + i + "\n";
+        out += "\n";
+        break;
+      case Block::kTable: {
+        out += "|";
+        for (const auto& h : b.items) out += " " + Cell(h) + " |";
+        out += "\n|";
+        for (size_t i = 0; i < b.items.size(); ++i) out += "---|";
+        out += "\n";
+        for (const auto& r : b.rows) {
+          out += "|";
+          for (const auto& c : r) out += " " + Cell(c) + " |";
+          out += "\n";
+        }
+        out += "\n";
+        break;
+      }
+      case Block::kFigure:
+        out += "![" + b.text + "](" + b.extra + ")\n\n*" + b.text + "*\n\n";
+        break;
+      case Block::kHtml:
+        if (!b.extra.empty()) out += b.extra + "\n\n";
+        break;
+      case Block::kCode:
+        out += "```\n" + b.text + "\n```\n\n";
+        break;
+    }
+  }
+  return out;
+}
+
+std::string Document::Html() const {
+  std::string out = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  out +=
+      "<title>" + EscapeHtml(title_) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
+  out += "<h1>" + EscapeHtml(title_) + "</h1>\n";
+  for (const Block& b : blocks_) {
+    switch (b.kind) {
+      case Block::kHeading: {
+        const std::string h = "h" + std::to_string(b.level);
+        out += "<" + h + ">" + InlineHtml(b.text) + "</" + h + ">\n";
+        break;
+      }
+      case Block::kParagraph:
+        out += "<p>" + InlineHtml(b.text) + "</p>\n";
+        break;
+      case Block::kBullets:
+        out += "<ul>\n";
+        for (const auto& i : b.items) out += "<li>" + InlineHtml(i) + "</li>\n";
+        out += "</ul>\n";
+        break;
+      case Block::kTable: {
+        out += "<table>\n<tr>";
+        int verdict_col = -1;
+        for (size_t i = 0; i < b.items.size(); ++i) {
+          if (b.items[i] == "Verdict") verdict_col = static_cast<int>(i);
+          out += "<th>" + InlineHtml(b.items[i]) + "</th>";
+        }
+        out += "</tr>\n";
+        for (const auto& r : b.rows) {
+          out += "<tr>";
+          for (size_t i = 0; i < r.size(); ++i) {
+            std::string cls;
+            if (static_cast<int>(i) == verdict_col) {
+              for (const char* v : {"not reproduced", "reproduced", "differs"}) {
+                if (r[i].rfind(v, 0) == 0) {
+                  std::string name = v;
+                  for (char& ch : name) ch = ch == ' ' ? '-' : ch;
+                  cls = " class=\"v-" + name + "\"";
+                  break;
+                }
+              }
+            }
+            out += "<td" + cls + ">" + InlineHtml(r[i]) + "</td>";
+          }
+          out += "</tr>\n";
+        }
+        out += "</table>\n";
+        break;
+      }
+      case Block::kFigure:
+        for (const File& f : files_) {
+          if (f.name == b.extra) {
+            out += "<figure>" + InlineSvg(f.text) + "<figcaption>" + InlineHtml(b.text) +
+                   " (<code>" + EscapeHtml(b.extra) + "</code>)</figcaption></figure>\n";
+          }
+        }
+        break;
+      case Block::kHtml:
+        out += b.text + "\n";
+        break;
+      case Block::kCode:
+        out += "<pre>" + EscapeHtml(b.text) + "</pre>\n";
+        break;
+    }
+  }
+  out += "</body>\n</html>\n";
+  return out;
+}
+
+}  // namespace tetrabot::report

@@ -1,0 +1,32 @@
+// The parts of `tetrabot report`, internal to src/report/.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "document.h"
+#include "tetrabot/report/report.h"
+
+namespace tetrabot::report {
+
+using Json = nlohmann::ordered_json;
+// result.json of each experiment, by experiment name
+using Results = std::map<std::string, Json>;
+
+std::string Fmt(double x, int decimals);
+std::string Signed(double x, int decimals);
+std::string MeanSd(const Json& stats, int decimals);  // {mean, sd, n}
+std::string Range(const Json& stats, int decimals);   // {min, max}
+
+// DIR/*/result.json, or DIR/result.json when DIR is one experiment's directory
+Results LoadResults(const std::string& dir);
+Document ExperimentReport(const std::string& dir, const Results& results);
+// one row per quantitative claim of the paper, whatever the results hold
+std::vector<Claim> Claims(const Results& results);
+
+bool IsRunDirectory(const std::string& dir);
+Document RunReport(const std::string& dir);
+
+}  // namespace tetrabot::report

@@ -1,0 +1,218 @@
+// The report of one evolve run directory: fitness history, convergence, the
+// best controller's motor signals, its path, and its gait in 3D.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "report_parts.h"
+#include "tetrabot/analysis/gait.h"
+#include "tetrabot/analysis/resonance.h"
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/io/files.h"
+#include "tetrabot/io/svg.h"
+#include "tetrabot/model/spec_io.h"
+#include "tetrabot/optimise/run.h"
+#include "tetrabot/sim/episode.h"
+#include "tetrabot/sim/replay.h"
+#include "tetrabot/viewer/viewer.h"
+
+namespace tetrabot::report {
+
+namespace fs = std::filesystem;
+
+bool IsRunDirectory(const std::string& dir) {
+  for (const char* f : {"config.yaml", "robot.yaml", "history.csv", "best.json"}) {
+    if (!fs::exists(fs::path(dir) / f)) return false;
+  }
+  return true;
+}
+
+namespace {
+
+struct Row {
+  int generation;
+  long long simulations;
+  double best, mean, median, worst, converged;
+};
+
+std::vector<Row> ReadHistory(const std::string& path) {
+  std::vector<Row> rows;
+  std::istringstream in(io::ReadTextFile(path));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    if (f.size() < 10) throw io::InputError(path + ": malformed history row: " + line);
+    try {
+      rows.push_back({std::stoi(f[0]), std::stoll(f[2]), std::stod(f[5]), std::stod(f[6]),
+                      std::stod(f[7]), std::stod(f[8]), std::stod(f[9])});
+    } catch (const std::exception&) {
+      throw io::InputError(path + ": malformed history row: " + line);
+    }
+  }
+  if (rows.empty()) throw io::InputError(path + ": no generations yet");
+  return rows;
+}
+
+}  // namespace
+
+Document RunReport(const std::string& dir) {
+  const optimise::EvolveConfig config = optimise::LoadRunConfig(dir);
+  const model::RobotSpec spec = model::LoadRobotSpec(dir + "/robot.yaml");
+  const model::Model m = model::Compile(spec, dir + "/robot.yaml");
+  const std::vector<Row> h = ReadHistory(dir + "/history.csv");
+  const std::string best_text = io::ReadTextFile(dir + "/best.json");
+  const control::Controller best = control::ParseController(best_text, dir + "/best.json");
+  Json result;
+  if (fs::exists(dir + "/result.json")) {
+    try {
+      result = Json::parse(io::ReadTextFile(dir + "/result.json"));
+    } catch (const nlohmann::json::exception& e) {
+      throw io::InputError(dir + "/result.json: malformed: " + std::string(e.what()));
+    }
+  }
+  const std::string name = fs::path(dir).lexically_normal().filename().string();
+  Document d("Tetrabot evolve run " + name);
+  const bool ga = config.algorithm == "ga";
+  d.Table(
+      {"quantity", "value"},
+      {{"algorithm", ga ? "genetic algorithm (population " + std::to_string(config.ga.population) +
+                              ", survivors " + std::to_string(config.ga.survivors) + ")"
+                        : "hill climber"},
+       {"sines per motor", std::to_string(config.sines_per_motor)},
+       {"seed", std::to_string(config.seed)},
+       {"robot", spec.name},
+       {"episode", Fmt(config.duration, 1) + " s"},
+       {"state", result.is_null() ? "running or killed (no result.json)"
+                                  : result.value("reason", "") +
+                                        (result.value("finished", false) ? "" : " (resumable)")},
+       {ga ? "generations" : "steps", std::to_string(h.back().generation)},
+       {"simulations", std::to_string(h.back().simulations)},
+       {"best", Fmt(h.back().best, 2) + " cm in " + Fmt(config.duration, 1) + " s"},
+       {"wall time",
+        result.is_null() ? "" : Fmt(result.value("elapsed_s", 0.0) / 60, 1) + " min"}});
+
+  // fitness history
+  {
+    io::Plot p;
+    p.title = "Fitness per generation";
+    p.x_label = ga ? "generation" : "step";
+    p.y_label = "distance in " + Fmt(config.duration, 1) + " s (cm)";
+    io::PlotSeries b{"best"}, mean{"mean"}, worst{"worst"};
+    for (const Row& r : h) {
+      b.x.push_back(r.generation);
+      b.y.push_back(r.best);
+      mean.x.push_back(r.generation);
+      mean.y.push_back(r.mean);
+      worst.x.push_back(r.generation);
+      worst.y.push_back(r.worst);
+    }
+    p.series = {b, mean, worst};
+    d.Heading(2, "Fitness history");
+    d.Figure("figures/fitness.svg", io::ToSvg(p),
+             "Best, mean and worst fitness of each generation (healthy individuals)");
+    if (ga) {
+      io::Plot q;
+      q.title = "Converged genes";
+      q.x_label = "generation";
+      q.y_label = "share of genes converged";
+      io::PlotSeries c{"converged"};
+      for (const Row& r : h) {
+        c.x.push_back(r.generation);
+        c.y.push_back(r.converged);
+      }
+      q.series = {c};
+      q.markers = {};
+      d.Figure("figures/convergence.svg", io::ToSvg(q),
+               "Share of gene positions where " + Fmt(100 * config.ga.convergence_share, 0) +
+                   " % of the population share one value");
+    }
+  }
+
+  // the best controller's motor signals over one period of its slowest drive
+  {
+    double period = 0;
+    for (int i = 0; i < model::kMotors; ++i) {
+      const analysis::TermDrive t = analysis::LargestTerm(best, i);
+      if (t.frequency_hz > 0) period = std::max(period, 1.0 / t.frequency_hz);
+    }
+    period = std::clamp(period > 0 ? period : 1.0, 0.2, 3.0);
+    io::Plot p;
+    p.title = "Motor set points of the best controller";
+    p.x_label = "t (s)";
+    p.y_label = "set point (rad)";
+    for (int i = 0; i < model::kMotors; ++i) {
+      io::PlotSeries s{"motor " + std::to_string(i)};
+      for (int k = 0; k <= 400; ++k) {
+        const double t = period * k / 400.0;
+        s.x.push_back(t);
+        s.y.push_back(best.SetPoint(i, t));
+      }
+      p.series.push_back(s);
+    }
+    d.Heading(2, "The best controller");
+    d.Figure("figures/motors.svg", io::ToSvg(p),
+             "Set points x(t) of equation (5) over " + Fmt(period, 3) +
+                 " s (the longest period among the motors' largest terms)");
+    std::vector<std::vector<std::string>> terms;
+    const int n = best.sines_per_motor;
+    for (int i = 0; i < model::kMotors; ++i) {
+      for (int t = 0; t < n; ++t) {
+        const auto g = [&](int p) { return best.genome[control::GeneIndex(n, i, t, p)]; };
+        terms.push_back({std::to_string(i), std::to_string(t), Fmt(g(control::kOffset), 3),
+                         Fmt(g(control::kAmplitude), 3),
+                         Fmt(g(control::kFrequency) / (2 * 3.14159265358979323846), 3),
+                         Fmt(g(control::kPhase), 3)});
+      }
+    }
+    d.Table({"motor", "term", "A offset (rad)", "B amplitude (rad)", "C frequency (Hz)",
+             "D phase (rad)"},
+            terms);
+  }
+
+  // its episode: path, gait and the 3D replay
+  {
+    sim::EpisodeSettings s;
+    s.duration = config.duration;
+    s.record_stride = 1;
+    std::vector<sim::Sample> samples;
+    const sim::EpisodeResult r = sim::RunEpisode(m, best, s, &samples);
+    const analysis::GaitShares g = analysis::ClassifyGait(m, samples);
+    d.Heading(2, "Its gait");
+    d.Paragraph(std::string(r.healthy() ? "Healthy" : "UNHEALTHY (" + r.reason + ")") + ": " +
+                Fmt(r.distance * 100, 2) + " cm in " + Fmt(r.duration, 1) + " s (" +
+                Fmt(r.speed, 2) + " m/min), heading " + Fmt(r.heading, 1) + " deg; gait " +
+                g.label + ": airborne " + Fmt(100 * g.airborne, 1) + " %, sliding " +
+                Fmt(100 * g.sliding, 1) + " %, resting " + Fmt(100 * g.resting, 1) +
+                " %; highest hop " + Fmt(r.max_hop * 100, 2) + " cm.");
+    io::Plot p;
+    p.title = "Path of the best gait (top view)";
+    p.x_label = "x (m)";
+    p.y_label = "y (m)";
+    p.equal_axes = true;
+    io::PlotSeries path{"frame centre"};
+    for (size_t i = 0; i < samples.size(); i += 10) {
+      path.x.push_back(samples[i].frame.position.x() - samples.front().frame.position.x());
+      path.y.push_back(samples[i].frame.position.y() - samples.front().frame.position.y());
+    }
+    p.series = {path};
+    d.Figure("figures/path.svg", io::ToSvg(p), "Top view of the frame centre's path");
+    sim::ReplayOptions ro;
+    ro.title = "best of " + name;
+    ro.robot = dir + "/robot.yaml";
+    ro.controller = dir + "/best.json";
+    const std::string replay = sim::ReplayJson(m, samples, r, ro);
+    d.Heading(2, "3D replay");
+    d.Html(viewer::EmbedHtml({replay}, "replay"),
+           "The 3D replay of this gait is in report.html (open it in a browser; it works "
+           "offline).");
+  }
+  return d;
+}
+
+}  // namespace tetrabot::report
