@@ -33,6 +33,11 @@ endif()
 add_library(tetrabot_warnings INTERFACE)
 target_compile_options(tetrabot_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${TETRABOT_WERROR}>:-Werror>)
+# GCC 12 warns -Wrestrict inside std::string for "literal" + std::string at -O3
+# (a false positive: GCC bugs 105329, 105651, fixed in 13)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(tetrabot_warnings INTERFACE -Wno-restrict)
+endif()
 if(TETRABOT_SANITIZE)
   target_compile_options(tetrabot_warnings INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

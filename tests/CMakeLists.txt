@@ -18,13 +18,14 @@ add_executable(tetrabot_tests
   analysis/rolling_test.cc
   analysis/resonance_test.cc
   analysis/power_test.cc
+  analysis/gait_test.cc
   io/svg_test.cc
 )
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)
 
 # end-to-end tests of the CLI binary (exit codes, messages, files)
-add_executable(tetrabot_cli_tests apps/cli_test.cc apps/view_cli_test.cc)
+add_executable(tetrabot_cli_tests apps/cli_test.cc apps/view_cli_test.cc apps/experiment_cli_test.cc)
 target_link_libraries(tetrabot_cli_tests PRIVATE tetrabot_warnings GTest::gtest_main)
 target_compile_definitions(tetrabot_cli_tests PRIVATE
   TETRABOT_CLI="$<TARGET_FILE:tetrabot_cli>"

@@ -77,10 +77,12 @@ Json MatchJson(double f, const std::vector<analysis::NaturalFrequency>& natural)
 
 Json RunBestGait(Context& c) {
   const Experiment& e = c.experiment;
-  const ResolvedController rc = ResolveRef(c, e.Controller("controller"));
+  const ControllerRef ref = e.Controller("controller");
   // the resonance analysis leaves out a 2 s transient and needs 1 s more
   const double duration = e.Number("duration", 3.5, 3600);
   const double power_duration = e.Number("power_duration", 1, 3600);
+  if (c.check_only) return Json();
+  const ResolvedController rc = ResolveRef(c, ref);
   c.board.Begin(e.name, 3);
 
   c.board.Set("episode", "simulating");
@@ -139,11 +141,13 @@ Json RunBestGait(Context& c) {
 
 Json RunPrototypeGait(Context& c) {
   const Experiment& e = c.experiment;
-  const ResolvedController rc = ResolveRef(c, e.Controller("controller"));
+  const ControllerRef ref = e.Controller("controller");
   const double duration = e.Number("duration", 1, 3600);
   const double step_hz = e.Number("frequency_step_hz", 0.001, 10);
   const double window = e.Number("window_s", 0.1, 600);
   const double power_duration = e.Number("power_duration", 1, 3600);
+  if (c.check_only) return Json();
+  const ResolvedController rc = ResolveRef(c, ref);
   c.board.Begin(e.name, 5);
 
   // one common frequency: the amplitude-weighted mean of every term's

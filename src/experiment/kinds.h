@@ -46,6 +46,9 @@ struct Context {
   const std::atomic<bool>* interrupt = nullptr;
   ProgressBoard& board;
   model::Model model;
+  // read and check the settings only, then return (before anything is run or
+  // written): every file is checked before the first experiment starts
+  bool check_only = false;
   bool Interrupted() const { return interrupt != nullptr && interrupt->load(); }
 };
 

@@ -89,6 +89,7 @@ Json RunOptimisers(Context& c) {
   base.hillclimb.patience = e.Integer("patience", 1, 100000000);
   base.cache_capacity = e.Integer("cache", 0, 100000000);
   optimise::Validate(base, e.file + ": settings");
+  if (c.check_only) return Json();
 
   // GA runs first, the longest (most sines) first; each hill climber after its GA run
   std::vector<Unit> units;

@@ -10,6 +10,9 @@ namespace tetrabot::experiment {
 Json RunRobot(Context& c) {
   const Experiment& e = c.experiment;
   const double gait_power = e.Number("paper_gait_power_w", 0, 1000);
+  const int directions = e.Integer("rolling_directions", 4, 3600);
+  const double rest_duration = e.Number("power_duration", 1, 3600);
+  if (c.check_only) return Json();
   c.board.Begin(e.name, 3);
   c.board.Set("modes", "natural frequencies");
   const std::vector<analysis::NaturalFrequency> natural =
@@ -23,14 +26,14 @@ Json RunRobot(Context& c) {
 
   c.board.Set("rolling", "tipping threshold");
   analysis::RollingOptions ro;
-  ro.directions = e.Integer("rolling_directions", 4, 3600);
+  ro.directions = directions;
   const analysis::RollingResult roll = analysis::AnalyzeRolling(c.model, ro);
   c.board.Done("rolling");
   if (c.Interrupted()) throw Interrupted{};
 
   c.board.Set("rest", "power at rest");
   analysis::PowerOptions po;
-  po.duration = e.Number("power_duration", 1, 3600);
+  po.duration = rest_duration;
   const analysis::PowerResult rest =
       analysis::AnalyzePower(c.model, control::ZeroController(1), po);
   c.board.Done("rest");

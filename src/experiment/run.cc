@@ -275,7 +275,18 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
                          dir.string() + " (" + prov.value("scale", "") + ")");
       }
     }
-    model::Compile(model::ResolveRobotSpec(e.robot), e.file + ": robot " + e.robot);
+    // the kind's settings, read as the run will read them
+    ProgressBoard quiet(false);
+    Context check{e,
+                  dir.string(),
+                  out,
+                  1,
+                  nullptr,
+                  quiet,
+                  model::Compile(model::ResolveRobotSpec(e.robot), e.file + ": robot " + e.robot)};
+    check.check_only = true;
+    RunKind(check);
+    e.CheckAllUsed();
   }
   if (fs::exists(out) && !fs::is_directory(out)) {
     throw InputError("--out: " + out + " is not a directory");

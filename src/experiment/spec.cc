@@ -29,9 +29,12 @@ std::string Where(const std::string& file, const YAML::Node& node) {
   return m.line < 0 ? file : file + ":" + std::to_string(m.line + 1);
 }
 
-std::string Range(double lo, double hi) {
-  return "[" + io::Shortest(lo) + ", " + io::Shortest(hi) + "]";
+std::string Plain(double x) {
+  if (x == std::floor(x) && std::fabs(x) < 1e15) return std::to_string(static_cast<long long>(x));
+  return io::Shortest(x);
 }
+
+std::string Range(double lo, double hi) { return "[" + Plain(lo) + ", " + Plain(hi) + "]"; }
 
 // A file path relative to the experiment file, or a built-in name as it is.
 std::string Resolve(const std::string& name, const std::string& file, bool builtin) {
@@ -248,15 +251,25 @@ Experiment ParseExperiment(const std::string& text, const std::string& path,
   return e;
 }
 
+void Experiment::CheckAllUsed() const {
+  std::string allowed;
+  for (const auto& k : used_) allowed += (allowed.empty() ? "" : ", ") + k;
+  for (const auto& [k, v] : settings) {
+    if (!used_.count(k)) {
+      throw InputError(file + ": settings." + k + ": unknown key for kind " + kind + ", allowed " +
+                       allowed);
+    }
+  }
+}
+
 Experiment LoadExperiment(const std::string& path, const std::string& scale) {
   return ParseExperiment(io::ReadTextFile(path), path, scale);
 }
 
 // ---------------------------------------------------------------- typed access
 
-namespace {
-
 const Value& Get(const Experiment& e, const std::string& key) {
+  e.used_.insert(key);
   const auto it = e.settings.find(key);
   if (it == e.settings.end()) {
     throw InputError(e.file + ": settings." + key + ": missing (needed by kind " + e.kind + ")");
@@ -264,10 +277,12 @@ const Value& Get(const Experiment& e, const std::string& key) {
   return it->second;
 }
 
+namespace {
+
 double Checked(const Experiment& e, const Value& v, double x, double lo, double hi) {
   if (!(x >= lo && x <= hi)) {
-    throw InputError(e.file + ": " + v.key_path + ": " + io::Shortest(x) +
-                     " is out of range, allowed " + Range(lo, hi));
+    throw InputError(e.file + ": " + v.key_path + ": " + Plain(x) + " is out of range, allowed " +
+                     Range(lo, hi));
   }
   return x;
 }

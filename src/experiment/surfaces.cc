@@ -15,6 +15,7 @@ Json RunSurfaces(Context& c) {
   const std::vector<double> cfms = e.Numbers("cfm", 1e-5, 10);
   const double erp = e.Number("erp", 0.01, 0.99);
   const double duration = e.Number("duration", 0.5, 3600);
+  if (c.check_only) return Json();
   std::vector<ResolvedController> controllers;
   for (const ControllerRef& r : refs) controllers.push_back(ResolveRef(c, r));
 

@@ -45,7 +45,8 @@ std::vector<Claim> Claims(const Results& results) {
 
   // 1. the best simulated gait
   {
-    Claim c{"Fittest simulated gait: distance in 7.5 s and speed (III.A)", "56 cm, 4.48 m/min"};
+    Claim c{"Fittest simulated gait: distance in 7.5 s and speed (III.A)", "56 cm, 4.48 m/min", "",
+            ""};
     if (best) {
       const Json& e = best->at("episode");
       const double cm = e.at("distance_cm").get<double>();
@@ -61,8 +62,8 @@ std::vector<Claim> Claims(const Results& results) {
   // 2, 3. GA against the hill climber
   {
     Claim every{"The GA ends better than the hill climber for 2, 4 and 8 sines (II.C, Fig. 2)",
-                "GA better in every case"};
-    Claim grows{"The GA's advantage grows with the number of sines (II.C)", "grows with n"};
+                "GA better in every case", "", ""};
+    Claim grows{"The GA's advantage grows with the number of sines (II.C)", "grows with n", "", ""};
     if (opt) {
       std::string gaps;
       int better = 0;
@@ -106,7 +107,7 @@ std::vector<Claim> Claims(const Results& results) {
   // 4. resonance
   {
     Claim c{"The fittest controller drives the robot close to a natural frequency (III.A)",
-            "resonance present"};
+            "resonance present", "", ""};
     if (best) {
       const Json& s = best->at("resonance").at("sphere");
       c.ours = "sphere at " + Fmt(s.at("frequency_hz").get<double>(), 3) + " Hz";
@@ -130,7 +131,7 @@ std::vector<Claim> Claims(const Results& results) {
   // 5. gait kind
   {
     Claim c{"Gaits: hopping, sliding of the vertices, or both; no rolling (III.A, III.D)",
-            "hopping and sliding"};
+            "hopping and sliding", "", ""};
     if (best) {
       const Json& g = best->at("gait");
       const std::string label = g.at("label").get<std::string>();
@@ -148,7 +149,7 @@ std::vector<Claim> Claims(const Results& results) {
   }
   // 6. hop height
   {
-    Claim c{"The prototype hops up to 5 cm off the ground (III.B)", "up to 5 cm"};
+    Claim c{"The prototype hops up to 5 cm off the ground (III.B)", "up to 5 cm", "", ""};
     if (proto || best) {
       double hop = 0;
       std::string parts;
@@ -177,12 +178,12 @@ std::vector<Claim> Claims(const Results& results) {
     Claim speed{
         "The prototype gait (best 2-sine controller, one common frequency) moves at "
         "2.3 m/min (III.B)",
-        "2.3 m/min"};
-    Claim curve{"Its path curves slightly to the right (III.B, III.C)", "slightly right"};
+        "2.3 m/min", "", ""};
+    Claim curve{"Its path curves slightly to the right (III.B, III.C)", "slightly right", "", ""};
     Claim dirs{
         "The three rotations of the base motors move in three directions 120 deg apart "
         "(III.B)",
-        "120 deg apart"};
+        "120 deg apart", "", ""};
     if (proto) {
       const Json& e = proto->at("episode");
       const double v = e.at("speed_m_per_min").get<double>();
@@ -224,7 +225,7 @@ std::vector<Claim> Claims(const Results& results) {
   }
   // 10. surfaces
   {
-    Claim c{"The gait moves on soft carpet and on smooth tile (III.B)", "moves on both"};
+    Claim c{"The gait moves on soft carpet and on smooth tile (III.B)", "moves on both", "", ""};
     if (surf) {
       const Json& first = surf->at("controllers").at(0);
       const double worst = first.at("worst_relative_speed").get<double>();
@@ -246,7 +247,7 @@ std::vector<Claim> Claims(const Results& results) {
   }
   // 11. tipping
   {
-    Claim c{"Rolling over an edge needs the sphere to move at 1.4 m/s (III.D)", "1.4 m/s"};
+    Claim c{"Rolling over an edge needs the sphere to move at 1.4 m/s (III.D)", "1.4 m/s", "", ""};
     if (robot) {
       const Json& r = robot->at("rolling");
       const double v = r.at("threshold_m_per_s").get<double>();
@@ -264,9 +265,9 @@ std::vector<Claim> Claims(const Results& results) {
   }
   // 12, 13, 14. power
   {
-    Claim avg{"Average power of the gaits 3.00 W (III.C, Table III)", "3.00 W"};
-    Claim rest{"Power at rest 0.77 W (III.C, Table III)", "0.77 W"};
-    Claim life{"22 h of operation from 2 × 2200 mAh packs (III.C)", "22 h"};
+    Claim avg{"Average power of the gaits 3.00 W (III.C, Table III)", "3.00 W", "", ""};
+    Claim rest{"Power at rest 0.77 W (III.C, Table III)", "0.77 W", "", ""};
+    Claim life{"22 h of operation from 2 × 2200 mAh packs (III.C)", "22 h", "", ""};
     if (best || proto) {
       double sum = 0;
       int n = 0;

@@ -1,30 +1,10 @@
 #include "document.h"
 
+#include "tetrabot/viewer/viewer.h"
+
 namespace tetrabot::report {
 
-std::string EscapeHtml(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+std::string EscapeHtml(const std::string& s) { return viewer::EscapeHtml(s); }
 
 namespace {
 
@@ -89,39 +69,49 @@ td.v-differs{background:#fff3cd!important}
 
 }  // namespace
 
+Document::Block Document::Make(Block::Kind kind, int level, const std::string& text,
+                               const std::string& extra) {
+  Block b;
+  b.kind = kind;
+  b.level = level;
+  b.text = text;
+  b.extra = extra;
+  return b;
+}
+
 void Document::Heading(int level, const std::string& text) {
-  blocks_.push_back({Block::kHeading, level, text});
+  blocks_.push_back(Make(Block::kHeading, level, text));
 }
 
 void Document::Paragraph(const std::string& text) {
-  blocks_.push_back({Block::kParagraph, 0, text});
+  blocks_.push_back(Make(Block::kParagraph, 0, text));
 }
 
 void Document::Bullets(const std::vector<std::string>& items) {
-  Block b{Block::kBullets};
+  Block b = Make(Block::kBullets);
   b.items = items;
   blocks_.push_back(b);
 }
 
 void Document::Table(const std::vector<std::string>& header,
                      const std::vector<std::vector<std::string>>& rows) {
-  Block b{Block::kTable};
+  Block b = Make(Block::kTable);
   b.items = header;
   b.rows = rows;
   blocks_.push_back(b);
 }
 
 void Document::Figure(const std::string& file, const std::string& svg, const std::string& caption) {
-  Block b{Block::kFigure, 0, caption, file};
+  Block b = Make(Block::kFigure, 0, caption, file);
   blocks_.push_back(b);
   files_.push_back({file, svg});
 }
 
 void Document::Html(const std::string& html, const std::string& markdown) {
-  blocks_.push_back({Block::kHtml, 0, html, markdown});
+  blocks_.push_back(Make(Block::kHtml, 0, html, markdown));
 }
 
-void Document::Code(const std::string& text) { blocks_.push_back({Block::kCode, 0, text}); }
+void Document::Code(const std::string& text) { blocks_.push_back(Make(Block::kCode, 0, text)); }
 
 std::string Document::Markdown() const {
   std::string out = "# " + title_ + "\n\n";

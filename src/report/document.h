@@ -32,13 +32,15 @@ class Document {
 
  private:
   struct Block {
-    enum Kind { kHeading, kParagraph, kBullets, kTable, kFigure, kHtml, kCode } kind;
+    enum Kind { kHeading, kParagraph, kBullets, kTable, kFigure, kHtml, kCode } kind = kParagraph;
     int level = 0;
     std::string text;
     std::string extra;
     std::vector<std::string> items;
     std::vector<std::vector<std::string>> rows;
   };
+  static Block Make(Block::Kind kind, int level = 0, const std::string& text = "",
+                    const std::string& extra = "");
   std::string title_;
   std::vector<Block> blocks_;
   std::vector<File> files_;

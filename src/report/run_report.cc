@@ -103,7 +103,10 @@ Document RunReport(const std::string& dir) {
     p.title = "Fitness per generation";
     p.x_label = ga ? "generation" : "step";
     p.y_label = "distance in " + Fmt(config.duration, 1) + " s (cm)";
-    io::PlotSeries b{"best"}, mean{"mean"}, worst{"worst"};
+    io::PlotSeries b, mean, worst;
+    b.label = "best";
+    mean.label = "mean";
+    worst.label = "worst";
     for (const Row& r : h) {
       b.x.push_back(r.generation);
       b.y.push_back(r.best);
@@ -121,7 +124,8 @@ Document RunReport(const std::string& dir) {
       q.title = "Converged genes";
       q.x_label = "generation";
       q.y_label = "share of genes converged";
-      io::PlotSeries c{"converged"};
+      io::PlotSeries c;
+      c.label = "converged";
       for (const Row& r : h) {
         c.x.push_back(r.generation);
         c.y.push_back(r.converged);
@@ -147,7 +151,8 @@ Document RunReport(const std::string& dir) {
     p.x_label = "t (s)";
     p.y_label = "set point (rad)";
     for (int i = 0; i < model::kMotors; ++i) {
-      io::PlotSeries s{"motor " + std::to_string(i)};
+      io::PlotSeries s;
+      s.label = "motor " + std::to_string(i);
       for (int k = 0; k <= 400; ++k) {
         const double t = period * k / 400.0;
         s.x.push_back(t);
@@ -195,7 +200,8 @@ Document RunReport(const std::string& dir) {
     p.x_label = "x (m)";
     p.y_label = "y (m)";
     p.equal_axes = true;
-    io::PlotSeries path{"frame centre"};
+    io::PlotSeries path;
+    path.label = "frame centre";
     for (size_t i = 0; i < samples.size(); i += 10) {
       path.x.push_back(samples[i].frame.position.x() - samples.front().frame.position.x());
       path.y.push_back(samples[i].frame.position.y() - samples.front().frame.position.y());

@@ -33,6 +33,7 @@
 #pragma once
 #include <atomic>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,13 @@ struct Experiment {
   std::vector<int> Integers(const std::string& key, int lo, int hi) const;
   ControllerRef Controller(const std::string& key) const;
   std::vector<ControllerRef> Controllers(const std::string& key) const;
+  // throws io::InputError naming a setting no accessor asked for (a typo, or
+  // a key of another kind)
+  void CheckAllUsed() const;
+
+ private:
+  mutable std::set<std::string> used_;
+  friend const Value& Get(const Experiment& e, const std::string& key);
 };
 
 // Reads and validates an experiment file for `scale` (throws io::InputError).

@@ -1,0 +1,251 @@
+// End-to-end tests of `tetrabot experiment` and `tetrabot report`: the
+// shipped experiment files at the tiny scale, bad experiment files, resume
+// after an interruption, and the reports.
+#include <map>
+
+#include "cli_fixture.h"
+
+namespace {
+
+using namespace tetrabot_cli_test;  // NOLINT(google-build-using-namespace)
+
+std::string Experiments(const std::string& name) {
+  return (fs::path(TETRABOT_SOURCE_DIR) / "experiments" / (name + ".yaml")).string();
+}
+
+// A small optimisers experiment: long enough to be interrupted between runs.
+std::string SmallOptimisers() {
+  return "format: tetrabot-experiment\nversion: 1\nname: opt\nkind: optimisers\n"
+         "title: small\nrobot: default\nsettings:\n  sines: [1, 2]\n  seeds: [1, 2]\n"
+         "  population: 8\n  survivors: 4\n  mutation_rate: 0.05\n  convergence_share: 0.95\n"
+         "  max_generations: 6\n  patience: 5\n  duration: 1.0\n  cache: 16\n"
+         "scales:\n  paper: {}\n  quick: {}\n";
+}
+
+// The deterministic files under `dir` (each experiment's result.json, each
+// run's history.csv and best.json), by path relative to it. A run's own
+// result.json holds its wall time and is left out.
+std::map<std::string, std::string> Results(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const std::string rel = fs::relative(e.path(), dir).string();
+    const bool in_run = rel.find("/runs/") != std::string::npos;
+    if ((name == "result.json" && !in_run) || name == "history.csv" || name == "best.json") {
+      out[rel] = ReadFile(e.path());
+    }
+  }
+  return out;
+}
+
+class ExperimentCliTest : public CliTest {
+ protected:
+  // `experiment FILE --out out --scale tiny` must fail with one line naming every string
+  void ExpectRejected(const std::string& yaml, const std::vector<std::string>& must_name) {
+    Write("bad.yaml", yaml);
+    const auto before = Listing();
+    const RunResult r = Run({"experiment", "bad.yaml", "--out", "out", "--scale", "quick"});
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    EXPECT_EQ(r.out, "");
+    ExpectOneLine(r.err);
+    for (const auto& s : must_name) {
+      EXPECT_NE(r.err.find(s), std::string::npos) << "'" << s << "' not in: " << r.err;
+    }
+    EXPECT_EQ(Listing(), before) << "a rejected experiment wrote something";
+  }
+};
+
+TEST_F(ExperimentCliTest, MalformedFilesAreRejectedWithTheKey) {
+  const std::string good = SmallOptimisers();
+  ExpectRejected(good + "colour: red\n", {"bad.yaml", "colour", "unknown key"});
+  ExpectRejected(Replace(good, "kind: optimisers\n", ""), {"bad.yaml", "kind", "missing"});
+  ExpectRejected(Replace(good, "kind: optimisers", "kind: dancing"),
+                 {"bad.yaml", "kind", "dancing", "best-gait"});
+  ExpectRejected(Replace(good, "population: 8", "population: many"),
+                 {"bad.yaml", "settings.population", "many"});
+  ExpectRejected(Replace(good, "population: 8", "population: 1"),
+                 {"bad.yaml", "settings.population", "[2, 100000]"});
+  ExpectRejected(Replace(good, "  quick: {}\n", "  quick: {popsize: 3}\n"),
+                 {"bad.yaml", "scales.quick.popsize", "not a key of settings"});
+  ExpectRejected(Replace(good, "  quick: {}\n", "  quick: {survivors: 0}\n"),
+                 {"bad.yaml", "scales.quick.survivors", "out of range"});
+  ExpectRejected(Replace(good, "  quick: {}\n", ""), {"bad.yaml", "scales.quick", "missing"});
+  ExpectRejected(Replace(good, "version: 1", "version: 2"), {"bad.yaml", "version", "2"});
+  ExpectRejected(Replace(good, "robot: default", "robot: nosuch.yaml"),
+                 {"bad.yaml", "robot", "nosuch.yaml"});
+  ExpectRejected(Replace(good, "name: opt", "name: Opt Imisers"), {"bad.yaml", "name"});
+  ExpectRejected(Replace(good, "sines: [1, 2]", "sines: [1, {a: 2}]"),
+                 {"bad.yaml", "settings.sines[1]"});
+  ExpectRejected(good + "  [unclosed\n", {"bad.yaml", "malformed YAML"});
+  const std::string best =
+      "format: tetrabot-experiment\nversion: 1\nname: bg\nkind: best-gait\ntitle: t\n"
+      "robot: default\nsettings:\n  controller: {best_of: opt}\n  duration: 7.5\n"
+      "  power_duration: 20\nscales:\n  paper: {}\n  quick: {}\n";
+  ExpectRejected(best, {"bad.yaml", "best_of 'opt'", "experiments/opt.yaml"});
+  ExpectRejected(Replace(best, "{best_of: opt}", "{best_of: opt, sines: zero}"),
+                 {"bad.yaml", "settings.controller.sines"});
+  ExpectRejected(Replace(best, "{best_of: opt}", "nosuch-controller"),
+                 {"bad.yaml", "settings.controller", "nosuch-controller"});
+  // a setting the kind needs, missing
+  ExpectRejected(Replace(good, "  patience: 5\n", ""), {"bad.yaml", "settings.patience"});
+  // a scale the file does not define
+  Write("good.yaml", good);
+  const RunResult r = Run({"experiment", "good.yaml", "--out", "out", "--scale", "huge"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("huge"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("quick"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(ExperimentCliTest, AnEarlierRunIsNeitherOverwrittenNorResumedFromAnotherFile) {
+  Write("opt.yaml", SmallOptimisers());
+  RunResult r = Run({"experiment", "opt.yaml", "--out", "out", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const auto results = Results(dir_ / "out");
+  ASSERT_FALSE(results.empty());
+  r = Run({"experiment", "opt.yaml", "--out", "out", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  Write("opt.yaml", Replace(SmallOptimisers(), "max_generations: 6", "max_generations: 7"));
+  r = Run({"experiment", "opt.yaml", "--out", "out", "--quiet", "--resume"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("differs"), std::string::npos) << r.err;
+  EXPECT_EQ(Results(dir_ / "out"), results);
+}
+
+TEST_F(ExperimentCliTest, InterruptedExperimentsResumeToTheSameResult) {
+  Write("opt.yaml", SmallOptimisers());
+  const RunResult whole =
+      Run({"experiment", "opt.yaml", "--out", "whole", "--quiet", "--threads", "2"});
+  ASSERT_EQ(whole.exit_code, 0) << Describe(whole);
+  const auto expected = Results(dir_ / "whole");
+  ASSERT_EQ(expected.count("opt/result.json"), 1u);
+  EXPECT_EQ(expected.size(), 1u + 8u * 2u);  // result.json + history.csv, best.json of 8 runs
+
+  for (const int sig : {SIGINT, SIGKILL}) {
+    const std::string out = sig == SIGINT ? "int" : "kill";
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      if (chdir(dir_.c_str()) != 0) _exit(126);
+      const int null = open("/dev/null", O_WRONLY);
+      dup2(null, STDOUT_FILENO);
+      dup2(null, STDERR_FILENO);
+      execl(TETRABOT_CLI, TETRABOT_CLI, "experiment", "opt.yaml", "--out", out.c_str(), "--quiet",
+            "--threads", "1", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // interrupt once the first run has finished (the runs go one at a time on 1 thread)
+    const auto start = std::chrono::steady_clock::now();
+    while (!fs::exists(dir_ / out / "opt/runs/ga-n2-s1/result.json")) {
+      ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+      usleep(500);
+    }
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (sig == SIGINT) {
+      ASSERT_TRUE(WIFEXITED(status)) << "SIGINT should stop it cleanly";
+      ASSERT_EQ(WEXITSTATUS(status), 130) << "the experiment ended before it was interrupted";
+    } else {
+      ASSERT_TRUE(WIFSIGNALED(status)) << "the experiment ended before it was killed";
+    }
+    EXPECT_FALSE(fs::exists(dir_ / out / "opt/result.json"));
+    const RunResult resumed =
+        Run({"experiment", "opt.yaml", "--out", out, "--quiet", "--resume", "--threads", "2"});
+    ASSERT_EQ(resumed.exit_code, 0) << Describe(resumed);
+    EXPECT_EQ(Results(dir_ / out), expected) << "after " << out;
+  }
+}
+
+// Every shipped experiment at the tiny scale, then the report: every claim of
+// the paper has its row, the figures exist, the page needs no network.
+TEST_F(ExperimentCliTest, EveryShippedExperimentRunsAndTheReportHasEveryClaim) {
+  std::vector<std::string> args{"experiment"};
+  for (const char* n : {"surfaces", "best-gait", "prototype-gait", "robot", "optimisers"}) {
+    args.push_back(Experiments(n));
+  }
+  std::vector<std::string> a1 = args;
+  a1.insert(a1.end(), {"--out", "one", "--scale", "tiny", "--quiet", "--threads", "1"});
+  RunResult r = Run(a1);
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  std::vector<std::string> a2 = args;
+  a2.insert(a2.end(), {"--out", "two", "--scale", "tiny", "--quiet", "--threads", "2"});
+  r = Run(a2);
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  // the results do not depend on the thread count
+  const auto one = Results(dir_ / "one");
+  EXPECT_EQ(one.size(), 5u + 6u * 2u);
+  EXPECT_EQ(one, Results(dir_ / "two"));
+
+  r = Run({"report", "one"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string md = ReadFile(dir_ / "one/report.md");
+  const std::string html = ReadFile(dir_ / "one/report.html");
+  for (const char* claim :
+       {"56 cm, 4.48 m/min", "GA better in every case", "grows with n", "resonance present",
+        "hopping and sliding", "up to 5 cm", "2.3 m/min", "slightly right", "120 deg apart",
+        "moves on both", "1.4 m/s", "3.00 W", "0.77 W", "22 h"}) {
+    EXPECT_NE(md.find(claim), std::string::npos)
+        << "report.md lacks the claim row '" << claim << "'";
+    EXPECT_NE(html.find(claim), std::string::npos) << "report.html lacks '" << claim << "'";
+  }
+  EXPECT_EQ(md.find("| not run"), std::string::npos) << "every experiment ran, yet:\n" << md;
+  for (const char* section : {"## Paper versus this implementation", "`optimisers`", "`best-gait`",
+                              "`prototype-gait`", "`surfaces`", "`robot`"}) {
+    EXPECT_NE(md.find(section), std::string::npos) << section;
+  }
+  for (const char* fig : {"figures/optimisers-n2.svg", "figures/optimisers-n8.svg",
+                          "figures/best-gait-path.svg", "figures/prototype-gait-paths.svg"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "one" / fig)) << fig;
+    EXPECT_NE(md.find(fig), std::string::npos) << fig;
+  }
+  // self-contained: the figures are inlined, nothing is fetched
+  size_t svgs = 0;
+  for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+    ++svgs;
+  EXPECT_EQ(svgs, 5u);  // optimisers n = 2, 4, 8, best-gait path, prototype paths
+  for (const char* fetch : {"src=\"http", "href=\"http", "@import", "url(http"}) {
+    EXPECT_EQ(html.find(fetch), std::string::npos) << fetch;
+  }
+  // the report of one experiment's directory alone says what did not run
+  r = Run({"report", "one/robot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string robot = ReadFile(dir_ / "one/robot/report.md");
+  EXPECT_NE(robot.find("1.4 m/s"), std::string::npos);
+  EXPECT_NE(robot.find("not run (experiments/optimisers.yaml)"), std::string::npos) << robot;
+}
+
+TEST_F(ExperimentCliTest, ReportOfAnEvolveRunHasItsFiguresAndTheReplay) {
+  Write("evolve.yaml",
+        "format: tetrabot-evolve\nversion: 1\nextends: default\nsines_per_motor: 1\n"
+        "duration: 2.0\nga:\n  population: 8\n  survivors: 4\nstop:\n  max_generations: 3\n");
+  RunResult r = Run({"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  r = Run({"report", "run"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  for (const char* f : {"report.md", "report.html", "figures/fitness.svg",
+                        "figures/convergence.svg", "figures/motors.svg", "figures/path.svg"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "run" / f)) << f;
+  }
+  const std::string md = ReadFile(dir_ / "run/report.md");
+  const std::string best = ReadFile(dir_ / "run/best.json");
+  // the gait section's distance is the best controller's fitness, to 2 decimals
+  char cm[32];
+  std::snprintf(cm, sizeof cm, "%.2f cm in 2.0 s", JsonNumber(best, "fitness_cm"));
+  EXPECT_NE(md.find(cm), std::string::npos) << cm << " not in\n" << md;
+  const std::string html = ReadFile(dir_ / "run/report.html");
+  EXPECT_NE(html.find("id=\"replay\""), std::string::npos);
+  EXPECT_NE(html.find("tetrabot-replay"), std::string::npos) << "no replay data in the page";
+  // not a run and not experiments: one line, exit 2, nothing written
+  fs::create_directories(dir_ / "empty");
+  r = Run({"report", "empty"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_TRUE(fs::is_empty(dir_ / "empty"));
+}
+
+}  // namespace
