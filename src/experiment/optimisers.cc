@@ -23,30 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct HistoryPoint {
-  int generation;
-  long long simulations;
-  double best_cm, mean_cm;
-  double converged;
-};
-
-std::vector<HistoryPoint> ReadHistory(const std::string& path) {
-  std::vector<HistoryPoint> out;
-  std::istringstream in(io::ReadTextFile(path));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    if (f.size() < 10) throw io::InputError(path + ": malformed history row: " + line);
-    out.push_back(
-        {std::stoi(f[0]), std::stoll(f[2]), std::stod(f[5]), std::stod(f[6]), std::stod(f[9])});
-  }
-  return out;
-}
-
 struct Unit {
   std::string id;
   std::string algorithm;
@@ -226,7 +202,8 @@ Json RunOptimisers(Context& c) {
   Json runs = Json::array();
   for (const Unit& u : units) {
     const Json r = result_of(u);
-    const std::vector<HistoryPoint> h = ReadHistory(run_dir(u) + "/history.csv");
+    const std::vector<optimise::HistoryCsvRow> h =
+        optimise::ReadHistoryCsv(run_dir(u) + "/history.csv");
     Json run{{"id", u.id},
              {"algorithm", u.algorithm},
              {"sines", u.sines},
@@ -248,13 +225,14 @@ Json RunOptimisers(Context& c) {
       int last_improvement = 0;
       double best = h.front().best_cm;
       Json local = nullptr;
-      for (const HistoryPoint& p : h) {
+      for (const optimise::HistoryCsvRow& p : h) {
         if (p.best_cm > best) {
           best = p.best_cm;
           last_improvement = p.generation;
         }
         if (p.generation - last_improvement >= base.hillclimb.patience) {
-          local = Json{{"step", p.generation}, {"simulations", p.simulations}, {"best_cm", best}};
+          local = Json{
+              {"step", p.generation}, {"simulations", p.counts.simulations}, {"best_cm", best}};
           break;
         }
       }
@@ -266,7 +244,7 @@ Json RunOptimisers(Context& c) {
     double last = -1e300;
     for (size_t i = 0; i < h.size(); ++i) {
       if (h[i].best_cm != last || i + 1 == h.size()) {
-        curve_x.push_back(h[i].simulations);
+        curve_x.push_back(h[i].counts.simulations);
         curve_y.push_back(h[i].best_cm);
         last = h[i].best_cm;
       }

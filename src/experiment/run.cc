@@ -317,6 +317,14 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
       result.done.push_back(e.name);
       continue;
     }
+    if (options.resume && fs::exists(dir / "provenance.json")) {
+      // what continued it, and from which source (the runs resume bit for bit)
+      Json prov = Json::parse(io::ReadTextFile((dir / "provenance.json").string()));
+      prov["resumed"].push_back(Json{{"command", options.command + " --resume"},
+                                     {"source_commit", SourceCommit()},
+                                     {"utc", UtcNow()}});
+      io::WriteFileAtomically((dir / "provenance.json").string(), prov.dump(2) + "\n");
+    }
     const auto start = std::chrono::steady_clock::now();
     Context c{e,
               dir.string(),

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "state_json.h"
 #include "tetrabot/control/controller_io.h"
@@ -52,6 +53,39 @@ std::string HistoryCsv(const std::vector<HistoryRow>& rows) {
   }
   return out;
 }
+
+}  // namespace
+
+std::vector<HistoryCsvRow> ReadHistoryCsv(const std::string& path) {
+  std::vector<HistoryCsvRow> rows;
+  std::istringstream in(io::ReadTextFile(path));
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(cell);
+    HistoryCsvRow r;
+    try {
+      if (f.size() != 10) throw std::invalid_argument("columns");
+      r.generation = std::stoi(f[0]);
+      r.counts = {std::stoll(f[1]), std::stoll(f[2]), std::stoll(f[3]), std::stoll(f[4])};
+      r.best_cm = std::stod(f[5]);
+      r.mean_cm = std::stod(f[6]);
+      r.median_cm = std::stod(f[7]);
+      r.worst_cm = std::stod(f[8]);
+      r.converged = std::stod(f[9]);
+    } catch (const std::exception&) {
+      throw InputError(path + ": malformed row " + std::to_string(rows.size() + 1) + ": " + line);
+    }
+    rows.push_back(r);
+  }
+  if (rows.empty()) throw InputError(path + ": no generations");
+  return rows;
+}
+
+namespace {
 
 std::string TimingCsv(const std::vector<TimingRow>& rows) {
   std::string out = "generation,wall_s,simulations_per_s,workers\n";

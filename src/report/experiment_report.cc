@@ -381,8 +381,16 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
     } catch (const nlohmann::json::exception& e) {
       throw io::InputError((base / "provenance.json").string() + ": malformed: " + e.what());
     }
-    prov.push_back({name, j.value("scale", ""), "`" + p.value("command", "") + "`",
-                    p.value("source_commit", ""), p.value("started_utc", ""),
+    std::string commit = p.value("source_commit", "");
+    if (p.contains("resumed")) {
+      for (const Json& r : p.at("resumed")) {
+        const std::string c = r.value("source_commit", "");
+        commit += "; resumed " + r.value("utc", "") +
+                  (c == p.value("source_commit", "") ? "" : " at " + c);
+      }
+    }
+    prov.push_back({name, j.value("scale", ""), "`" + p.value("command", "") + "`", commit,
+                    p.value("started_utc", ""),
                     t.is_null() ? ""
                                 : Fmt(t.value("wall_s", 0.0) / 60.0, 1) + " min on " +
                                       std::to_string(t.value("threads", 0)) + " threads"});

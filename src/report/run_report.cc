@@ -29,43 +29,11 @@ bool IsRunDirectory(const std::string& dir) {
   return true;
 }
 
-namespace {
-
-struct Row {
-  int generation;
-  long long simulations;
-  double best, mean, median, worst, converged;
-};
-
-std::vector<Row> ReadHistory(const std::string& path) {
-  std::vector<Row> rows;
-  std::istringstream in(io::ReadTextFile(path));
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    if (f.size() < 10) throw io::InputError(path + ": malformed history row: " + line);
-    try {
-      rows.push_back({std::stoi(f[0]), std::stoll(f[2]), std::stod(f[5]), std::stod(f[6]),
-                      std::stod(f[7]), std::stod(f[8]), std::stod(f[9])});
-    } catch (const std::exception&) {
-      throw io::InputError(path + ": malformed history row: " + line);
-    }
-  }
-  if (rows.empty()) throw io::InputError(path + ": no generations yet");
-  return rows;
-}
-
-}  // namespace
-
 Document RunReport(const std::string& dir) {
   const optimise::EvolveConfig config = optimise::LoadRunConfig(dir);
   const model::RobotSpec spec = model::LoadRobotSpec(dir + "/robot.yaml");
   const model::Model m = model::Compile(spec, dir + "/robot.yaml");
-  const std::vector<Row> h = ReadHistory(dir + "/history.csv");
+  const std::vector<optimise::HistoryCsvRow> h = optimise::ReadHistoryCsv(dir + "/history.csv");
   const std::string best_text = io::ReadTextFile(dir + "/best.json");
   const control::Controller best = control::ParseController(best_text, dir + "/best.json");
   Json result;
@@ -92,8 +60,8 @@ Document RunReport(const std::string& dir) {
                                   : result.value("reason", "") +
                                         (result.value("finished", false) ? "" : " (resumable)")},
        {ga ? "generations" : "steps", std::to_string(h.back().generation)},
-       {"simulations", std::to_string(h.back().simulations)},
-       {"best", Fmt(h.back().best, 2) + " cm in " + Fmt(config.duration, 1) + " s"},
+       {"simulations", std::to_string(h.back().counts.simulations)},
+       {"best", Fmt(h.back().best_cm, 2) + " cm in " + Fmt(config.duration, 1) + " s"},
        {"wall time",
         result.is_null() ? "" : Fmt(result.value("elapsed_s", 0.0) / 60, 1) + " min"}});
 
@@ -107,13 +75,13 @@ Document RunReport(const std::string& dir) {
     b.label = "best";
     mean.label = "mean";
     worst.label = "worst";
-    for (const Row& r : h) {
+    for (const optimise::HistoryCsvRow& r : h) {
       b.x.push_back(r.generation);
-      b.y.push_back(r.best);
+      b.y.push_back(r.best_cm);
       mean.x.push_back(r.generation);
-      mean.y.push_back(r.mean);
+      mean.y.push_back(r.mean_cm);
       worst.x.push_back(r.generation);
-      worst.y.push_back(r.worst);
+      worst.y.push_back(r.worst_cm);
     }
     p.series = {b, mean, worst};
     d.Heading(2, "Fitness history");
@@ -126,7 +94,7 @@ Document RunReport(const std::string& dir) {
       q.y_label = "share of genes converged";
       io::PlotSeries c;
       c.label = "converged";
-      for (const Row& r : h) {
+      for (const optimise::HistoryCsvRow& r : h) {
         c.x.push_back(r.generation);
         c.y.push_back(r.converged);
       }

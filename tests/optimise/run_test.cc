@@ -120,6 +120,47 @@ TEST_F(RunTest, HillClimberRunsToItsBudget) {
   EXPECT_EQ(r.generations, 5);
 }
 
+TEST_F(RunTest, HillClimberContinuesPastItsLocalMaximumWhenAsked) {
+  EvolveConfig c = Small();
+  c.algorithm = "hillclimb";
+  c.hillclimb.patience = 3;
+  c.stop.max_generations = 0;
+  c.stop.eval_budget = 40;
+  RunOptions o;
+  o.threads = 1;
+  const RunResult stopped = StartRun(model::RobotSpec{}, c, Dir("stop"), o);
+  ASSERT_EQ(stopped.reason, "local-maximum");
+  ASSERT_LT(stopped.counts.simulations, 40);
+  c.hillclimb.at_local_maximum = "continue";
+  o.write_interval_s = 1e9;  // only the first and the final state are written
+  const RunResult went_on = StartRun(model::RobotSpec{}, c, Dir("continue"), o);
+  EXPECT_EQ(went_on.reason, "eval-budget");
+  EXPECT_EQ(went_on.counts.simulations, 40);
+  EXPECT_GE(went_on.best.eval.fitness, stopped.best.eval.fitness);
+  // the same steps up to the local maximum, then more: its history begins with the other's
+  const std::vector<HistoryCsvRow> a = ReadHistoryCsv(Dir("stop") + "/history.csv");
+  const std::vector<HistoryCsvRow> b = ReadHistoryCsv(Dir("continue") + "/history.csv");
+  ASSERT_GT(b.size(), a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].best_cm, b[i].best_cm) << i;
+    EXPECT_EQ(a[i].counts.simulations, b[i].counts.simulations) << i;
+  }
+  // the final write holds every step although the interval was never reached
+  EXPECT_EQ(b.back().generation, went_on.generations);
+}
+
+TEST_F(RunTest, WriteIntervalChangesNoResult) {
+  RunOptions every;
+  every.threads = 1;
+  RunOptions seldom = every;
+  seldom.write_interval_s = 1e9;
+  StartRun(model::RobotSpec{}, Small(5), Dir("every"), every);
+  StartRun(model::RobotSpec{}, Small(5), Dir("seldom"), seldom);
+  for (const char* f : {"history.csv", "best.json", "population.json"}) {
+    EXPECT_EQ(Read(Dir("every") + "/" + f), Read(Dir("seldom") + "/" + f)) << f;
+  }
+}
+
 TEST_F(RunTest, ExistingRunDirectoryIsRefusedAndUntouched) {
   fs::create_directories(Dir("busy"));
   { std::ofstream(Dir("busy") + "/keep.txt") << "mine"; }

@@ -18,6 +18,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tetrabot/model/spec.h"
 #include "tetrabot/optimise/algorithm.h"
@@ -27,19 +28,19 @@ namespace tetrabot::optimise {
 
 struct Progress {
   int generation = 0;
-  int max_generations = 0;        // 0: no cap
-  Summary summary;                // of this generation (m)
+  int max_generations = 0;  // 0: no cap
+  Summary summary;          // of this generation (m)
   EvaluationCounts counts;
-  double simulations_per_s = 0;   // over this process's part of the run
-  double elapsed_s = 0;           // wall time of the whole run, resumes included
-  double eta_s = -1;              // time left at the current rate; < 0 unknown
+  double simulations_per_s = 0;  // over this process's part of the run
+  double elapsed_s = 0;          // wall time of the whole run, resumes included
+  double eta_s = -1;             // time left at the current rate; < 0 unknown
   int workers = 1;
 };
 using ProgressFn = std::function<void(const Progress&)>;
 
 struct RunResult {
-  std::string reason;   // converged, no-disparate-parents, local-maximum,
-                        // generation-cap, eval-budget, time-budget, interrupted
+  std::string reason;  // converged, no-disparate-parents, local-maximum,
+                       // generation-cap, eval-budget, time-budget, interrupted
   int generations = 0;
   EvaluationCounts counts;
   Individual best;
@@ -73,6 +74,16 @@ RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
 // replaces the stop caps (and is written to its config.yaml).
 RunResult ResumeRun(const std::string& dir, const std::optional<StopConfig>& stop,
                     const RunOptions& options);
+
+// A row of a run's history.csv as written (fitness in cm).
+struct HistoryCsvRow {
+  int generation = 0;
+  EvaluationCounts counts;
+  double best_cm = 0, mean_cm = 0, median_cm = 0, worst_cm = 0;
+  double converged = 0;
+};
+// Reads history.csv (throws io::InputError naming the file and the row).
+std::vector<HistoryCsvRow> ReadHistoryCsv(const std::string& path);
 
 // The config and robot a run directory holds (throws io::InputError).
 EvolveConfig LoadRunConfig(const std::string& dir);
