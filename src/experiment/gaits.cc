@@ -1,4 +1,5 @@
 // Experiment kinds "best-gait" (paper III.A) and "prototype-gait" (III.B).
+#include <algorithm>
 #include <cmath>
 
 #include "kinds.h"
@@ -150,31 +151,67 @@ Json RunPrototypeGait(Context& c) {
   const ResolvedController rc = ResolveRef(c, ref);
   c.board.Begin(e.name, 5);
 
-  // one common frequency: the amplitude-weighted mean of every term's
-  // frequency, rounded to the step (the paper: "rounded to make them equal")
-  control::Controller proto = rc.controller;
-  const int n = proto.sines_per_motor;
+  // one common frequency for every term, as the paper did for the prototype
+  // ("the already very similar frequencies of the different sine waves were
+  // rounded to make them equal"). Evolved frequencies need not be similar, so
+  // the candidates are the terms' own frequencies rounded to the step, and the
+  // one whose controller goes farthest in 7.5 s is taken; every candidate's
+  // distance is reported, and the amplitude-weighted spread says how similar
+  // the frequencies were to begin with.
+  const control::Controller& evolved = rc.controller;
+  const int n = evolved.sines_per_motor;
   double sum_w = 0;
   double sum_wf = 0;
+  double sum_wff = 0;
+  std::vector<double> candidates;
   Json original = Json::array();
   for (int m = 0; m < model::kMotors; ++m) {
     Json terms = Json::array();
     for (int t = 0; t < n; ++t) {
-      const double b = std::fabs(proto.genome[control::GeneIndex(n, m, t, control::kAmplitude)]);
-      const double f = proto.genome[control::GeneIndex(n, m, t, control::kFrequency)] / (2 * kPi);
+      const double b = std::fabs(evolved.genome[control::GeneIndex(n, m, t, control::kAmplitude)]);
+      const double f = evolved.genome[control::GeneIndex(n, m, t, control::kFrequency)] / (2 * kPi);
       sum_w += b;
       sum_wf += b * f;
+      sum_wff += b * f * f;
+      const double rounded = std::round(f / step_hz) * step_hz;
+      if (rounded > 0 &&
+          std::find(candidates.begin(), candidates.end(), rounded) == candidates.end()) {
+        candidates.push_back(rounded);
+      }
       terms.push_back(Json{{"frequency_hz", f}, {"amplitude_rad", b}});
     }
     original.push_back(terms);
   }
+  std::sort(candidates.begin(), candidates.end());
   const double mean_hz = sum_w > 0 ? sum_wf / sum_w : 0.0;
-  const double common_hz = std::round(mean_hz / step_hz) * step_hz;
-  for (int m = 0; m < model::kMotors; ++m) {
-    for (int t = 0; t < n; ++t) {
-      proto.genome[control::GeneIndex(n, m, t, control::kFrequency)] = 2 * kPi * common_hz;
+  const double spread_hz =
+      sum_w > 0 ? std::sqrt(std::max(0.0, sum_wff / sum_w - mean_hz * mean_hz)) : 0.0;
+  auto with_frequency = [&](double hz) {
+    control::Controller x = evolved;
+    for (int m = 0; m < model::kMotors; ++m) {
+      for (int t = 0; t < n; ++t) {
+        x.genome[control::GeneIndex(n, m, t, control::kFrequency)] = 2 * kPi * hz;
+      }
+    }
+    return x;
+  };
+  c.board.Set("frequency", "candidates");
+  std::vector<sim::EpisodeResult> tried(candidates.size());
+  ParallelFor(static_cast<int>(candidates.size()), c.threads, [&](int i) {
+    tried[i] = sim::RunEpisode(c.model, with_frequency(candidates[i]), sim::EpisodeSettings{});
+  });
+  double common_hz = candidates.empty() ? 0.0 : candidates[0];
+  double best_cm = -1;
+  Json candidate_json = Json::array();
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const double cm = tried[i].healthy() ? tried[i].distance * 100 : 0.0;
+    candidate_json.push_back(Json{{"frequency_hz", candidates[i]}, {"distance_7_5s_cm", cm}});
+    if (cm > best_cm) {
+      best_cm = cm;
+      common_hz = candidates[i];
     }
   }
+  const control::Controller proto = with_frequency(common_hz);
 
   c.board.Set("original", "7.5 s");
   sim::EpisodeSettings s7;
@@ -232,6 +269,8 @@ Json RunPrototypeGait(Context& c) {
               {"controller", rc.ToJson()},
               {"original_frequencies", original},
               {"weighted_mean_hz", mean_hz},
+              {"weighted_spread_hz", spread_hz},
+              {"candidates", candidate_json},
               {"common_frequency_hz", common_hz},
               {"prototype_controller", Json::parse(control::ToJson(proto))},
               {"original_7_5s", EpisodeJson(before)},

@@ -219,10 +219,17 @@ void PrototypeGait(Document& d, const Json& j) {
     for (const Json& t : motor)
       freqs += (freqs.empty() ? "" : ", ") + Fmt(t.at("frequency_hz").get<double>(), 3);
   }
-  d.Paragraph("Term frequencies of the controller (Hz): " + freqs + ". Amplitude-weighted mean " +
-              Fmt(j.at("weighted_mean_hz").get<double>(), 3) +
-              " Hz, rounded to the common frequency " +
-              Fmt(j.at("common_frequency_hz").get<double>(), 3) + " Hz.");
+  std::string cands;
+  for (const Json& k : j.at("candidates")) {
+    cands += (cands.empty() ? "" : ", ") + Fmt(k.at("frequency_hz").get<double>(), 2) +
+             " Hz: " + Fmt(k.at("distance_7_5s_cm").get<double>(), 1) + " cm";
+  }
+  d.Paragraph("Term frequencies of the controller (Hz): " + freqs + "; amplitude-weighted mean " +
+              Fmt(j.at("weighted_mean_hz").get<double>(), 3) + " Hz, spread " +
+              Fmt(j.at("weighted_spread_hz").get<double>(), 3) +
+              " Hz. Every term set to one of them, rounded (distance in 7.5 s): " + cands +
+              ". The farthest, " + Fmt(j.at("common_frequency_hz").get<double>(), 2) +
+              " Hz, is the prototype gait.");
   const Json& a = j.at("original_7_5s");
   const Json& b = j.at("rounded_7_5s");
   const Json& e = j.at("episode");
