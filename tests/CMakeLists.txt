@@ -50,7 +50,7 @@ add_test(NAME viewer_browser
          COMMAND ${TETRABOT_NODE} ${PROJECT_SOURCE_DIR}/tests/web/viewer_test.mjs
                  --build ${PROJECT_BINARY_DIR} --cli $<TARGET_FILE:tetrabot_cli>
                  --chromium ${TETRABOT_CHROMIUM})
-set_tests_properties(viewer_browser PROPERTIES TIMEOUT 300)
+set_tests_properties(viewer_browser PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium)
 # the pages `tetrabot report` writes (an evolve run's, with the viewer, and the
 # experiments'), made by the CLI in a fresh directory, in the same browser
 add_test(NAME report_browser
@@ -58,4 +58,4 @@ add_test(NAME report_browser
                  --build ${PROJECT_BINARY_DIR} --cli $<TARGET_FILE:tetrabot_cli>
                  --chromium ${TETRABOT_CHROMIUM}
                  --experiments ${PROJECT_SOURCE_DIR}/experiments)
-set_tests_properties(report_browser PROPERTIES TIMEOUT 300)
+set_tests_properties(report_browser PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium)

@@ -47,9 +47,13 @@ try {
     await p.waitForFunction(() => window.tetrabotViewer.firstPlayedAt !== null, null, { timeout: 10000 });
     const count = await p.evaluate(() => window.tetrabotViewer.frameCount);
     check(count === 181, `181 frames for 3 s at 60 frames/s (${count})`);
-    await p.waitForTimeout(400);
+    // it plays by itself: the frame advances without any input (waited for,
+    // not timed: on a loaded machine SwiftShader may draw only a few frames a second)
+    const advanced = await p
+      .waitForFunction(() => window.tetrabotViewer.currentFrame > 0, null, { timeout: 15000 })
+      .then(() => true, () => false);
     const played = await p.evaluate(() => window.tetrabotViewer.currentFrame);
-    check(played > 0, `it plays by itself (frame ${played})`);
+    check(advanced && played > 0, `it plays by itself (frame ${played})`);
 
     // the canvas is not blank: many pixels unlike the background, several colours
     const png = decodePng(await p.locator('canvas').screenshot());
