@@ -47,13 +47,15 @@ try {
     await p.waitForFunction(() => window.tetrabotViewer.firstPlayedAt !== null, null, { timeout: 10000 });
     const count = await p.evaluate(() => window.tetrabotViewer.frameCount);
     check(count === 181, `181 frames for 3 s at 60 frames/s (${count})`);
-    // it plays by itself: the frame advances without any input (waited for,
-    // not timed: on a loaded machine SwiftShader may draw only a few frames a second)
+    // it plays by itself: the clock moves without any input (waited for, not
+    // timed; and not "frame > 0": the replay loops, and a sample can land on
+    // the wrap back to frame 0)
+    const t0 = await p.evaluate(() => window.tetrabotViewer.time);
     const advanced = await p
-      .waitForFunction(() => window.tetrabotViewer.currentFrame > 0, null, { timeout: 15000 })
+      .waitForFunction((t) => window.tetrabotViewer.playing && window.tetrabotViewer.time !== t, t0, { timeout: 15000 })
       .then(() => true, () => false);
-    const played = await p.evaluate(() => window.tetrabotViewer.currentFrame);
-    check(advanced && played > 0, `it plays by itself (frame ${played})`);
+    const t1 = await p.evaluate(() => window.tetrabotViewer.time);
+    check(advanced, `it plays by itself (time ${t0} s, then ${t1} s)`);
 
     // the canvas is not blank: many pixels unlike the background, several colours
     const png = decodePng(await p.locator('canvas').screenshot());

@@ -13,6 +13,10 @@ export const CHROMIUM_FLAGS = [
   '--disable-background-networking', '--disable-component-update', '--disable-sync',
   // WebGL without a GPU: SwiftShader through ANGLE
   '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+  // a page that chromium thinks is in the background gets no animation frames:
+  // the viewer would not play (seen once in ten runs on a loaded machine)
+  '--disable-background-timer-throttling', '--disable-renderer-backgrounding',
+  '--disable-backgrounding-occluded-windows',
 ];
 
 // Command-line options "--name value" as an object.
