@@ -95,7 +95,10 @@ void ProgressBoard::Print(bool force) {
   std::snprintf(t, sizeof t, " | %dm%02ds", elapsed / 60, elapsed % 60);
   line += t;
   if (m.tty) {
-    if (line.size() > 200) line = line.substr(0, 197) + "...";
+    if (line.size() > 200) {
+      line.resize(197);
+      line += "...";
+    }
     std::fprintf(stderr, "\r%s\033[K", line.c_str());
   } else {
     std::fprintf(stderr, "%s\n", line.c_str());
