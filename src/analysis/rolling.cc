@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "tetrabot/analysis/gait.h"
 #include "tetrabot/control/controller.h"
 #include "tetrabot/sim/episode.h"
 
@@ -218,8 +219,7 @@ RollingCheck CheckRollingInOde(const model::Model& base, double speed, double ps
       c.edge_slip += std::hypot(d.x(), d.y());
     }
   }
-  const double tip = 90.0 - std::atan(1.0 / std::sqrt(2.0)) * 180 / kPi;  // 54.7 deg
-  if (c.max_tilt_deg >= tip) {
+  if (c.max_tilt_deg >= kTipTiltDeg) {
     c.outcome = "rolls";
   } else if (c.airborne_s > 0.01) {
     c.outcome = "hops";

@@ -14,7 +14,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { decodePng, launch, openPage, parseArgs, waitForViewer } from '../../web/tools/browser.mjs';
+import { decodePng, launch, openPage, parseArgs, sceneCoverage, waitForViewer } from '../../web/tools/browser.mjs';
 
 const started = Date.now();
 const args = parseArgs(process.argv.slice(2));
@@ -106,18 +106,9 @@ try {
         ? await p.locator('#replay canvas').screenshot({ timeout: 20000, style: '#replay .tv-panel, #replay .tv-bar { visibility: hidden !important }' }).catch((e) => e)
         : new Error('no canvas');
       const png = shot instanceof Error ? { width: 0, height: 0, channels: 4, pixels: [] } : decodePng(shot);
-      const bg = [0xee, 0xf1, 0xf5];
-      let differ = 0;
-      const colours = new Set();
-      for (let i = 0; i < png.width * png.height; ++i) {
-        const o = i * png.channels;
-        const px = [png.pixels[o], png.pixels[o + 1], png.pixels[o + 2]];
-        if (Math.abs(px[0] - bg[0]) + Math.abs(px[1] - bg[1]) + Math.abs(px[2] - bg[2]) > 30) differ++;
-        colours.add((px[0] >> 3) * 1024 + (px[1] >> 3) * 32 + (px[2] >> 3));
-      }
-      const share = differ / (png.width * png.height);
-      check(png.width >= 400 && png.height >= 300 && share > 0.03 && colours.size > 50,
-        `run report: the 3D canvas (${shot instanceof Error ? shot.message.split('\n')[0] : `${png.width}x${png.height}`}) shows a scene (${(100 * share).toFixed(1)} % non-background pixels, ${colours.size} colours)`);
+      const { share, colours } = sceneCoverage(png);
+      check(png.width >= 400 && png.height >= 300 && share > 0.03 && colours > 50,
+        `run report: the 3D canvas (${shot instanceof Error ? shot.message.split('\n')[0] : `${png.width}x${png.height}`}) shows a scene (${(100 * share).toFixed(1)} % non-background pixels, ${colours} colours)`);
 
       // scrub to the last frame with the slider, as a user would
       await p.locator('#replay input[type=range]').fill(String(count - 1));

@@ -8,7 +8,7 @@ import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { decodePng, launch, openPage, parseArgs, waitForViewer } from '../../web/tools/browser.mjs';
+import { decodePng, launch, openPage, parseArgs, sceneCoverage, waitForViewer } from '../../web/tools/browser.mjs';
 
 const args = parseArgs(process.argv.slice(2));
 args.cli = path.resolve(args.cli);
@@ -59,17 +59,8 @@ try {
 
     // the canvas is not blank: many pixels unlike the background, several colours
     const png = decodePng(await p.locator('canvas').screenshot());
-    const bg = [0xee, 0xf1, 0xf5];
-    let differ = 0;
-    const colours = new Set();
-    for (let i = 0; i < png.width * png.height; ++i) {
-      const o = i * png.channels;
-      const px = [png.pixels[o], png.pixels[o + 1], png.pixels[o + 2]];
-      if (Math.abs(px[0] - bg[0]) + Math.abs(px[1] - bg[1]) + Math.abs(px[2] - bg[2]) > 30) differ++;
-      colours.add((px[0] >> 3) * 1024 + (px[1] >> 3) * 32 + (px[2] >> 3));
-    }
-    const share = differ / (png.width * png.height);
-    check(share > 0.03 && colours.size > 50, `the 3D canvas shows a scene (${(100 * share).toFixed(1)} % non-background pixels, ${colours.size} colours)`);
+    const { share, colours } = sceneCoverage(png);
+    check(share > 0.03 && colours > 50, `the 3D canvas shows a scene (${(100 * share).toFixed(1)} % non-background pixels, ${colours} colours)`);
 
     // scrub to the last frame with the slider, as a user would
     await p.locator('input[type=range]').fill(String(count - 1));

@@ -125,3 +125,18 @@ export function decodePng(buf) {
   }
   return { width, height, channels, pixels: px };
 }
+
+// How much of a screenshot is scene rather than background: the share of
+// pixels that differ from the viewer's background colour (#eef1f5) by more
+// than 30 in summed RGB, and the number of distinct colours (5 bits a channel).
+export function sceneCoverage(png, bg = [0xee, 0xf1, 0xf5]) {
+  let differ = 0;
+  const colours = new Set();
+  for (let i = 0; i < png.width * png.height; ++i) {
+    const o = i * png.channels;
+    const px = [png.pixels[o], png.pixels[o + 1], png.pixels[o + 2]];
+    if (Math.abs(px[0] - bg[0]) + Math.abs(px[1] - bg[1]) + Math.abs(px[2] - bg[2]) > 30) differ++;
+    colours.add((px[0] >> 3) * 1024 + (px[1] >> 3) * 32 + (px[2] >> 3));
+  }
+  return { share: png.width * png.height > 0 ? differ / (png.width * png.height) : 0, colours: colours.size };
+}
