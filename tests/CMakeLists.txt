@@ -26,7 +26,8 @@ gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)
 
 # end-to-end tests of the CLI binary (exit codes, messages, files)
 add_executable(tetrabot_cli_tests apps/cli_test.cc apps/view_cli_test.cc apps/experiment_cli_test.cc)
-target_link_libraries(tetrabot_cli_tests PRIVATE tetrabot_warnings GTest::gtest_main)
+target_link_libraries(tetrabot_cli_tests PRIVATE tetrabot_warnings GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(tetrabot_cli_tests PRIVATE
   TETRABOT_CLI="$<TARGET_FILE:tetrabot_cli>"
   TETRABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -205,6 +205,43 @@ std::string UtcNow() {
 
 bool IsEmptyDir(const fs::path& p) { return fs::is_directory(p) && fs::is_empty(p); }
 
+// timing.json keeps the wall time of every session that worked on an
+// experiment: the first run and each resume. A session still "running" when
+// the next one opens was killed (SIGKILL, a crash, a reboot): its time is not
+// known, and the total is then a lower bound ("complete": false).
+void WriteTiming(const fs::path& file, Json& t) {
+  double total = 0;
+  bool complete = true;
+  for (const Json& s : t.at("sessions")) {
+    if (s.contains("wall_s")) total += s.at("wall_s").get<double>();
+    if (s.value("end", "") == "killed") complete = false;
+  }
+  t["wall_s"] = total;
+  t["complete"] = complete;
+  t["threads"] = t.at("sessions").back().at("threads");
+  io::WriteFileAtomically(file.string(), t.dump(2) + "\n");
+}
+
+Json OpenSession(const fs::path& file, int threads) {
+  Json t = fs::exists(file) ? Json::parse(io::ReadTextFile(file.string())) : Json::object();
+  if (!t["sessions"].is_array()) t["sessions"] = Json::array();
+  for (Json& s : t["sessions"]) {
+    if (s.value("end", "") == "running") s["end"] = "killed";
+  }
+  t["sessions"].push_back(
+      Json{{"started_utc", UtcNow()}, {"threads", threads}, {"end", "running"}});
+  WriteTiming(file, t);
+  return t;
+}
+
+void CloseSession(const fs::path& file, Json& t, double wall_s, const char* end) {
+  Json& s = t["sessions"].back();
+  s["wall_s"] = wall_s;
+  s["end"] = end;
+  s["ended_utc"] = UtcNow();
+  WriteTiming(file, t);
+}
+
 Json RunKind(Context& c) {
   const std::string& k = c.experiment.kind;
   if (k == "optimisers") return RunOptimisers(c);
@@ -304,7 +341,8 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
   for (const Experiment& e : ordered) {
     const fs::path dir = fs::path(out) / e.name;
     fs::create_directories(dir);
-    if (!fs::exists(dir / "provenance.json")) {
+    const bool begun = fs::exists(dir / "provenance.json");  // by an earlier session
+    if (!begun) {
       io::WriteFileAtomically((dir / "experiment.yaml").string(), e.text);
       Json prov{{"format", "tetrabot-provenance"},
                 {"version", 1},
@@ -320,7 +358,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
       result.done.push_back(e.name);
       continue;
     }
-    if (options.resume && fs::exists(dir / "provenance.json")) {
+    if (begun) {
       // what continued it, and from which source (the runs resume bit for bit)
       Json prov = Json::parse(io::ReadTextFile((dir / "provenance.json").string()));
       prov["resumed"].push_back(Json{{"command", options.command + " --resume"},
@@ -328,7 +366,12 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
                                      {"utc", UtcNow()}});
       io::WriteFileAtomically((dir / "provenance.json").string(), prov.dump(2) + "\n");
     }
+    const fs::path timing = dir / "timing.json";
+    Json sessions = OpenSession(timing, threads);
     const auto start = std::chrono::steady_clock::now();
+    const auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
     Context c{e,
               dir.string(),
               out,
@@ -341,8 +384,13 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
       body = RunKind(c);
     } catch (const Interrupted&) {
       board.End();
+      CloseSession(timing, sessions, elapsed(), "interrupted");
       result.interrupted = true;
       return result;
+    } catch (...) {
+      board.End();
+      CloseSession(timing, sessions, elapsed(), "failed");
+      throw;
     }
     board.End();
     Json j{{"format", "tetrabot-experiment-result"},
@@ -354,16 +402,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
            {"scale", e.scale},
            {"robot", e.robot}};
     for (auto& [k, v] : body.items()) j[k] = v;
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    double before = 0;
-    if (fs::exists(dir / "timing.json")) {
-      before = Json::parse(io::ReadTextFile((dir / "timing.json").string())).value("wall_s", 0.0);
-    }
-    io::WriteFileAtomically(
-        (dir / "timing.json").string(),
-        Json{{"wall_s", before + wall}, {"threads", threads}, {"finished_utc", UtcNow()}}.dump(2) +
-            "\n");
+    CloseSession(timing, sessions, elapsed(), "finished");
     io::WriteFileAtomically((dir / "result.json").string(), j.dump(2) + "\n");
     result.done.push_back(e.name);
   }

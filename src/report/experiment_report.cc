@@ -372,6 +372,37 @@ Results LoadResults(const std::string& dir) {
   return r;
 }
 
+namespace {
+
+// The wall time of timing.json: the sum over its sessions (a first run and
+// each resume), a lower bound where a session was killed and its time lost.
+std::string WallTime(const Json& t) {
+  if (t.is_null()) return "";
+  const std::string total = Fmt(t.value("wall_s", 0.0) / 60.0, 1) + " min";
+  const Json sessions = t.value("sessions", Json::array());
+  if (sessions.size() <= 1) {
+    return total + " on " + std::to_string(t.value("threads", 0)) + " threads";
+  }
+  std::string each;
+  int killed = 0;
+  for (const Json& s : sessions) {
+    if (!s.contains("wall_s")) {
+      ++killed;
+      continue;
+    }
+    each += (each.empty() ? "" : ", ") + Fmt(s.at("wall_s").get<double>() / 60.0, 1) + " min on " +
+            std::to_string(s.value("threads", 0)) + " threads (" + s.value("end", "") + ")";
+  }
+  std::string text = (killed > 0 ? "at least " : "") + total + " in " +
+                     std::to_string(sessions.size()) + " sessions: " + each;
+  if (killed > 0) {
+    text += "; " + std::to_string(killed) + " killed, time not known";
+  }
+  return text;
+}
+
+}  // namespace
+
 Document ExperimentReport(const std::string& dir, const Results& results) {
   Document d("Tetrabot experiments: the paper's claims against this implementation");
   // provenance
@@ -397,10 +428,7 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       }
     }
     prov.push_back({name, j.value("scale", ""), "`" + p.value("command", "") + "`", commit,
-                    p.value("started_utc", ""),
-                    t.is_null() ? ""
-                                : Fmt(t.value("wall_s", 0.0) / 60.0, 1) + " min on " +
-                                      std::to_string(t.value("threads", 0)) + " threads"});
+                    p.value("started_utc", ""), WallTime(t)});
   }
   d.Paragraph(
       "Made by `tetrabot report` from the result files of `tetrabot experiment`; "

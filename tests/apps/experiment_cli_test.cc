@@ -2,6 +2,7 @@
 // shipped experiment files at the tiny scale, bad experiment files, resume
 // after an interruption, and the reports.
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "cli_fixture.h"
 
@@ -158,7 +159,45 @@ TEST_F(ExperimentCliTest, InterruptedExperimentsResumeToTheSameResult) {
         Run({"experiment", "opt.yaml", "--out", out, "--quiet", "--resume", "--threads", "2"});
     ASSERT_EQ(resumed.exit_code, 0) << Describe(resumed);
     EXPECT_EQ(Results(dir_ / out), expected) << "after " << out;
+
+    // the record says what happened: two sessions, the first one's end and,
+    // when it was interrupted cleanly, its time; the resume in the provenance
+    const auto timing = nlohmann::json::parse(ReadFile(dir_ / out / "opt/timing.json"));
+    const auto& sessions = timing.at("sessions");
+    ASSERT_EQ(sessions.size(), 2u) << timing.dump(2);
+    EXPECT_EQ(sessions[0].at("end"), sig == SIGINT ? "interrupted" : "killed");
+    EXPECT_EQ(sessions[0].at("threads"), 1);
+    EXPECT_EQ(sessions[0].contains("wall_s"), sig == SIGINT) << timing.dump(2);
+    EXPECT_EQ(sessions[1].at("end"), "finished");
+    EXPECT_EQ(sessions[1].at("threads"), 2);
+    double total = sessions[1].at("wall_s").get<double>();
+    if (sig == SIGINT) total += sessions[0].at("wall_s").get<double>();
+    EXPECT_GT(sessions[1].at("wall_s").get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(timing.at("wall_s").get<double>(), total);
+    EXPECT_EQ(timing.at("complete"), sig == SIGINT);
+    const auto prov = nlohmann::json::parse(ReadFile(dir_ / out / "opt/provenance.json"));
+    ASSERT_EQ(prov.at("resumed").size(), 1u) << prov.dump(2);
+    EXPECT_NE(prov.at("resumed")[0].at("command").get<std::string>().find("--resume"),
+              std::string::npos);
   }
+  // the report adds the sessions up, and says when the total is a lower bound
+  for (const char* out : {"int", "kill"}) {
+    const RunResult rep = Run({"report", out});
+    ASSERT_EQ(rep.exit_code, 0) << Describe(rep);
+    const std::string md = ReadFile(dir_ / out / "report.md");
+    EXPECT_NE(md.find(" in 2 sessions: "), std::string::npos) << md;
+    const bool killed = std::string(out) == "kill";
+    EXPECT_EQ(md.find("at least ") != std::string::npos, killed) << md;
+    EXPECT_EQ(md.find("1 killed, time not known") != std::string::npos, killed) << md;
+  }
+  // a first run is not a resume, whatever the flag says
+  const RunResult fresh = Run({"experiment", "opt.yaml", "--out", "fresh", "--quiet", "--resume"});
+  ASSERT_EQ(fresh.exit_code, 0) << Describe(fresh);
+  const auto prov = nlohmann::json::parse(ReadFile(dir_ / "fresh/opt/provenance.json"));
+  EXPECT_FALSE(prov.contains("resumed")) << prov.dump(2);
+  const auto timing = nlohmann::json::parse(ReadFile(dir_ / "fresh/opt/timing.json"));
+  EXPECT_EQ(timing.at("sessions").size(), 1u);
+  EXPECT_EQ(timing.at("complete"), true);
 }
 
 // Every shipped experiment at the tiny scale, then the report: every claim of
