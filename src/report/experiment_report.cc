@@ -407,6 +407,7 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
   Document d("Tetrabot experiments: the paper's claims against this implementation");
   // provenance
   std::vector<std::vector<std::string>> prov;
+  std::vector<std::string> notes;
   for (const auto& [name, j] : results) {
     fs::path base = fs::path(dir) / name;
     if (!fs::exists(base / "provenance.json")) base = fs::path(dir);
@@ -416,6 +417,10 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       p = Json::parse(io::ReadTextFile((base / "provenance.json").string()));
       if (fs::exists(base / "timing.json"))
         t = Json::parse(io::ReadTextFile((base / "timing.json").string()));
+      // what an operator added to the record by hand (a moved directory, a
+      // session reconstructed from file times), printed so no reader misses it
+      for (const Json& n : p.value("notes", Json::array()))
+        notes.push_back(name + ": " + n.get<std::string>());
     } catch (const nlohmann::json::exception& e) {
       throw io::InputError((base / "provenance.json").string() + ": malformed: " + e.what());
     }
@@ -435,6 +440,7 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       "nothing in it is edited by hand. Every experiment reruns from its file in "
       "experiments/ with the command below, at the commit given.");
   d.Table({"experiment", "scale", "command", "source commit", "started (UTC)", "wall time"}, prov);
+  for (const std::string& n : notes) d.Paragraph("Note on the record of " + n);
 
   d.Heading(2, "Paper versus this implementation");
   std::vector<std::vector<std::string>> rows;

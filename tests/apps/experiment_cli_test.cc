@@ -180,6 +180,21 @@ TEST_F(ExperimentCliTest, InterruptedExperimentsResumeToTheSameResult) {
     EXPECT_NE(prov.at("resumed")[0].at("command").get<std::string>().find("--resume"),
               std::string::npos);
   }
+  // a note an operator adds to the record is printed; one that is not text is refused
+  {
+    auto prov = nlohmann::json::parse(ReadFile(dir_ / "int/opt/provenance.json"));
+    prov["notes"] = {"moved here from /elsewhere"};
+    Write("int/opt/provenance.json", prov.dump(2));
+    prov["notes"] = {7};
+    Write("kill/opt/provenance.json", prov.dump(2));
+    const RunResult bad = Run({"report", "kill"});
+    EXPECT_EQ(bad.exit_code, 2) << Describe(bad);
+    ExpectOneLine(bad.err);
+    EXPECT_NE(bad.err.find("kill/opt/provenance.json"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir_ / "kill/report.md"));
+    prov.erase("notes");
+    Write("kill/opt/provenance.json", prov.dump(2));
+  }
   // the report adds the sessions up, and says when the total is a lower bound
   for (const char* out : {"int", "kill"}) {
     const RunResult rep = Run({"report", out});
@@ -187,6 +202,9 @@ TEST_F(ExperimentCliTest, InterruptedExperimentsResumeToTheSameResult) {
     const std::string md = ReadFile(dir_ / out / "report.md");
     EXPECT_NE(md.find(" in 2 sessions: "), std::string::npos) << md;
     const bool killed = std::string(out) == "kill";
+    EXPECT_EQ(md.find("Note on the record of opt: moved here from /elsewhere") != std::string::npos,
+              !killed)
+        << md;
     EXPECT_EQ(md.find("at least ") != std::string::npos, killed) << md;
     EXPECT_EQ(md.find("1 killed, time not known") != std::string::npos, killed) << md;
   }

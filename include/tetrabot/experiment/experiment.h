@@ -23,13 +23,19 @@
 //
 // Output, for each experiment, DIR/NAME/:
 //   experiment.yaml   the file as given (byte for byte)
-//   provenance.json   command, scale, tetrabot version and source commit
+//   provenance.json   command, scale, tetrabot version and source commit, and
+//                     each resume's command, commit and time; an operator may
+//                     add "notes" (strings), which the report prints
 //   runs/...          the evolution runs (optimisers), resumable
 //   result.json       the experiment's numbers (deterministic: the same files,
 //                     scale and seed give the same bytes, whatever --threads
 //                     or interruptions)
-//   timing.json       wall time (not deterministic)
-//   *.svg, *.csv      figures and their data
+//   timing.json       wall time (not deterministic): each session (first run,
+//                     resumes) with its threads, wall_s and end (finished,
+//                     interrupted, failed; "killed" when a session never closed
+//                     and its time is lost), the total wall_s and whether it is
+//                     complete
+//   (figures are drawn by tetrabot report, into DIR/figures/)
 #pragma once
 #include <atomic>
 #include <map>
