@@ -376,9 +376,16 @@ namespace {
 
 // The wall time of timing.json: the sum over its sessions (a first run and
 // each resume), a lower bound where a session was killed and its time lost.
+std::string Duration(double s) {
+  if (s < 60) return Fmt(s, 1) + " s";
+  if (s < 3600) return Fmt(s / 60, 1) + " min";
+  const int m = static_cast<int>(std::lround(s / 60));
+  return std::to_string(m / 60) + " h " + std::to_string(m % 60) + " min";
+}
+
 std::string WallTime(const Json& t) {
   if (t.is_null()) return "";
-  const std::string total = Fmt(t.value("wall_s", 0.0) / 60.0, 1) + " min";
+  const std::string total = Duration(t.value("wall_s", 0.0));
   const Json sessions = t.value("sessions", Json::array());
   if (sessions.size() <= 1) {
     return total + " on " + std::to_string(t.value("threads", 0)) + " threads";
@@ -390,7 +397,7 @@ std::string WallTime(const Json& t) {
       ++killed;
       continue;
     }
-    each += (each.empty() ? "" : ", ") + Fmt(s.at("wall_s").get<double>() / 60.0, 1) + " min on " +
+    each += (each.empty() ? "" : ", ") + Duration(s.at("wall_s").get<double>()) + " on " +
             std::to_string(s.value("threads", 0)) + " threads (" + s.value("end", "") + ")";
   }
   std::string text = (killed > 0 ? "at least " : "") + total + " in " +
@@ -437,7 +444,8 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
   }
   d.Paragraph(
       "Made by `tetrabot report` from the result files of `tetrabot experiment`; "
-      "nothing in it is edited by hand. Every experiment reruns from its file in "
+      "nothing in it is edited by hand (notes added to a record are printed "
+      "under the table). Every experiment reruns from its file in "
       "experiments/ with the command below, at the commit given.");
   d.Table({"experiment", "scale", "command", "source commit", "started (UTC)", "wall time"}, prov);
   for (const std::string& n : notes) d.Paragraph("Note on the record of " + n);
