@@ -267,6 +267,27 @@ class CliTest : public ::testing::Test {
 
   RunResult Run(const std::vector<std::string>& args) { return RunCli(args, dir_); }
 
+  // Starts `tetrabot args...` in the test directory without waiting, its
+  // output discarded: for tests that interrupt or kill it. Returns the pid
+  // (negative if fork failed).
+  pid_t Start(const std::vector<std::string>& args) {
+    std::vector<std::string> argv_s{TETRABOT_CLI};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (chdir(dir_.c_str()) != 0) _exit(126);
+      const int null = open("/dev/null", O_WRONLY);
+      dup2(null, STDOUT_FILENO);
+      dup2(null, STDERR_FILENO);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    return pid;
+  }
+
   void Write(const std::string& name, const std::string& text) {
     std::ofstream out(dir_ / name, std::ios::binary);
     out << text;

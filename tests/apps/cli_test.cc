@@ -313,17 +313,9 @@ TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
       << whole.out;
 
   // the same run, killed with SIGKILL once a few generations are written
-  const pid_t pid = fork();
+  const pid_t pid =
+      Start({"evolve", "--config", "evolve.yaml", "--out", "killed", "--quiet", "--threads", "2"});
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    if (chdir(dir_.c_str()) != 0) _exit(126);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDOUT_FILENO);
-    dup2(null, STDERR_FILENO);
-    execl(TETRABOT_CLI, TETRABOT_CLI, "evolve", "--config", "evolve.yaml", "--out", "killed",
-          "--quiet", "--threads", "2", static_cast<char*>(nullptr));
-    _exit(127);
-  }
   const auto start = std::chrono::steady_clock::now();
   for (;;) {
     if (CountLines(ReadFile(dir_ / "killed/history.csv")) >= 4) break;  // header + 3 rows

@@ -128,17 +128,8 @@ TEST_F(ExperimentCliTest, InterruptedExperimentsResumeToTheSameResult) {
 
   for (const int sig : {SIGINT, SIGKILL}) {
     const std::string out = sig == SIGINT ? "int" : "kill";
-    const pid_t pid = fork();
+    const pid_t pid = Start({"experiment", "opt.yaml", "--out", out, "--quiet", "--threads", "1"});
     ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      if (chdir(dir_.c_str()) != 0) _exit(126);
-      const int null = open("/dev/null", O_WRONLY);
-      dup2(null, STDOUT_FILENO);
-      dup2(null, STDERR_FILENO);
-      execl(TETRABOT_CLI, TETRABOT_CLI, "experiment", "opt.yaml", "--out", out.c_str(), "--quiet",
-            "--threads", "1", static_cast<char*>(nullptr));
-      _exit(127);
-    }
     // interrupt once the first run has finished (the runs go one at a time on 1 thread)
     const auto start = std::chrono::steady_clock::now();
     while (!fs::exists(dir_ / out / "opt/runs/ga-n2-s1/result.json")) {
