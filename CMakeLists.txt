@@ -65,6 +65,7 @@ add_custom_target(tetrabot_build_info
 
 add_library(tetrabot
   ${TETRABOT_BUILD_INFO}
+  src/common/parallel.cc
   src/io/files.cc
   src/scenarios/scenarios.cc
   ${TETRABOT_EMBEDDED}
@@ -74,8 +75,8 @@ add_library(tetrabot
   src/control/controller.cc
   src/control/controller_io.cc
   src/sim/episode.cc
-  src/sim/trajectory.cc
-  src/sim/replay.cc
+  src/formats/trajectory.cc
+  src/formats/replay.cc
   src/sim/ode/ode_backend.cc
   src/optimise/config.cc
   src/optimise/problem.cc

@@ -12,8 +12,8 @@
 #include "tetrabot/io/number.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/sim/episode.h"
-#include "tetrabot/sim/replay.h"
-#include "tetrabot/sim/trajectory.h"
+#include "tetrabot/formats/replay.h"
+#include "tetrabot/formats/trajectory.h"
 
 namespace tetrabot::cli {
 namespace {
@@ -90,7 +90,7 @@ int Run(const SimulateOptions& o) {
       sim::RunEpisode(model, controller, settings, record ? &samples : nullptr);
   size_t replay_frames = 0;
   if (!o.replay.empty() && !samples.empty()) {
-    sim::ReplayOptions ro;
+    formats::ReplayOptions ro;
     ro.fps = o.replay_fps;
     ro.robot = o.robot;
     ro.controller = o.controller;
@@ -98,9 +98,9 @@ int Run(const SimulateOptions& o) {
     if (controller.permutation != control::kIdentityPermutation) {
       ro.title += ", motors " + PermutationText(controller.permutation);
     }
-    const sim::Replay replay = sim::MakeReplay(model, samples, r, ro);
+    const formats::Replay replay = formats::MakeReplay(model, samples, r, ro);
     replay_frames = replay.frames.size();
-    io::WriteFileAtomically(o.replay, sim::ToJson(replay));
+    io::WriteFileAtomically(o.replay, formats::ToJson(replay));
   }
   if (!o.trajectory.empty()) {
     if (settings.record_stride != o.stride) {
@@ -108,7 +108,7 @@ int Run(const SimulateOptions& o) {
       for (size_t i = 0; i < samples.size(); i += o.stride) strided.push_back(samples[i]);
       samples.swap(strided);
     }
-    io::WriteFileAtomically(o.trajectory, sim::TrajectoryCsv(samples));
+    io::WriteFileAtomically(o.trajectory, formats::TrajectoryCsv(samples));
   }
 
   if (o.json) {

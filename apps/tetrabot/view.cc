@@ -8,7 +8,7 @@
 #include "commands.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
-#include "tetrabot/sim/replay.h"
+#include "tetrabot/formats/replay.h"
 #include "tetrabot/viewer/viewer.h"
 
 namespace tetrabot::cli {
@@ -39,7 +39,7 @@ int Run(const ViewOptions& o) {
   std::string title = o.title;
   for (const std::string& file : o.replays) {
     texts.push_back(io::ReadTextFile(file));
-    const sim::Replay r = sim::ParseReplay(texts.back(), file);  // throws on bad input
+    const formats::Replay r = formats::ParseReplay(texts.back(), file);  // throws on bad input
     if (o.title.empty()) {
       title += (title.empty() ? "" : " vs ") + (r.title.empty() ? file : r.title);
     }

@@ -15,7 +15,7 @@
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/optimise/run.h"
 #include "tetrabot/sim/episode.h"
-#include "tetrabot/sim/replay.h"
+#include "tetrabot/formats/replay.h"
 #include "tetrabot/viewer/viewer.h"
 
 namespace tetrabot::report {
@@ -176,11 +176,11 @@ Document RunReport(const std::string& dir) {
     }
     p.series = {path};
     d.Figure("figures/path.svg", io::ToSvg(p), "Top view of the frame centre's path");
-    sim::ReplayOptions ro;
+    formats::ReplayOptions ro;
     ro.title = "best of " + name;
     ro.robot = dir + "/robot.yaml";
     ro.controller = dir + "/best.json";
-    const std::string replay = sim::ReplayJson(m, samples, r, ro);
+    const std::string replay = formats::ReplayJson(m, samples, r, ro);
     d.Heading(2, "3D replay");
     d.Html(viewer::EmbedHtml({replay}, "replay"),
            "The 3D replay of this gait is in report.html (open it in a browser; it works "

@@ -6,7 +6,7 @@
 
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/sim/episode.h"
-#include "tetrabot/sim/trajectory.h"
+#include "tetrabot/formats/trajectory.h"
 
 namespace tetrabot::sim {
 namespace {
@@ -17,7 +17,7 @@ std::string Trajectory(const model::Model& m, const control::Controller& c) {
   std::vector<Sample> traj;
   const EpisodeResult r = RunEpisode(m, c, s, &traj);
   EXPECT_TRUE(r.healthy()) << r.reason;
-  return TrajectoryCsv(traj);
+  return formats::TrajectoryCsv(traj);
 }
 
 TEST(Determinism, SameInputsGiveBitIdenticalTrajectories) {

@@ -13,8 +13,8 @@
 namespace tetrabot::viewer {
 
 // A whole page showing one replay, or several side by side on one ground
-// (compare). Each text is a replay's JSON (sim::ReplayJson, or a file that
-// sim::ParseReplay accepted); the page refuses (with a message in place of
+// (compare). Each text is a replay's JSON (formats::ReplayJson, or a file that
+// formats::ParseReplay accepted); the page refuses (with a message in place of
 // the view) a replay whose major version its viewer does not know. `title`
 // is the page's <title> (HTML-escaped here). Throws std::invalid_argument
 // for no replays.

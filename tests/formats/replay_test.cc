@@ -1,7 +1,7 @@
 // Tests the replay format (sim/replay.h): frames picked at k / fps from the
 // episode's samples, the JSON round-trip within the quantum of each number,
 // and the reader's refusals (other format, unknown major, bad fields).
-#include "tetrabot/sim/replay.h"
+#include "tetrabot/formats/replay.h"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +12,13 @@
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/model/spec_io.h"
 
-namespace tetrabot::sim {
+namespace tetrabot::formats {
 namespace {
 
 using testing::ErrorOf;
+using sim::EpisodeResult;
+using sim::EpisodeSettings;
+using sim::RunEpisode;
 
 struct Episode {
   model::Model model = model::Compile(model::RobotSpec{});
@@ -204,4 +207,4 @@ TEST(Replay, MakeReplayRejectsWhatTheCallerShouldHaveChecked) {
 }
 
 }  // namespace
-}  // namespace tetrabot::sim
+}  // namespace tetrabot::formats

@@ -13,8 +13,10 @@
 
 #include "tetrabot/sim/episode.h"
 
-namespace tetrabot::sim {
+namespace tetrabot::formats {
+
+using sim::Sample;
 
 std::string TrajectoryCsv(const std::vector<Sample>& samples);
 
-}  // namespace tetrabot::sim
+}  // namespace tetrabot::formats

@@ -1,4 +1,4 @@
-#include "tetrabot/sim/replay.h"
+#include "tetrabot/formats/replay.h"
 
 #include <charconv>
 #include <cmath>
@@ -8,8 +8,10 @@
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/number.h"
 
-namespace tetrabot::sim {
+namespace tetrabot::formats {
 namespace {
+
+using model::Mat3;
 
 // a vertex sphere "reaches the ground" when its lowest point is this close to z = 0 (m)
 constexpr double kVertexContactGap = 0.5e-3;
@@ -198,7 +200,7 @@ Replay MakeReplay(const model::Model& model, const std::vector<Sample>& samples,
   r.fps = options.fps;
   r.dt = result.dt;
   r.duration = result.duration;
-  r.status = ToString(result.status);
+  r.status = sim::ToString(result.status);
   r.reason = result.reason;
   r.distance = result.distance;
   r.speed = result.speed;
@@ -496,4 +498,4 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
   return r;
 }
 
-}  // namespace tetrabot::sim
+}  // namespace tetrabot::formats

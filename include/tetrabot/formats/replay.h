@@ -41,7 +41,11 @@
 #include "tetrabot/model/model.h"
 #include "tetrabot/sim/episode.h"
 
-namespace tetrabot::sim {
+namespace tetrabot::formats {
+
+using model::Vec3;
+using sim::EpisodeResult;
+using sim::Sample;
 
 inline constexpr const char* kReplayFormat = "tetrabot-replay";
 inline constexpr int kReplayMajor = 1;
@@ -137,4 +141,4 @@ std::string ReplayJson(const model::Model& model, const std::vector<Sample>& sam
 // a major version other than kReplayMajor, or a missing or malformed field.
 Replay ParseReplay(const std::string& text, const std::string& source);
 
-}  // namespace tetrabot::sim
+}  // namespace tetrabot::formats

@@ -1,8 +1,8 @@
-#include "tetrabot/sim/trajectory.h"
+#include "tetrabot/formats/trajectory.h"
 
 #include "tetrabot/io/number.h"
 
-namespace tetrabot::sim {
+namespace tetrabot::formats {
 std::string TrajectoryCsv(const std::vector<Sample>& samples) {
   std::string out =
       "t,frame_x,frame_y,frame_z,frame_qw,frame_qx,frame_qy,frame_qz,frame_vx,frame_vy,frame_vz,"
@@ -42,4 +42,4 @@ std::string TrajectoryCsv(const std::vector<Sample>& samples) {
   return out;
 }
 
-}  // namespace tetrabot::sim
+}  // namespace tetrabot::formats
