@@ -67,6 +67,10 @@ add_library(tetrabot
   ${TETRABOT_BUILD_INFO}
   src/common/parallel.cc
   src/io/files.cc
+  src/io/record.cc
+  src/records/episode.cc
+  src/records/analysis.cc
+  src/records/experiments.cc
   src/scenarios/scenarios.cc
   ${TETRABOT_EMBEDDED}
   src/model/spec.cc

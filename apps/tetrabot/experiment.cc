@@ -1,8 +1,13 @@
 // tetrabot experiment: the paper's experiments from experiments/*.yaml, end to
 // end, into one output directory (see include/tetrabot/experiment/experiment.h).
+#include <unistd.h>
+
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "commands.h"
 #include "tetrabot/experiment/experiment.h"
@@ -27,12 +32,50 @@ struct ExperimentCliOptions {
   bool quiet = false;
 };
 
+// One progress line on stderr for all runs: rewritten in place on a terminal
+// (at most twice a second); in a log, a line at the start of each experiment,
+// at its end and at most every 30 s between.
+experiment::ExperimentProgressFn ProgressLine() {
+  using Event = experiment::ExperimentProgress::Event;
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [tty, last](const experiment::ExperimentProgress& p) {
+    if (p.event == Event::kEnd) {
+      if (tty) std::fprintf(stderr, "\n");
+      return;
+    }
+    bool force = p.event != Event::kUpdate;
+    if (!tty && force && p.done > 0 && p.done < p.total) force = false;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - *last).count();
+    if (!force && since < (tty ? 0.5 : 30.0)) return;
+    *last = now;
+    const int elapsed = static_cast<int>(p.elapsed_s);
+    std::string line = "[" + p.experiment + "] " + std::to_string(p.done) + "/" +
+                       std::to_string(p.total) + " done";
+    for (const auto& [u, s] : p.running) line += " | " + u + ": " + s;
+    char t[32];
+    std::snprintf(t, sizeof t, " | %dm%02ds", elapsed / 60, elapsed % 60);
+    line += t;
+    if (tty) {
+      if (line.size() > 200) {
+        line.resize(197);
+        line += "...";
+      }
+      std::fprintf(stderr, "\r%s\033[K", line.c_str());
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  };
+}
+
 int Run(const ExperimentCliOptions& o) {
   experiment::ExperimentOptions opts;
   opts.scale = o.scale;
   opts.threads = o.threads;
   opts.resume = o.resume;
-  opts.progress = !o.quiet;
+  if (!o.quiet) opts.progress = ProgressLine();
   opts.interrupt = &g_interrupt;
   opts.command = "tetrabot experiment";
   for (const auto& f : o.files) opts.command += " " + f;

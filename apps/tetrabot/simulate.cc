@@ -2,18 +2,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "commands.h"
 #include "tetrabot/control/controller_io.h"
+#include "tetrabot/formats/replay.h"
+#include "tetrabot/formats/trajectory.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/number.h"
 #include "tetrabot/model/spec_io.h"
+#include "tetrabot/records/episode.h"
 #include "tetrabot/sim/episode.h"
-#include "tetrabot/formats/replay.h"
-#include "tetrabot/formats/trajectory.h"
 
 namespace tetrabot::cli {
 namespace {
@@ -112,30 +112,13 @@ int Run(const SimulateOptions& o) {
   }
 
   if (o.json) {
-    nlohmann::ordered_json j;
+    io::Json j;
     j["robot"] = o.robot;
     j["controller"] = o.controller;
     j["permutation"] = controller.permutation;
     j["sines_per_motor"] = controller.sines_per_motor;
-    j["duration_s"] = r.duration;
-    j["dt_s"] = r.dt;
-    j["steps"] = r.steps;
-    j["healthy"] = r.healthy();
-    j["status"] = sim::ToString(r.status);
-    j["reason"] = r.reason;
-    j["solver_warnings"] = r.solver_warnings;
-    j["distance_cm"] = r.distance * 100.0;
-    j["speed_m_per_min"] = r.speed;
-    j["heading_deg"] = r.heading;
-    j["yaw_deg"] = r.yaw;
-    j["max_hop_cm"] = r.max_hop * 100.0;
-    j["frame_contact_fraction"] = r.frame_contact_fraction;
-    j["airborne_fraction"] = r.airborne_fraction;
-    j["sphere_ground_fraction"] = r.sphere_ground_fraction;
-    j["sphere_frame_fraction"] = r.sphere_frame_fraction;
-    j["start_position_m"] = {r.start_position.x(), r.start_position.y(), r.start_position.z()};
-    const auto& p = r.frame_final.position;
-    j["end_position_m"] = {p.x(), p.y(), p.z()};
+    const io::Json episode = io::Write(r, records::EpisodeFields());
+    for (auto it = episode.begin(); it != episode.end(); ++it) j[it.key()] = it.value();
     if (!o.trajectory.empty()) j["trajectory"] = o.trajectory;
     if (!o.replay.empty()) {
       j["replay"] = o.replay;

@@ -52,7 +52,8 @@ void Workers::For(int n, const std::function<void(int)>& task) {
     loop();
   } else {
     arena_->arena.execute([&] {
-      tbb::parallel_for(0, k, [&](int) { loop(); }, tbb::simple_partitioner());
+      tbb::parallel_for(
+          0, k, [&](int) { loop(); }, tbb::simple_partitioner());
     });
   }
   if (error) std::rethrow_exception(error);

@@ -7,25 +7,24 @@
 #include <mutex>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "tetrabot/common/parallel.h"
 #include "tetrabot/control/controller.h"
 #include "tetrabot/experiment/experiment.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/records/experiments.h"
 
 namespace tetrabot::experiment {
 
-using Json = nlohmann::ordered_json;
+using Json = io::Json;
 
 // Thrown by a kind when the experiment was interrupted (it resumes later).
 struct Interrupted {};
 
-// The one progress display of `tetrabot experiment`: units report their
-// state; a line on stderr shows them all, rewritten in place on a terminal
-// and every 30 s otherwise.
+// The progress of the experiment in hand: units report their state, and the
+// board passes the whole picture to the caller's callback (the CLI prints it).
 class ProgressBoard {
  public:
-  explicit ProgressBoard(bool enabled);
+  explicit ProgressBoard(ExperimentProgressFn fn);
   ~ProgressBoard();
   void Begin(const std::string& experiment, int units);
   void Set(const std::string& unit, const std::string& state);
@@ -33,7 +32,7 @@ class ProgressBoard {
   void End();
 
  private:
-  void Print(bool force);
+  void Report(ExperimentProgress::Event event);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -57,18 +56,15 @@ struct ResolvedController {
   control::Controller controller;
   std::string label;   // as written in the experiment file
   std::string source;  // built-in name, file, or run directory
-  Json ToJson() const;
+  records::ControllerUsed ToRecord() const;
 };
 ResolvedController ResolveRef(const Context& c, const ControllerRef& ref);
 
-Json RunOptimisers(Context& c);
-Json RunBestGait(Context& c);
-Json RunPrototypeGait(Context& c);
-Json RunSurfaces(Context& c);
-Json RunRobot(Context& c);
-
-// Runs tasks 0..n-1 on `threads` threads (deterministic results are the
-// caller's: each task writes its own slot).
-void ParallelFor(int n, int threads, const std::function<void(int)>& task);
+// Each kind's run: the kind's part of result.json (empty with check_only).
+records::OptimisersResult RunOptimisers(Context& c);
+records::BestGaitResult RunBestGait(Context& c);
+records::PrototypeGaitResult RunPrototypeGait(Context& c);
+records::SurfacesResult RunSurfaces(Context& c);
+records::RobotResult RunRobot(Context& c);
 
 }  // namespace tetrabot::experiment

@@ -4,11 +4,9 @@
 // its first local maximum.
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
-#include <thread>
 
 #include "kinds.h"
 #include "tetrabot/io/error.h"
@@ -29,28 +27,11 @@ struct Unit {
   int sines;
   long long seed;
   int pair = -1;  // hill climber: the GA unit whose simulations are its budget
-  // filled when done
-  bool done = false;
-  bool running = false;
 };
-
-Json Stats(const std::vector<double>& x) {
-  double mean = 0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
-  double var = 0;
-  for (double v : x) var += (v - mean) * (v - mean);
-  const double sd = x.size() > 1 ? std::sqrt(var / static_cast<double>(x.size() - 1)) : 0.0;
-  return Json{{"mean", mean},
-              {"sd", sd},
-              {"min", *std::min_element(x.begin(), x.end())},
-              {"max", *std::max_element(x.begin(), x.end())},
-              {"n", x.size()}};
-}
 
 }  // namespace
 
-Json RunOptimisers(Context& c) {
+records::OptimisersResult RunOptimisers(Context& c) {
   const Experiment& e = c.experiment;
   const std::vector<int> sines = e.Integers("sines", 1, 32);
   std::vector<long long> seeds;
@@ -65,7 +46,7 @@ Json RunOptimisers(Context& c) {
   base.hillclimb.patience = e.Integer("patience", 1, 100000000);
   base.cache_capacity = e.Integer("cache", 0, 100000000);
   optimise::Validate(base, e.file + ": settings");
-  if (c.check_only) return Json();
+  if (c.check_only) return {};
 
   // GA runs first, the longest (most sines) first; each hill climber after its GA run
   std::vector<Unit> units;
@@ -136,125 +117,74 @@ Json RunOptimisers(Context& c) {
     }
   };
 
-  // ---- schedule: `threads` units at a time, one thread each (independent
-  // runs scale better than one run's batches), a hill climber when its GA is done
-  {
-    std::mutex m;
-    std::condition_variable cv;
-    std::exception_ptr error;
-    for (Unit& u : units) u.done = finished(u);
-    int done_count = 0;
-    for (const Unit& u : units) done_count += u.done ? 1 : 0;
-    for (int i = 0; i < done_count; ++i) c.board.Done("(finished earlier)");
-    auto next = [&]() -> int {
-      // hill climbers whose GA is done first (they end chains), then GA runs
-      for (int pass = 0; pass < 2; ++pass) {
-        for (size_t i = 0; i < units.size(); ++i) {
-          Unit& u = units[i];
-          if (u.done || u.running) continue;
-          const bool hc = u.pair >= 0;
-          if (pass == 0 && hc && units[u.pair].done) return static_cast<int>(i);
-          if (pass == 1 && !hc) return static_cast<int>(i);
-        }
-      }
-      return -1;
-    };
-    auto worker = [&] {
-      std::unique_lock<std::mutex> lock(m);
-      for (;;) {
-        if (error || c.Interrupted()) return;
-        const int i = next();
-        if (i < 0) {
-          const bool all_done =
-              std::all_of(units.begin(), units.end(), [](const Unit& u) { return u.done; });
-          if (all_done) return;
-          cv.wait(lock);
-          continue;
-        }
-        units[i].running = true;
-        lock.unlock();
-        try {
-          run_unit(units[i]);
-        } catch (...) {
-          lock.lock();
-          if (!error) error = std::current_exception();
-          cv.notify_all();
-          return;
-        }
-        lock.lock();
-        units[i].running = false;
-        units[i].done = finished(units[i]);
-        if (units[i].done) c.board.Done(units[i].id);
-        cv.notify_all();
-        if (!units[i].done) return;  // interrupted
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 0; i < c.threads; ++i) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
-    if (!std::all_of(units.begin(), units.end(), [](const Unit& u) { return u.done; })) {
-      throw Interrupted{};
-    }
+  // ---- schedule: each GA run and then its hill climber, one chain per task,
+  // `threads` chains at a time with one thread each (independent runs scale
+  // better than one run's batches), the longest first
+  for (const Unit& u : units) {
+    if (finished(u)) c.board.Done("(finished earlier)");
   }
+  ParallelFor(gas, c.threads, [&](int i) {
+    for (const Unit* u : {&units[i], &units[gas + i]}) {
+      if (c.Interrupted()) return;
+      if (finished(*u)) continue;
+      run_unit(*u);
+      if (!finished(*u)) return;  // interrupted
+      c.board.Done(u->id);
+    }
+  });
+  if (!std::all_of(units.begin(), units.end(), finished)) throw Interrupted{};
 
   // ---- results, from the run directories alone
-  Json runs = Json::array();
+  records::OptimisersResult out;
   for (const Unit& u : units) {
     const Json r = result_of(u);
     const std::vector<optimise::HistoryCsvRow> h =
         optimise::ReadHistoryCsv(run_dir(u) + "/history.csv");
-    Json run{{"id", u.id},
-             {"algorithm", u.algorithm},
-             {"sines", u.sines},
-             {"seed", u.seed},
-             {"reason", r["reason"]},
-             {"generations", r["generations"]},
-             {"evaluations", r["counts"]["evaluations"]},
-             {"simulations", r["counts"]["simulations"]},
-             {"unhealthy", r["counts"]["unhealthy"]},
-             {"best_cm", r["best_fitness_cm"]},
-             {"final_mean_cm", h.back().mean_cm},
-             {"final_converged", h.back().converged},
-             {"best", "runs/" + u.id + "/best.json"}};
+    records::OptimiserRun run;
+    run.id = u.id;
+    run.algorithm = u.algorithm;
+    run.sines = u.sines;
+    run.seed = u.seed;
+    run.reason = r["reason"].get<std::string>();
+    run.generations = r["generations"].get<int>();
+    run.evaluations = r["counts"]["evaluations"].get<long long>();
+    run.simulations = r["counts"]["simulations"].get<long long>();
+    run.unhealthy = r["counts"]["unhealthy"].get<long long>();
+    run.best_cm = r["best_fitness_cm"].get<double>();
+    run.final_mean_cm = h.back().mean_cm;
+    run.final_converged = h.back().converged;
+    run.best = "runs/" + u.id + "/best.json";
     if (u.pair >= 0) {
-      run["budget"] = result_of(units[u.pair])["counts"]["simulations"];
-      run["final_mean_cm"] = r["best_fitness_cm"];  // a climber's population is its one chromosome
+      run.budget = result_of(units[u.pair])["counts"]["simulations"].get<long long>();
+      run.final_mean_cm = run.best_cm;  // a climber's population is its one chromosome
       // the first local maximum: `patience` tries in a row without improvement
       // (one try per step, as the classic climber here)
       int last_improvement = 0;
       double best = h.front().best_cm;
-      Json local = nullptr;
       for (const optimise::HistoryCsvRow& p : h) {
         if (p.best_cm > best) {
           best = p.best_cm;
           last_improvement = p.generation;
         }
         if (p.generation - last_improvement >= base.hillclimb.patience) {
-          local = Json{
-              {"step", p.generation}, {"simulations", p.counts.simulations}, {"best_cm", best}};
+          run.first_local_maximum = records::LocalMaximum{p.generation, p.counts.simulations, best};
           break;
         }
       }
-      run["first_local_maximum"] = local;  // null: none within the budget
     }
     // best against simulations, only where it changes (and the last point)
-    Json curve_x = Json::array();
-    Json curve_y = Json::array();
     double last = -1e300;
     for (size_t i = 0; i < h.size(); ++i) {
       if (h[i].best_cm != last || i + 1 == h.size()) {
-        curve_x.push_back(h[i].counts.simulations);
-        curve_y.push_back(h[i].best_cm);
+        run.curve.simulations.push_back(h[i].counts.simulations);
+        run.curve.best_cm.push_back(h[i].best_cm);
         last = h[i].best_cm;
       }
     }
-    run["curve"] = Json{{"simulations", curve_x}, {"best_cm", curve_y}};
-    runs.push_back(run);
+    out.runs.push_back(run);
   }
 
   // ---- summary per number of sines
-  Json summary = Json::array();
   bool every_case = true;
   std::vector<double> gaps;
   std::vector<int> sorted = sines;
@@ -263,52 +193,48 @@ Json RunOptimisers(Context& c) {
     std::vector<double> ga_best, ga_mean, hc_best, hc_local, ga_gens, ga_sims, hc_local_sims;
     for (size_t i = 0; i < units.size(); ++i) {
       if (units[i].sines != n) continue;
-      const Json& r = runs[i];
+      const records::OptimiserRun& r = out.runs[i];
       if (units[i].pair < 0) {
-        ga_best.push_back(r["best_cm"]);
-        ga_mean.push_back(r["final_mean_cm"]);
-        ga_gens.push_back(r["generations"]);
-        ga_sims.push_back(r["simulations"]);
+        ga_best.push_back(r.best_cm);
+        ga_mean.push_back(r.final_mean_cm);
+        ga_gens.push_back(r.generations);
+        ga_sims.push_back(static_cast<double>(r.simulations));
       } else {
-        hc_best.push_back(r["best_cm"]);
-        const Json& l = r["first_local_maximum"];
-        hc_local.push_back(l.is_null() ? r["best_cm"].get<double>() : l["best_cm"].get<double>());
-        hc_local_sims.push_back(l.is_null() ? r["simulations"].get<double>()
-                                            : l["simulations"].get<double>());
+        hc_best.push_back(r.best_cm);
+        const auto& l = r.first_local_maximum;
+        hc_local.push_back(l ? l->best_cm : r.best_cm);
+        hc_local_sims.push_back(static_cast<double>(l ? l->simulations : r.simulations));
         // paired with the GA run of the same seed
-        const double ga = runs[units[i].pair]["best_cm"];
-        if (!(ga > r["best_cm"].get<double>())) every_case = false;
+        if (!(out.runs[units[i].pair].best_cm > r.best_cm)) every_case = false;
       }
     }
-    const Json gs = Stats(ga_best);
-    const Json hs = Stats(hc_best);
-    const double gap = gs["mean"].get<double>() - hs["mean"].get<double>();
-    gaps.push_back(gap);
-    summary.push_back(Json{{"sines", n},
-                           {"ga_best_cm", gs},
-                           {"ga_final_mean_cm", Stats(ga_mean)},
-                           {"ga_generations", Stats(ga_gens)},
-                           {"ga_simulations", Stats(ga_sims)},
-                           {"hc_best_cm", hs},
-                           {"hc_first_local_maximum_cm", Stats(hc_local)},
-                           {"hc_first_local_maximum_simulations", Stats(hc_local_sims)},
-                           {"gap_cm", gap}});
+    records::SinesSummary x;
+    x.sines = n;
+    x.ga_best_cm = records::StatsOf(ga_best);
+    x.ga_final_mean_cm = records::StatsOf(ga_mean);
+    x.ga_generations = records::StatsOf(ga_gens);
+    x.ga_simulations = records::StatsOf(ga_sims);
+    x.hc_best_cm = records::StatsOf(hc_best);
+    x.hc_first_local_maximum_cm = records::StatsOf(hc_local);
+    x.hc_first_local_maximum_simulations = records::StatsOf(hc_local_sims);
+    x.gap_cm = x.ga_best_cm.mean - x.hc_best_cm.mean;
+    gaps.push_back(x.gap_cm);
+    out.summary.push_back(x);
   }
   bool grows = gaps.size() >= 2;
   for (size_t i = 1; i < gaps.size(); ++i) grows = grows && gaps[i] > gaps[i - 1];
-  return Json{
-      {"settings", Json{{"sines", sines},
-                        {"seeds", seeds},
-                        {"population", base.ga.population},
-                        {"survivors", base.ga.survivors},
-                        {"mutation_rate", base.ga.mutation_rate},
-                        {"convergence_share", base.ga.convergence_share},
-                        {"max_generations", base.stop.max_generations},
-                        {"patience", base.hillclimb.patience},
-                        {"duration_s", base.duration}}},
-      {"runs", runs},
-      {"summary", summary},
-      {"claims", Json{{"ga_better_in_every_case", every_case}, {"gap_grows_with_sines", grows}}}};
+  out.settings = {sines,
+                  seeds,
+                  base.ga.population,
+                  base.ga.survivors,
+                  base.ga.mutation_rate,
+                  base.ga.convergence_share,
+                  base.stop.max_generations,
+                  base.hillclimb.patience,
+                  base.duration};
+  out.ga_better_in_every_case = every_case;
+  out.gap_grows_with_sines = grows;
+  return out;
 }
 
 }  // namespace tetrabot::experiment

@@ -7,20 +7,16 @@
 
 namespace tetrabot::experiment {
 
-Json RunRobot(Context& c) {
+records::RobotResult RunRobot(Context& c) {
   const Experiment& e = c.experiment;
   const double gait_power = e.Number("paper_gait_power_w", 0, 1000);
   const int directions = e.Integer("rolling_directions", 4, 3600);
   const double rest_duration = e.Number("power_duration", 1, 3600);
-  if (c.check_only) return Json();
+  if (c.check_only) return {};
   c.board.Begin(e.name, 3);
   c.board.Set("modes", "natural frequencies");
   const std::vector<analysis::NaturalFrequency> natural =
       analysis::NaturalFrequencies(c.model, true);
-  Json nat = Json::array();
-  for (const auto& n : natural) {
-    nat.push_back(Json{{"label", n.label}, {"source", n.source}, {"frequency_hz", n.frequency_hz}});
-  }
   c.board.Done("modes");
   if (c.Interrupted()) throw Interrupted{};
 
@@ -38,24 +34,21 @@ Json RunRobot(Context& c) {
       analysis::AnalyzePower(c.model, control::ZeroController(1), po);
   c.board.Done("rest");
   const double energy = analysis::BatteryEnergyWh(c.model.spec.power);
-  return Json{
-      {"settings", Json{{"rolling_directions", ro.directions},
-                        {"power_duration_s", po.duration},
-                        {"paper_gait_power_w", gait_power}}},
-      {"natural", nat},
-      {"eq4", Json{{"sphere_hz", c.model.eq4_sphere_hz}, {"frame_hz", c.model.eq4_frame_hz}}},
-      {"rolling", Json{{"threshold_m_per_s", roll.min_threshold},
-                       {"direction_deg", roll.min_psi_deg},
-                       {"threshold_half_dt_m_per_s", roll.min_threshold_half_dt},
-                       {"energy_bound_frame_m_per_s", roll.energy_bound_frame},
-                       {"energy_bound_both_m_per_s", roll.energy_bound_both},
-                       {"edge_min_normal_n", roll.edge.min_normal},
-                       {"edge_max_friction", roll.edge.max_friction}}},
-      {"rest", Json{{"mean_power_w", rest.mean_power_w}, {"speed_m_per_min", rest.speed_m_min}}},
-      {"battery",
-       Json{{"energy_wh", energy},
-            {"life_at_paper_gait_power_h", analysis::BatteryLifeHours(energy, gait_power)},
-            {"life_at_rest_h", analysis::BatteryLifeHours(energy, rest.mean_power_w)}}}};
+  records::RobotResult out;
+  out.rolling_directions = ro.directions;
+  out.power_duration_s = po.duration;
+  out.paper_gait_power_w = gait_power;
+  out.natural = natural;
+  out.eq4_sphere_hz = c.model.eq4_sphere_hz;
+  out.eq4_frame_hz = c.model.eq4_frame_hz;
+  out.rolling = {roll.min_threshold,      roll.min_psi_deg,       roll.min_threshold_half_dt,
+                 roll.energy_bound_frame, roll.energy_bound_both, roll.edge.min_normal,
+                 roll.edge.max_friction};
+  out.rest = rest;
+  out.battery_energy_wh = energy;
+  out.battery_life_at_paper_gait_power_h = analysis::BatteryLifeHours(energy, gait_power);
+  out.battery_life_at_rest_h = analysis::BatteryLifeHours(energy, rest.mean_power_w);
+  return out;
 }
 
 }  // namespace tetrabot::experiment

@@ -1,15 +1,13 @@
 // Running experiment files into an output directory: checks, order,
 // provenance, resume, and the one progress display.
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <map>
-#include <thread>
 
 #include "kinds.h"
+#include "tetrabot/common/parallel.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
@@ -24,120 +22,65 @@ using io::InputError;
 // ---------------------------------------------------------------- progress
 
 struct ProgressBoard::Impl {
-  bool enabled = false;
-  bool tty = false;
+  ExperimentProgressFn fn;
   std::mutex mutex;
-  std::string experiment;
-  int total = 0;
-  int done = 0;
-  std::vector<std::pair<std::string, std::string>> running;  // unit, state
+  ExperimentProgress state;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last{};
 };
 
-ProgressBoard::ProgressBoard(bool enabled) : impl_(std::make_unique<Impl>()) {
-  impl_->enabled = enabled;
-  impl_->tty = ::isatty(STDERR_FILENO) != 0;
+ProgressBoard::ProgressBoard(ExperimentProgressFn fn) : impl_(std::make_unique<Impl>()) {
+  impl_->fn = std::move(fn);
 }
 
 ProgressBoard::~ProgressBoard() = default;
 
 void ProgressBoard::Begin(const std::string& experiment, int units) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  impl_->experiment = experiment;
-  impl_->total = units;
-  impl_->done = 0;
-  impl_->running.clear();
+  impl_->state = ExperimentProgress{};
+  impl_->state.experiment = experiment;
+  impl_->state.total = units;
   impl_->start = std::chrono::steady_clock::now();
-  Print(true);
+  Report(ExperimentProgress::Event::kBegin);
 }
 
 void ProgressBoard::Set(const std::string& unit, const std::string& state) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   bool found = false;
-  for (auto& [u, s] : impl_->running) {
+  for (auto& [u, s] : impl_->state.running) {
     if (u == unit) {
       s = state;
       found = true;
     }
   }
-  if (!found) impl_->running.emplace_back(unit, state);
-  Print(false);
+  if (!found) impl_->state.running.emplace_back(unit, state);
+  Report(ExperimentProgress::Event::kUpdate);
 }
 
 void ProgressBoard::Done(const std::string& unit) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  std::erase_if(impl_->running, [&](const auto& p) { return p.first == unit; });
-  ++impl_->done;
-  Print(true);
+  std::erase_if(impl_->state.running, [&](const auto& p) { return p.first == unit; });
+  ++impl_->state.done;
+  Report(ExperimentProgress::Event::kDone);
 }
 
 void ProgressBoard::End() {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  if (impl_->enabled && impl_->tty) std::fprintf(stderr, "\n");
+  Report(ExperimentProgress::Event::kEnd);
 }
 
-void ProgressBoard::Print(bool force) {
-  Impl& m = *impl_;
-  if (!m.enabled) return;
-  const auto now = std::chrono::steady_clock::now();
-  const double since = std::chrono::duration<double>(now - m.last).count();
-  // on a terminal the line is rewritten in place; in a log, a line at most
-  // every 30 s (and at the start of each experiment)
-  if (!m.tty && force && m.done > 0 && m.done < m.total) force = false;
-  if (!force && since < (m.tty ? 0.5 : 30.0)) return;
-  m.last = now;
-  const int elapsed = static_cast<int>(std::chrono::duration<double>(now - m.start).count());
-  std::string line =
-      "[" + m.experiment + "] " + std::to_string(m.done) + "/" + std::to_string(m.total) + " done";
-  for (const auto& [u, s] : m.running) line += " | " + u + ": " + s;
-  char t[32];
-  std::snprintf(t, sizeof t, " | %dm%02ds", elapsed / 60, elapsed % 60);
-  line += t;
-  if (m.tty) {
-    if (line.size() > 200) {
-      line.resize(197);
-      line += "...";
-    }
-    std::fprintf(stderr, "\r%s\033[K", line.c_str());
-  } else {
-    std::fprintf(stderr, "%s\n", line.c_str());
-  }
-  std::fflush(stderr);
+// with the mutex held: one call of the callback at a time
+void ProgressBoard::Report(ExperimentProgress::Event event) {
+  if (!impl_->fn) return;
+  impl_->state.event = event;
+  impl_->state.elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->start).count();
+  impl_->fn(impl_->state);
 }
 
 // ---------------------------------------------------------------- helpers
 
-void ParallelFor(int n, int threads, const std::function<void(int)>& task) {
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (;;) {
-      const int i = next.fetch_add(1);
-      if (i >= n) return;
-      try {
-        task(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next.store(n);
-      }
-    }
-  };
-  const int k = std::max(1, std::min(threads, n));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < k; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
-Json ResolvedController::ToJson() const {
-  return Json{{"label", label},
-              {"source", source},
-              {"sines_per_motor", controller.sines_per_motor},
-              {"controller", Json::parse(control::ToJson(controller))}};
+records::ControllerUsed ResolvedController::ToRecord() const {
+  return {label, source, controller.sines_per_motor, Json::parse(control::ToJson(controller))};
 }
 
 FoundController BestOf(const std::string& out, const ControllerRef& ref,
@@ -148,26 +91,20 @@ FoundController BestOf(const std::string& out, const ControllerRef& ref,
                      ref.best_of + " in " + out + " (run experiments/" + ref.best_of +
                      ".yaml into the same --out first, or give both files)");
   }
-  Json j;
-  try {
-    j = Json::parse(io::ReadTextFile(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": malformed result: " + std::string(e.what()));
-  }
-  if (j.value("kind", "") != "optimisers" || !j.contains("runs")) {
+  const records::ExperimentResult j = records::ParseExperimentResult(io::ReadTextFile(path), path);
+  if (j.kind != Kind::kOptimisers) {
     throw InputError(needed_by + ": best_of '" + ref.best_of + "': not an optimisers experiment (" +
                      path + ")");
   }
   FoundController best;
   bool found = false;
-  for (const auto& r : j["runs"]) {
-    if (ref.sines > 0 && r["sines"].get<int>() != ref.sines) continue;
-    const double f = r["best_cm"].get<double>();
-    if (!found || f > best.fitness_cm) {
+  for (const records::OptimiserRun& r : j.optimisers->runs) {
+    if (ref.sines > 0 && r.sines != ref.sines) continue;
+    if (!found || r.best_cm > best.fitness_cm) {
       found = true;
-      best.fitness_cm = f;
-      best.sines = r["sines"].get<int>();
-      best.source = ref.best_of + "/" + r["best"].get<std::string>();
+      best.fitness_cm = r.best_cm;
+      best.sines = r.sines;
+      best.source = ref.best_of + "/" + r.best;
     }
   }
   if (!found) {
@@ -242,13 +179,25 @@ void CloseSession(const fs::path& file, Json& t, double wall_s, const char* end)
   WriteTiming(file, t);
 }
 
-Json RunKind(Context& c) {
-  const std::string& k = c.experiment.kind;
-  if (k == "optimisers") return RunOptimisers(c);
-  if (k == "best-gait") return RunBestGait(c);
-  if (k == "prototype-gait") return RunPrototypeGait(c);
-  if (k == "surfaces") return RunSurfaces(c);
-  return RunRobot(c);
+// Runs the experiment's kind into the kind's part of `r`.
+void RunKind(Context& c, records::ExperimentResult& r) {
+  switch (c.experiment.kind) {
+    case Kind::kOptimisers:
+      r.optimisers = RunOptimisers(c);
+      return;
+    case Kind::kBestGait:
+      r.best_gait = RunBestGait(c);
+      return;
+    case Kind::kPrototypeGait:
+      r.prototype_gait = RunPrototypeGait(c);
+      return;
+    case Kind::kSurfaces:
+      r.surfaces = RunSurfaces(c);
+      return;
+    case Kind::kRobot:
+      r.robot_result = RunRobot(c);
+      return;
+  }
 }
 
 }  // namespace
@@ -316,7 +265,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
       }
     }
     // the kind's settings, read as the run will read them
-    ProgressBoard quiet(false);
+    ProgressBoard quiet({});
     Context check{e,
                   dir.string(),
                   out,
@@ -325,7 +274,8 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
                   quiet,
                   model::Compile(model::ResolveRobotSpec(e.robot), e.file + ": robot " + e.robot)};
     check.check_only = true;
-    RunKind(check);
+    records::ExperimentResult unused;
+    RunKind(check, unused);
     e.CheckAllUsed();
   }
   if (fs::exists(out) && !fs::is_directory(out)) {
@@ -333,9 +283,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
   }
 
   // ---- run
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = ResolveThreads(options.threads);
   ProgressBoard board(options.progress);
   ExperimentsResult result;
   for (const Experiment& e : ordered) {
@@ -379,9 +327,9 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
               options.interrupt,
               board,
               model::Compile(model::ResolveRobotSpec(e.robot), e.robot)};
-    Json body;
+    records::ExperimentResult res;
     try {
-      body = RunKind(c);
+      RunKind(c, res);
     } catch (const Interrupted&) {
       board.End();
       CloseSession(timing, sessions, elapsed(), "interrupted");
@@ -393,17 +341,14 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
       throw;
     }
     board.End();
-    Json j{{"format", "tetrabot-experiment-result"},
-           {"version", 1},
-           {"experiment", e.name},
-           {"kind", e.kind},
-           {"title", e.title},
-           {"description", e.description},
-           {"scale", e.scale},
-           {"robot", e.robot}};
-    for (auto& [k, v] : body.items()) j[k] = v;
+    res.experiment = e.name;
+    res.kind = e.kind;
+    res.title = e.title;
+    res.description = e.description;
+    res.scale = e.scale;
+    res.robot = e.robot;
     CloseSession(timing, sessions, elapsed(), "finished");
-    io::WriteFileAtomically((dir / "result.json").string(), j.dump(2) + "\n");
+    io::WriteFileAtomically((dir / "result.json").string(), records::ToJson(res));
     result.done.push_back(e.name);
   }
   return result;

@@ -21,9 +21,6 @@ using io::InputError;
 
 namespace {
 
-const std::set<std::string> kKinds{"optimisers", "best-gait", "prototype-gait", "surfaces",
-                                   "robot"};
-
 std::string Where(const std::string& file, const YAML::Node& node) {
   const YAML::Mark m = node.Mark();
   return m.line < 0 ? file : file + ":" + std::to_string(m.line + 1);
@@ -141,6 +138,26 @@ std::string ControllerRef::Label() const {
   return "best of " + best_of + (sines > 0 ? " (" + std::to_string(sines) + " sines)" : "");
 }
 
+const char* ToString(Kind k) {
+  for (const auto& [kind, name] : kKindNames) {
+    if (kind == k) return name;
+  }
+  return "?";
+}
+
+std::optional<Kind> ParseKind(const std::string& name) {
+  for (const auto& [kind, n] : kKindNames) {
+    if (name == n) return kind;
+  }
+  return std::nullopt;
+}
+
+std::string KindNames() {
+  std::string out;
+  for (const auto& [kind, n] : kKindNames) out += (out.empty() ? "" : ", ") + std::string(n);
+  return out;
+}
+
 Experiment ParseExperiment(const std::string& text, const std::string& path,
                            const std::string& scale) {
   YAML::Node root;
@@ -180,12 +197,13 @@ Experiment ParseExperiment(const std::string& text, const std::string& path,
     throw InputError(Where(path, root["name"]) + ": name: '" + e.name +
                      "' is not allowed: 1 to 64 of a-z, 0-9 and -");
   }
-  e.kind = Scalar(root, "kind", path, true);
-  if (!kKinds.count(e.kind)) {
-    throw InputError(Where(path, root["kind"]) + ": kind: '" + e.kind +
-                     "' is not allowed, allowed optimisers, best-gait, prototype-gait, surfaces, "
-                     "robot");
+  const std::string kind = Scalar(root, "kind", path, true);
+  const std::optional<Kind> k = ParseKind(kind);
+  if (!k) {
+    throw InputError(Where(path, root["kind"]) + ": kind: '" + kind + "' is not allowed, allowed " +
+                     KindNames());
   }
+  e.kind = *k;
   e.title = Scalar(root, "title", path, true);
   e.description = Scalar(root, "description", path, false);
   const std::string robot = Scalar(root, "robot", path, true);
@@ -256,8 +274,8 @@ void Experiment::CheckAllUsed() const {
   for (const auto& k : used_) allowed += (allowed.empty() ? "" : ", ") + k;
   for (const auto& [k, v] : settings) {
     if (!used_.count(k)) {
-      throw InputError(file + ": settings." + k + ": unknown key for kind " + kind + ", allowed " +
-                       allowed);
+      throw InputError(file + ": settings." + k + ": unknown key for kind " + ToString(kind) +
+                       ", allowed " + allowed);
     }
   }
 }
@@ -272,7 +290,8 @@ const Value& Get(const Experiment& e, const std::string& key) {
   e.used_.insert(key);
   const auto it = e.settings.find(key);
   if (it == e.settings.end()) {
-    throw InputError(e.file + ": settings." + key + ": missing (needed by kind " + e.kind + ")");
+    throw InputError(e.file + ": settings." + key + ": missing (needed by kind " +
+                     ToString(e.kind) + ")");
   }
   return it->second;
 }

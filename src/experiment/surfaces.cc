@@ -8,14 +8,14 @@
 
 namespace tetrabot::experiment {
 
-Json RunSurfaces(Context& c) {
+records::SurfacesResult RunSurfaces(Context& c) {
   const Experiment& e = c.experiment;
   const std::vector<ControllerRef> refs = e.Controllers("controllers");
   const std::vector<double> mus = e.Numbers("mu", 0.01, 1000);
   const std::vector<double> cfms = e.Numbers("cfm", 1e-5, 10);
   const double erp = e.Number("erp", 0.01, 0.99);
   const double duration = e.Number("duration", 0.5, 3600);
-  if (c.check_only) return Json();
+  if (c.check_only) return {};
   std::vector<ResolvedController> controllers;
   for (const ControllerRef& r : refs) controllers.push_back(ResolveRef(c, r));
 
@@ -60,9 +60,9 @@ Json RunSurfaces(Context& c) {
   if (c.Interrupted()) throw Interrupted{};
   c.board.Done("episodes");
 
-  Json out_controllers = Json::array();
+  records::SurfacesResult out;
   for (size_t k = 0; k < controllers.size(); ++k) {
-    Json grid = Json::array();
+    records::SurfaceController sc;
     double worst = 1e300;
     int moving = 0;
     int cells_k = 0;
@@ -75,34 +75,26 @@ Json RunSurfaces(Context& c) {
       ++cells_k;
       if (relative >= 0.5) ++moving;
       const double cfm = cfms[cell.cfm];
-      grid.push_back(Json{{"mu", mus[cell.mu]},
-                          {"cfm", cfm},
-                          {"stiffness_n_per_m", erp / (cfm * dt)},
-                          {"damping_ns_per_m", (1.0 - erp) / cfm},
-                          {"healthy", r.healthy()},
-                          {"reason", r.reason},
-                          {"distance_cm", r.healthy() ? r.distance * 100 : 0.0},
-                          {"speed_m_per_min", speed},
-                          {"relative_speed", relative},
-                          {"max_hop_cm", r.max_hop * 100}});
+      sc.grid.push_back({mus[cell.mu], cfm, erp / (cfm * dt), (1.0 - erp) / cfm, r.healthy(),
+                         r.reason, r.healthy() ? r.distance * 100 : 0.0, speed, relative,
+                         r.max_hop * 100});
     }
-    out_controllers.push_back(Json{
-        {"controller", controllers[k].ToJson()},
-        {"nominal_speed_m_per_min", nominal_runs[k].speed},
-        {"nominal_distance_cm", nominal_runs[k].distance * 100},
-        {"grid", grid},
-        {"worst_relative_speed", worst},
-        {"share_at_least_half_speed", cells_k > 0 ? static_cast<double>(moving) / cells_k : 0.0}});
+    sc.controller = controllers[k].ToRecord();
+    sc.nominal_speed_m_per_min = nominal_runs[k].speed;
+    sc.nominal_distance_cm = nominal_runs[k].distance * 100;
+    sc.worst_relative_speed = worst;
+    sc.share_at_least_half_speed = cells_k > 0 ? static_cast<double>(moving) / cells_k : 0.0;
+    out.controllers.push_back(sc);
   }
-  return Json{{"settings", Json{{"mu", mus},
-                                {"cfm", cfms},
-                                {"erp", erp},
-                                {"duration_s", duration},
-                                {"dt_s", dt},
-                                {"nominal_cfm", nominal.cfm},
-                                {"nominal_erp", nominal.erp},
-                                {"nominal_mu", base.contact.mu}}},
-              {"controllers", out_controllers}};
+  out.mu = mus;
+  out.cfm = cfms;
+  out.erp = erp;
+  out.duration_s = duration;
+  out.dt_s = dt;
+  out.nominal_cfm = nominal.cfm;
+  out.nominal_erp = nominal.erp;
+  out.nominal_mu = base.contact.mu;
+  return out;
 }
 
 }  // namespace tetrabot::experiment

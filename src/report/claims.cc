@@ -8,11 +8,21 @@ namespace tetrabot::report {
 
 namespace {
 
-const Json* Find(const Results& r, const std::string& kind) {
+// the kind's part of the first experiment of that kind, or null
+template <class K>
+const K* Find(const Results& r, std::optional<K> records::ExperimentResult::*part) {
   for (const auto& [name, j] : r) {
-    if (j.value("kind", "") == kind) return &j;
+    if (j.*part) return &*(j.*part);
   }
   return nullptr;
+}
+
+// the scale of the first experiment of a kind
+std::string ScaleOf(const Results& r, experiment::Kind kind) {
+  for (const auto& [name, j] : r) {
+    if (j.kind == kind) return j.scale;
+  }
+  return "";
 }
 
 std::string NotRun(const std::string& experiment) {
@@ -34,11 +44,12 @@ std::string Near(double ours, double paper, double tolerance, const std::string&
 
 std::vector<Claim> Claims(const Results& results) {
   std::vector<Claim> out;
-  const Json* opt = Find(results, "optimisers");
-  const Json* best = Find(results, "best-gait");
-  const Json* proto = Find(results, "prototype-gait");
-  const Json* surf = Find(results, "surfaces");
-  const Json* robot = Find(results, "robot");
+  using records::ExperimentResult;
+  const records::OptimisersResult* opt = Find(results, &ExperimentResult::optimisers);
+  const records::BestGaitResult* best = Find(results, &ExperimentResult::best_gait);
+  const records::PrototypeGaitResult* proto = Find(results, &ExperimentResult::prototype_gait);
+  const records::SurfacesResult* surf = Find(results, &ExperimentResult::surfaces);
+  const records::RobotResult* robot = Find(results, &ExperimentResult::robot_result);
   const std::string model_reason =
       "the paper does not give every model parameter (servo speed, spring rest length, disk "
       "geometry, contact); ours are stated assumptions (README, 'The model and its assumptions')";
@@ -48,10 +59,9 @@ std::vector<Claim> Claims(const Results& results) {
     Claim c{"Fittest simulated gait: distance in 7.5 s and speed (III.A)", "56 cm, 4.48 m/min", "",
             ""};
     if (best) {
-      const Json& e = best->at("episode");
-      const double cm = e.at("distance_cm").get<double>();
-      c.ours = Fmt(cm, 1) + " cm, " + Fmt(e.at("speed_m_per_min").get<double>(), 2) + " m/min (" +
-               best->at("controller").at("source").get<std::string>() + ")";
+      const sim::EpisodeResult& e = best->episode;
+      const double cm = e.distance * 100;
+      c.ours = Fmt(cm, 1) + " cm, " + Fmt(e.speed, 2) + " m/min (" + best->controller.source + ")";
       c.verdict = Near(cm, 56.0, 0.15, model_reason);
     } else {
       c.ours = NotRun("best-gait");
@@ -68,35 +78,27 @@ std::vector<Claim> Claims(const Results& results) {
       std::string gaps;
       int better = 0;
       int pairs = 0;
-      for (const Json& s : opt->at("summary")) {
-        gaps += (gaps.empty() ? "" : ", ") + std::string("n = ") +
-                std::to_string(s.at("sines").get<int>()) + ": " +
-                Signed(s.at("gap_cm").get<double>(), 1) + " cm";
+      for (const records::SinesSummary& s : opt->summary) {
+        gaps += (gaps.empty() ? "" : ", ") + std::string("n = ") + std::to_string(s.sines) + ": " +
+                Signed(s.gap_cm, 1) + " cm";
       }
-      const Json& runs = opt->at("runs");
-      for (const Json& r : runs) {
-        if (r.at("algorithm") != "hillclimb") continue;
-        for (const Json& g : runs) {
-          if (g.at("algorithm") == "ga" && g.at("sines") == r.at("sines") &&
-              g.at("seed") == r.at("seed")) {
+      // a hill climber's pair: the GA run its budget came from
+      for (const records::OptimiserRun& r : opt->runs) {
+        if (!r.budget) continue;
+        for (const records::OptimiserRun& g : opt->runs) {
+          if (!g.budget && g.sines == r.sines && g.seed == r.seed) {
             ++pairs;
-            if (g.at("best_cm").get<double>() > r.at("best_cm").get<double>()) ++better;
+            if (g.best_cm > r.best_cm) ++better;
           }
         }
       }
-      const std::string scale = opt->value("scale", "");
+      const std::string scale = ScaleOf(results, experiment::Kind::kOptimisers);
       const std::string note = scale == "paper" ? "" : " (scale " + scale + ", not the paper's)";
       every.ours = "GA better in " + std::to_string(better) + " of " + std::to_string(pairs) +
                    " seed pairs at equal simulations; mean GA − HC: " + gaps;
-      every.verdict =
-          (opt->at("claims").at("ga_better_in_every_case").get<bool>() ? "reproduced"
-                                                                       : "not reproduced") +
-          note;
+      every.verdict = (opt->ga_better_in_every_case ? "reproduced" : "not reproduced") + note;
       grows.ours = "mean GA − HC: " + gaps;
-      grows.verdict =
-          (opt->at("claims").at("gap_grows_with_sines").get<bool>() ? "reproduced"
-                                                                    : "not reproduced") +
-          note;
+      grows.verdict = (opt->gap_grows_with_sines ? "reproduced" : "not reproduced") + note;
     } else {
       every.ours = grows.ours = NotRun("optimisers");
       every.verdict = grows.verdict = "not run";
@@ -109,19 +111,15 @@ std::vector<Claim> Claims(const Results& results) {
     Claim c{"The fittest controller drives the robot close to a natural frequency (III.A)",
             "resonance present", "", ""};
     if (best) {
-      const Json& s = best->at("resonance").at("sphere");
-      c.ours = "sphere at " + Fmt(s.at("frequency_hz").get<double>(), 3) + " Hz";
-      if (!s.at("natural").is_null()) {
-        c.ours += " = " + Fmt(s.at("ratio").get<double>(), 3) + " × " +
-                  (s.at("multiple").get<double>() == 1.0
-                       ? ""
-                       : Fmt(s.at("multiple").get<double>(), 1) + " × ") +
-                  s.at("natural").get<std::string>() + " mode (" +
-                  Fmt(s.at("natural_hz").get<double>(), 3) + " Hz)";
+      const records::FrequencyMatch& s = best->resonance.sphere;
+      c.ours = "sphere at " + Fmt(s.frequency_hz, 3) + " Hz";
+      if (s.natural) {
+        c.ours += " = " + Fmt(s.ratio, 3) + " × " +
+                  (s.multiple == 1.0 ? "" : Fmt(s.multiple, 1) + " × ") + *s.natural + " mode (" +
+                  Fmt(s.natural_hz, 3) + " Hz)";
       }
-      c.verdict = best->at("resonance").at("resonant").get<bool>()
-                      ? "reproduced (within 5 % of a natural frequency)"
-                      : "not reproduced (no natural frequency within 5 %)";
+      c.verdict = best->resonance.resonant ? "reproduced (within 5 % of a natural frequency)"
+                                           : "not reproduced (no natural frequency within 5 %)";
     } else {
       c.ours = NotRun("best-gait");
       c.verdict = "not run";
@@ -133,11 +131,10 @@ std::vector<Claim> Claims(const Results& results) {
     Claim c{"Gaits: hopping, sliding of the vertices, or both; no rolling (III.A, III.D)",
             "hopping and sliding", "", ""};
     if (best) {
-      const Json& g = best->at("gait");
-      const std::string label = g.at("label").get<std::string>();
-      c.ours = label + " (airborne " + Fmt(100 * g.at("airborne").get<double>(), 0) +
-               " %, sliding " + Fmt(100 * g.at("sliding").get<double>(), 0) + " %, rolling " +
-               Fmt(100 * g.at("rolling").get<double>(), 0) + " %)";
+      const analysis::GaitShares& g = best->gait;
+      const std::string label = g.label;
+      c.ours = label + " (airborne " + Fmt(100 * g.airborne, 0) + " %, sliding " +
+               Fmt(100 * g.sliding, 0) + " %, rolling " + Fmt(100 * g.rolling, 0) + " %)";
       c.verdict = (label == "mixed" || label == "hopping" || label == "sliding")
                       ? "reproduced"
                       : "not reproduced (" + label + ")";
@@ -154,12 +151,12 @@ std::vector<Claim> Claims(const Results& results) {
       double hop = 0;
       std::string parts;
       if (best) {
-        const double h = best->at("episode").at("max_hop_cm").get<double>();
+        const double h = best->episode.max_hop * 100;
         hop = std::max(hop, h);
         parts += "fittest gait " + Fmt(h, 1) + " cm";
       }
       if (proto) {
-        const double h = proto->at("episode").at("max_hop_cm").get<double>();
+        const double h = proto->episode.max_hop * 100;
         hop = std::max(hop, h);
         parts += std::string(parts.empty() ? "" : ", ") + "prototype gait " + Fmt(h, 1) + " cm";
       }
@@ -185,17 +182,17 @@ std::vector<Claim> Claims(const Results& results) {
         "(III.B)",
         "120 deg apart", "", ""};
     if (proto) {
-      const Json& e = proto->at("episode");
-      const double v = e.at("speed_m_per_min").get<double>();
-      speed.ours = Fmt(v, 2) + " m/min over " + Fmt(e.at("duration_s").get<double>(), 0) +
-                   " s, at " + Fmt(proto->at("common_frequency_hz").get<double>(), 2) + " Hz";
+      const sim::EpisodeResult& e = proto->episode;
+      const double v = e.speed;
+      speed.ours = Fmt(v, 2) + " m/min over " + Fmt(e.duration, 0) + " s, at " +
+                   Fmt(proto->common_frequency_hz, 2) + " Hz";
       speed.verdict =
           Near(v, 2.3, 0.25, "simulation against the prototype on a real floor; " + model_reason);
-      const Json& ps = proto->at("path_shape");
-      const double k = ps.at("curvature_per_m").get<double>();
-      const double turn = ps.at("turn_deg").get<double>();
-      curve.ours = Signed(k, 3) + " 1/m (" + ps.at("curves").get<std::string>() + "), turned " +
-                   Signed(turn, 0) + " deg over " + Fmt(ps.at("length_m").get<double>(), 2) + " m";
+      const records::PathShapeRecord& ps = proto->path_shape;
+      const double k = ps.shape.curvature_per_m;
+      const double turn = ps.shape.turn_deg;
+      curve.ours = Signed(k, 3) + " 1/m (" + ps.Curves() + "), turned " + Signed(turn, 0) +
+                   " deg over " + Fmt(ps.shape.length_m, 2) + " m";
       const bool right = k < 0;
       const bool slight = std::fabs(turn) <= 90.0;
       curve.verdict = right && slight ? "reproduced (curves right, less than 90 deg)"
@@ -204,12 +201,12 @@ std::vector<Claim> Claims(const Results& results) {
       std::string heads;
       std::string gaps;
       bool all = true;
-      for (const Json& p : proto->at("permutations")) {
-        heads += (heads.empty() ? "" : ", ") + Fmt(p.at("heading_deg").get<double>(), 0);
+      for (const records::PermutationRun& p : proto->permutations) {
+        heads += (heads.empty() ? "" : ", ") + Fmt(p.heading_deg, 0);
       }
-      for (const Json& g : proto->at("gaps_deg")) {
-        gaps += (gaps.empty() ? "" : ", ") + Signed(g.get<double>(), 0);
-        all = all && std::fabs(std::fabs(g.get<double>()) - 120.0) <= 15.0;
+      for (double g : proto->gaps_deg) {
+        gaps += (gaps.empty() ? "" : ", ") + Signed(g, 0);
+        all = all && std::fabs(std::fabs(g) - 120.0) <= 15.0;
       }
       dirs.ours = "headings " + heads + " deg; gaps " + gaps + " deg";
       dirs.verdict = all ? "reproduced (every gap within 120 ± 15 deg)"
@@ -227,16 +224,13 @@ std::vector<Claim> Claims(const Results& results) {
   {
     Claim c{"The gait moves on soft carpet and on smooth tile (III.B)", "moves on both", "", ""};
     if (surf) {
-      const Json& first = surf->at("controllers").at(0);
-      const double worst = first.at("worst_relative_speed").get<double>();
-      const double share = first.at("share_at_least_half_speed").get<double>();
-      const Json& s = surf->at("settings");
+      const records::SurfaceController& first = surf->controllers.at(0);
+      const double worst = first.worst_relative_speed;
+      const double share = first.share_at_least_half_speed;
       c.ours = "fittest controller: at least half its speed on " + Fmt(100 * share, 0) +
-               " % of mu " + Fmt(s.at("mu").front().get<double>(), 2) + "–" +
-               Fmt(s.at("mu").back().get<double>(), 1) + " × CFM " +
-               Fmt(s.at("cfm").front().get<double>(), 2) + "–" +
-               Fmt(s.at("cfm").back().get<double>(), 2) + "; the slowest surface keeps " +
-               Fmt(100 * worst, 0) + " %";
+               " % of mu " + Fmt(surf->mu.front(), 2) + "–" + Fmt(surf->mu.back(), 1) + " × CFM " +
+               Fmt(surf->cfm.front(), 2) + "–" + Fmt(surf->cfm.back(), 2) +
+               "; the slowest surface keeps " + Fmt(100 * worst, 0) + " %";
       c.verdict = worst >= 0.25 ? "reproduced (at least 25 % of its speed on every surface tried)"
                                 : "differs (below 25 % of its speed on some surfaces)";
     } else {
@@ -249,11 +243,10 @@ std::vector<Claim> Claims(const Results& results) {
   {
     Claim c{"Rolling over an edge needs the sphere to move at 1.4 m/s (III.D)", "1.4 m/s", "", ""};
     if (robot) {
-      const Json& r = robot->at("rolling");
-      const double v = r.at("threshold_m_per_s").get<double>();
-      c.ours = Fmt(v, 2) + " m/s (energy bounds " +
-               Fmt(r.at("energy_bound_frame_m_per_s").get<double>(), 2) + "–" +
-               Fmt(r.at("energy_bound_both_m_per_s").get<double>(), 2) + " m/s)";
+      const records::RollingRecord& r = robot->rolling;
+      const double v = r.threshold_m_per_s;
+      c.ours = Fmt(v, 2) + " m/s (energy bounds " + Fmt(r.energy_bound_frame_m_per_s, 2) + "–" +
+               Fmt(r.energy_bound_both_m_per_s, 2) + " m/s)";
       c.verdict = Near(v, 1.4, 0.15,
                        "the paper's masses and geometry with our assumed spring rest length and "
                        "the sphere's full dynamics; the paper's derivation is not given in full");
@@ -272,13 +265,15 @@ std::vector<Claim> Claims(const Results& results) {
       double sum = 0;
       int n = 0;
       std::string parts;
-      for (const Json* j : {best, proto}) {
-        if (!j) continue;
-        const double w = j->at("power").at("mean_power_w").get<double>();
+      const std::pair<const char*, const analysis::PowerResult*> gaits[] = {
+          {"fittest ", best ? &best->power : nullptr},
+          {"prototype ", proto ? &proto->power : nullptr}};
+      for (const auto& [label, power] : gaits) {
+        if (!power) continue;
+        const double w = power->mean_power_w;
         sum += w;
         ++n;
-        parts += (parts.empty() ? "" : ", ") + std::string(j == best ? "fittest " : "prototype ") +
-                 Fmt(w, 2) + " W";
+        parts += (parts.empty() ? "" : ", ") + std::string(label) + Fmt(w, 2) + " W";
       }
       const double mean = sum / n;
       avg.ours = Fmt(mean, 2) + " W (" + parts + ")";
@@ -287,10 +282,9 @@ std::vector<Claim> Claims(const Results& results) {
                          "harder than the prototype's; rotor inertia and the supply limit are "
                          "not modelled (README)");
       if (robot) {
-        const double energy = robot->at("battery").at("energy_wh").get<double>();
-        life.ours = Fmt(robot->at("battery").at("life_at_paper_gait_power_h").get<double>(), 1) +
-                    " h at 3.00 W; " + Fmt(energy / mean, 1) + " h at our gaits' " + Fmt(mean, 2) +
-                    " W";
+        const double energy = robot->battery_energy_wh;
+        life.ours = Fmt(robot->battery_life_at_paper_gait_power_h, 1) + " h at 3.00 W; " +
+                    Fmt(energy / mean, 1) + " h at our gaits' " + Fmt(mean, 2) + " W";
         life.verdict = "reproduced at the paper's power (the arithmetic: " + Fmt(energy, 0) +
                        " Wh / 3.00 W); our gaits' power gives less";
       }
@@ -299,15 +293,14 @@ std::vector<Claim> Claims(const Results& results) {
       avg.verdict = "not run";
     }
     if (robot) {
-      const double w = robot->at("rest").at("mean_power_w").get<double>();
+      const double w = robot->rest.mean_power_w;
       rest.ours = Fmt(w, 3) + " W";
       rest.verdict = std::fabs(w - 0.77) <= 0.01
                          ? "reproduced (the spec's standing power is the paper's measurement, so "
                            "this checks only that the model adds nothing at rest)"
                          : "differs";
       if (life.ours.empty()) {
-        life.ours = Fmt(robot->at("battery").at("life_at_paper_gait_power_h").get<double>(), 1) +
-                    " h at 3.00 W";
+        life.ours = Fmt(robot->battery_life_at_paper_gait_power_h, 1) + " h at 3.00 W";
         life.verdict = "reproduced at the paper's power (the arithmetic)";
       }
     } else {

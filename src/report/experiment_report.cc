@@ -6,8 +6,6 @@
 #include <filesystem>
 #include <map>
 
-#include <nlohmann/json.hpp>
-
 #include "document.h"
 #include "report_parts.h"
 #include "tetrabot/io/error.h"
@@ -27,14 +25,14 @@ std::string Fmt(double x, int decimals) {
 
 std::string Signed(double x, int decimals) { return (x >= 0 ? "+" : "") + Fmt(x, decimals); }
 
-std::string MeanSd(const Json& s, int decimals) {
-  std::string out = Fmt(s.at("mean").get<double>(), decimals);
-  if (s.at("n").get<int>() > 1) out += " ± " + Fmt(s.at("sd").get<double>(), decimals);
+std::string MeanSd(const records::Stats& s, int decimals) {
+  std::string out = Fmt(s.mean, decimals);
+  if (s.n > 1) out += " ± " + Fmt(s.sd, decimals);
   return out;
 }
 
-std::string Range(const Json& s, int decimals) {
-  return Fmt(s.at("min").get<double>(), decimals) + "–" + Fmt(s.at("max").get<double>(), decimals);
+std::string Range(const records::Stats& s, int decimals) {
+  return Fmt(s.min, decimals) + "–" + Fmt(s.max, decimals);
 }
 
 namespace {
@@ -43,27 +41,24 @@ const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", 
 
 // ---------------------------------------------------------------- sections
 
-void Optimisers(Document& d, const Json& j) {
-  const Json& s = j.at("settings");
-  d.Paragraph("Settings: population " + std::to_string(s.at("population").get<int>()) +
-              ", survivors " + std::to_string(s.at("survivors").get<int>()) + ", mutation " +
-              Fmt(100 * s.at("mutation_rate").get<double>(), 0) + " % per gene, converged at " +
-              Fmt(100 * s.at("convergence_share").get<double>(), 0) + " % per gene, at most " +
-              std::to_string(s.at("max_generations").get<int>()) +
-              " generations; hill climber patience " + std::to_string(s.at("patience").get<int>()) +
-              " tries; fitness = distance in " + Fmt(s.at("duration_s").get<double>(), 1) +
+void Optimisers(Document& d, const records::OptimisersResult& j) {
+  const records::OptimisersSettings& s = j.settings;
+  d.Paragraph("Settings: population " + std::to_string(s.population) + ", survivors " +
+              std::to_string(s.survivors) + ", mutation " + Fmt(100 * s.mutation_rate, 0) +
+              " % per gene, converged at " + Fmt(100 * s.convergence_share, 0) +
+              " % per gene, at most " + std::to_string(s.max_generations) +
+              " generations; hill climber patience " + std::to_string(s.patience) +
+              " tries; fitness = distance in " + Fmt(s.duration_s, 1) +
               " s. Each hill climber is given the simulations of the GA run with the same seed "
               "and number of sines, and is also read at its first local maximum.");
   std::vector<std::vector<std::string>> rows;
-  for (const Json& x : j.at("summary")) {
-    rows.push_back({std::to_string(x.at("sines").get<int>()),
-                    MeanSd(x.at("ga_best_cm"), 1) + " (" + Range(x.at("ga_best_cm"), 1) + ")",
-                    MeanSd(x.at("ga_final_mean_cm"), 1), MeanSd(x.at("ga_generations"), 0),
-                    MeanSd(x.at("ga_simulations"), 0),
-                    MeanSd(x.at("hc_best_cm"), 1) + " (" + Range(x.at("hc_best_cm"), 1) + ")",
-                    MeanSd(x.at("hc_first_local_maximum_cm"), 1),
-                    MeanSd(x.at("hc_first_local_maximum_simulations"), 0),
-                    Signed(x.at("gap_cm").get<double>(), 1)});
+  for (const records::SinesSummary& x : j.summary) {
+    rows.push_back(
+        {std::to_string(x.sines), MeanSd(x.ga_best_cm, 1) + " (" + Range(x.ga_best_cm, 1) + ")",
+         MeanSd(x.ga_final_mean_cm, 1), MeanSd(x.ga_generations, 0), MeanSd(x.ga_simulations, 0),
+         MeanSd(x.hc_best_cm, 1) + " (" + Range(x.hc_best_cm, 1) + ")",
+         MeanSd(x.hc_first_local_maximum_cm, 1), MeanSd(x.hc_first_local_maximum_simulations, 0),
+         Signed(x.gap_cm, 1)});
   }
   d.Table({"sines", "GA best (cm)", "GA final population mean (cm)", "GA generations",
            "GA simulations", "HC best at the same budget (cm)", "HC at first local maximum (cm)",
@@ -73,52 +68,46 @@ void Optimisers(Document& d, const Json& j) {
       "Mean ± sample standard deviation over the seeds (range in brackets). "
       "Simulations are episodes actually run (cache hits excluded).");
   std::vector<std::vector<std::string>> runs;
-  for (const Json& r : j.at("runs")) {
+  for (const records::OptimiserRun& r : j.runs) {
     std::string local = "";
-    if (r.contains("first_local_maximum")) {
-      const Json& l = r.at("first_local_maximum");
-      local = l.is_null() ? "none within budget"
-                          : Fmt(l.at("best_cm").get<double>(), 1) + " cm at " +
-                                std::to_string(l.at("simulations").get<long long>()) + " sims";
+    if (r.budget) {
+      const auto& l = r.first_local_maximum;
+      local = !l ? "none within budget"
+                 : Fmt(l->best_cm, 1) + " cm at " + std::to_string(l->simulations) + " sims";
     }
-    runs.push_back(
-        {r.at("id").get<std::string>(), r.at("algorithm").get<std::string>(),
-         std::to_string(r.at("sines").get<int>()), std::to_string(r.at("seed").get<long long>()),
-         r.at("reason").get<std::string>(), std::to_string(r.at("generations").get<int>()),
-         std::to_string(r.at("simulations").get<long long>()),
-         Fmt(r.at("best_cm").get<double>(), 2), local});
+    runs.push_back({r.id, r.algorithm, std::to_string(r.sines), std::to_string(r.seed), r.reason,
+                    std::to_string(r.generations), std::to_string(r.simulations), Fmt(r.best_cm, 2),
+                    local});
   }
   d.Heading(3, "Every run");
   d.Table({"run", "algorithm", "sines", "seed", "stopped", "generations / steps", "simulations",
            "best (cm)", "first local maximum"},
           runs);
-  // best against simulations, one figure per number of sines
-  for (const Json& x : j.at("summary")) {
-    const int n = x.at("sines").get<int>();
+  for (const records::SinesSummary& x : j.summary) {
+    const int n = x.sines;
     io::Plot p;
     p.title = "Best fitness against simulations, " + std::to_string(n) + " sines per motor";
     p.x_label = "simulations";
     p.y_label = "best distance in 7.5 s (cm)";
     int ga_k = 0;
     int hc_k = 0;
-    for (const Json& r : j.at("runs")) {
-      if (r.at("sines").get<int>() != n) continue;
+    for (const records::OptimiserRun& r : j.runs) {
+      if (r.sines != n) continue;
       io::PlotSeries ser;
-      const bool ga = r.at("algorithm") == "ga";
-      ser.label = (ga ? "GA seed " : "HC seed ") + std::to_string(r.at("seed").get<long long>());
+      const bool ga = !r.budget;  // a hill climber is given its GA run's budget
+      ser.label = (ga ? "GA seed " : "HC seed ") + std::to_string(r.seed);
       static const char* kGa[] = {"#1f77b4", "#2ca02c", "#9467bd"};
       static const char* kHc[] = {"#d62728", "#ff7f0e", "#8c564b"};
       ser.color = ga ? kGa[ga_k++ % 3] : kHc[hc_k++ % 3];
-      const Json& cx = r.at("curve").at("simulations");
-      const Json& cy = r.at("curve").at("best_cm");
-      // a step function: best holds until the next improvement
+      const std::vector<long long>& cx = r.curve.simulations;
+      const std::vector<double>& cy = r.curve.best_cm;
       for (size_t i = 0; i < cx.size(); ++i) {
         if (i > 0) {
-          ser.x.push_back(cx[i].get<double>());
-          ser.y.push_back(cy[i - 1].get<double>());
+          ser.x.push_back(static_cast<double>(cx[i]));
+          ser.y.push_back(cy[i - 1]);
         }
-        ser.x.push_back(cx[i].get<double>());
-        ser.y.push_back(cy[i].get<double>());
+        ser.x.push_back(static_cast<double>(cx[i]));
+        ser.y.push_back(cy[i]);
       }
       p.series.push_back(ser);
     }
@@ -129,7 +118,7 @@ void Optimisers(Document& d, const Json& j) {
 }
 
 void PathFigure(Document& d, const std::string& file, const std::string& title,
-                const std::vector<std::pair<std::string, Json>>& paths,
+                const std::vector<std::pair<std::string, records::PathXY>>& paths,
                 const std::string& caption) {
   io::Plot p;
   p.title = title;
@@ -141,8 +130,8 @@ void PathFigure(Document& d, const std::string& file, const std::string& title,
     io::PlotSeries s;
     s.label = label;
     s.color = kColors[k++ % 6];
-    for (const auto& v : path.at("x_m")) s.x.push_back(v.get<double>());
-    for (const auto& v : path.at("y_m")) s.y.push_back(v.get<double>());
+    s.x = path.x_m;
+    s.y = path.y_m;
     p.series.push_back(s);
   }
   d.Figure(file, io::ToSvg(p), caption);
@@ -150,120 +139,102 @@ void PathFigure(Document& d, const std::string& file, const std::string& title,
 
 std::string Pct(double share) { return Fmt(100 * share, 1) + " %"; }
 
-void ControllerLine(Document& d, const Json& c) {
-  d.Paragraph("Controller: " + c.at("label").get<std::string>() + " — `" +
-              c.at("source").get<std::string>() + "`, " +
-              std::to_string(c.at("sines_per_motor").get<int>()) + " sines per motor.");
+void ControllerLine(Document& d, const records::ControllerUsed& c) {
+  d.Paragraph("Controller: " + c.label + " — `" + c.source + "`, " +
+              std::to_string(c.sines_per_motor) + " sines per motor.");
 }
 
-void BestGait(Document& d, const Json& j) {
-  ControllerLine(d, j.at("controller"));
-  const Json& e = j.at("episode");
-  const Json& g = j.at("gait");
+std::string Matched(const records::FrequencyMatch& m) {
+  std::string s = Fmt(m.frequency_hz, 3) + " Hz";
+  if (m.natural) {
+    s += " = " + Fmt(m.ratio, 3) + " × " + (m.multiple == 1.0 ? "" : Fmt(m.multiple, 1) + " × ") +
+         *m.natural + " (" + Fmt(m.natural_hz, 3) + " Hz)";
+  }
+  return s;
+}
+
+void BestGait(Document& d, const records::BestGaitResult& j) {
+  ControllerLine(d, j.controller);
+  const sim::EpisodeResult& e = j.episode;
+  const analysis::GaitShares& g = j.gait;
   d.Table({"quantity", "value"},
-          {{"healthy",
-            e.at("healthy").get<bool>() ? "yes" : "no: " + e.at("reason").get<std::string>()},
-           {"distance in " + Fmt(e.at("duration_s").get<double>(), 1) + " s",
-            Fmt(e.at("distance_cm").get<double>(), 2) + " cm"},
-           {"speed", Fmt(e.at("speed_m_per_min").get<double>(), 2) + " m/min"},
-           {"heading (direction of travel)", Fmt(e.at("heading_deg").get<double>(), 1) + " deg"},
-           {"highest hop (lowest vertex above the ground)",
-            Fmt(e.at("max_hop_cm").get<double>(), 2) + " cm"},
-           {"gait", g.at("label").get<std::string>()},
-           {"time airborne (no vertex on the ground)", Pct(g.at("airborne").get<double>())},
-           {"time sliding (a touching vertex moving > 1 cm/s)", Pct(g.at("sliding").get<double>())},
-           {"time resting on the ground", Pct(g.at("resting").get<double>())},
-           {"time rolling (tilted past 54.7 deg)", Pct(g.at("rolling").get<double>())}});
-  const Json& res = j.at("resonance");
+          {{"healthy", e.healthy() ? "yes" : "no: " + e.reason},
+           {"distance in " + Fmt(e.duration, 1) + " s", Fmt(e.distance * 100, 2) + " cm"},
+           {"speed", Fmt(e.speed, 2) + " m/min"},
+           {"heading (direction of travel)", Fmt(e.heading, 1) + " deg"},
+           {"highest hop (lowest vertex above the ground)", Fmt(e.max_hop * 100, 2) + " cm"},
+           {"gait", g.label},
+           {"time airborne (no vertex on the ground)", Pct(g.airborne)},
+           {"time sliding (a touching vertex moving > 1 cm/s)", Pct(g.sliding)},
+           {"time resting on the ground", Pct(g.resting)},
+           {"time rolling (tilted past 54.7 deg)", Pct(g.rolling)}});
+  const records::ResonanceRecord& res = j.resonance;
   std::vector<std::vector<std::string>> nat;
-  for (const Json& n : res.at("natural")) {
-    nat.push_back({n.at("label").get<std::string>(), Fmt(n.at("frequency_hz").get<double>(), 3),
-                   n.at("source").get<std::string>()});
+  for (const analysis::NaturalFrequency& n : res.natural) {
+    nat.push_back({n.label, Fmt(n.frequency_hz, 3), n.source});
   }
   d.Heading(3, "Drive frequency against the natural frequencies");
   d.Table({"natural mode", "Hz", "from"}, nat);
-  auto match = [](const Json& m) {
-    std::string s = Fmt(m.at("frequency_hz").get<double>(), 3) + " Hz";
-    if (!m.at("natural").is_null()) {
-      const double mult = m.at("multiple").get<double>();
-      s += " = " + Fmt(m.at("ratio").get<double>(), 3) + " × " +
-           (mult == 1.0 ? "" : Fmt(mult, 1) + " × ") + m.at("natural").get<std::string>() + " (" +
-           Fmt(m.at("natural_hz").get<double>(), 3) + " Hz)";
-    }
-    return s;
-  };
   std::vector<std::vector<std::string>> drive;
-  for (const Json& m : res.at("motors")) {
-    drive.push_back({"motor " + std::to_string(m.at("motor").get<int>()), match(m.at("genes")),
-                     match(m.at("angle")), match(m.at("spring_length"))});
+  for (const records::MotorDrive& m : res.motors) {
+    drive.push_back({"motor " + std::to_string(m.motor), Matched(m.genes), Matched(m.angle),
+                     Matched(m.spring_length)});
   }
-  drive.push_back({"sphere relative to the frame", "", "", match(res.at("sphere"))});
+  drive.push_back({"sphere relative to the frame", "", "", Matched(res.sphere)});
   d.Table({"signal", "genes (largest term)", "simulated motor angle", "simulated spring length"},
           drive);
-  d.Paragraph(std::string("Resonance (") + res.at("rule").get<std::string>() +
-              "): " + (res.at("resonant").get<bool>() ? "yes." : "no."));
-  const Json& pw = j.at("power");
-  d.Paragraph("Power over " + Fmt(pw.at("duration_s").get<double>(), 0) +
-              " s: " + Fmt(pw.at("mean_power_w").get<double>(), 2) + " W mean (standing " +
-              Fmt(pw.at("standing_power_w").get<double>(), 2) + " W), battery life " +
-              Fmt(pw.at("battery_life_h").get<double>(), 1) + " h (DC motor model, see README).");
+  d.Paragraph("Resonance (" + res.rule + "): " + (res.resonant ? "yes." : "no."));
+  const analysis::PowerResult& pw = j.power;
+  d.Paragraph("Power over " + Fmt(pw.duration_s, 0) + " s: " + Fmt(pw.mean_power_w, 2) +
+              " W mean (standing " + Fmt(pw.standing_power_w, 2) + " W), battery life " +
+              Fmt(pw.battery_life_h, 1) + " h (DC motor model, see README).");
   PathFigure(d, "figures/best-gait-path.svg", "Path of the fittest gait (top view)",
-             {{"frame centre", j.at("path")}},
-             "Top view of the frame centre's path, from the start");
+             {{"frame centre", j.path}}, "Top view of the frame centre's path, from the start");
 }
 
-void PrototypeGait(Document& d, const Json& j) {
-  ControllerLine(d, j.at("controller"));
+void PrototypeGait(Document& d, const records::PrototypeGaitResult& j) {
+  ControllerLine(d, j.controller);
   std::string freqs;
-  for (const Json& motor : j.at("original_frequencies")) {
-    for (const Json& t : motor)
-      freqs += (freqs.empty() ? "" : ", ") + Fmt(t.at("frequency_hz").get<double>(), 3);
+  for (const auto& motor : j.original_frequencies) {
+    for (const records::TermFrequency& t : motor)
+      freqs += (freqs.empty() ? "" : ", ") + Fmt(t.frequency_hz, 3);
   }
   std::string cands;
-  for (const Json& k : j.at("candidates")) {
-    cands += (cands.empty() ? "" : ", ") + Fmt(k.at("frequency_hz").get<double>(), 2) +
-             " Hz: " + Fmt(k.at("distance_7_5s_cm").get<double>(), 1) + " cm";
+  for (const records::FrequencyCandidate& k : j.candidates) {
+    cands += (cands.empty() ? "" : ", ") + Fmt(k.frequency_hz, 2) +
+             " Hz: " + Fmt(k.distance_7_5s_cm, 1) + " cm";
   }
   d.Paragraph("Term frequencies of the controller (Hz): " + freqs + "; amplitude-weighted mean " +
-              Fmt(j.at("weighted_mean_hz").get<double>(), 3) + " Hz, spread " +
-              Fmt(j.at("weighted_spread_hz").get<double>(), 3) +
+              Fmt(j.weighted_mean_hz, 3) + " Hz, spread " + Fmt(j.weighted_spread_hz, 3) +
               " Hz. Every term set to one of them, rounded (distance in 7.5 s): " + cands +
-              ". The farthest, " + Fmt(j.at("common_frequency_hz").get<double>(), 2) +
-              " Hz, is the prototype gait.");
-  const Json& a = j.at("original_7_5s");
-  const Json& b = j.at("rounded_7_5s");
-  const Json& e = j.at("episode");
-  const Json& ps = j.at("path_shape");
-  d.Table({"quantity", "value"},
-          {{"distance in 7.5 s, as evolved", Fmt(a.at("distance_cm").get<double>(), 2) + " cm"},
-           {"distance in 7.5 s, frequencies rounded",
-            Fmt(b.at("distance_cm").get<double>(), 2) + " cm"},
-           {"speed over " + Fmt(e.at("duration_s").get<double>(), 0) + " s",
-            Fmt(e.at("speed_m_per_min").get<double>(), 2) + " m/min"},
-           {"net heading", Fmt(ps.at("net_heading_deg").get<double>(), 1) + " deg"},
-           {"heading turned (first to last window)",
-            Signed(ps.at("turn_deg").get<double>(), 1) + " deg"},
-           {"path curvature", Signed(ps.at("curvature_per_m").get<double>(), 3) + " 1/m (" +
-                                  ps.at("curves").get<std::string>() + ")"},
-           {"spread of the window headings",
-            Fmt(ps.at("heading_spread_deg").get<double>(), 1) + " deg"},
-           {"gait", j.at("gait").at("label").get<std::string>() + " (airborne " +
-                        Pct(j.at("gait").at("airborne").get<double>()) + ", sliding " +
-                        Pct(j.at("gait").at("sliding").get<double>()) + ")"},
-           {"highest hop", Fmt(e.at("max_hop_cm").get<double>(), 2) + " cm"},
-           {"mean power", Fmt(j.at("power").at("mean_power_w").get<double>(), 2) + " W"}});
+              ". The farthest, " + Fmt(j.common_frequency_hz, 2) + " Hz, is the prototype gait.");
+  const sim::EpisodeResult& a = j.original_7_5s;
+  const sim::EpisodeResult& b = j.rounded_7_5s;
+  const sim::EpisodeResult& e = j.episode;
+  const analysis::PathShape& ps = j.path_shape.shape;
+  d.Table(
+      {"quantity", "value"},
+      {{"distance in 7.5 s, as evolved", Fmt(a.distance * 100, 2) + " cm"},
+       {"distance in 7.5 s, frequencies rounded", Fmt(b.distance * 100, 2) + " cm"},
+       {"speed over " + Fmt(e.duration, 0) + " s", Fmt(e.speed, 2) + " m/min"},
+       {"net heading", Fmt(ps.net_heading_deg, 1) + " deg"},
+       {"heading turned (first to last window)", Signed(ps.turn_deg, 1) + " deg"},
+       {"path curvature", Signed(ps.curvature_per_m, 3) + " 1/m (" + j.path_shape.Curves() + ")"},
+       {"spread of the window headings", Fmt(ps.heading_spread_deg, 1) + " deg"},
+       {"gait", j.gait.label + " (airborne " + Pct(j.gait.airborne) + ", sliding " +
+                    Pct(j.gait.sliding) + ")"},
+       {"highest hop", Fmt(e.max_hop * 100, 2) + " cm"},
+       {"mean power", Fmt(j.power.mean_power_w, 2) + " W"}});
   std::vector<std::vector<std::string>> perms;
-  std::vector<std::pair<std::string, Json>> paths;
-  const Json& gaps = j.at("gaps_deg");
+  std::vector<std::pair<std::string, records::PathXY>> paths;
+  const std::vector<double>& gaps = j.gaps_deg;
   size_t i = 0;
-  for (const Json& p : j.at("permutations")) {
+  for (const records::PermutationRun& p : j.permutations) {
     std::string perm;
-    for (const Json& v : p.at("permutation")) perm += std::to_string(v.get<int>());
-    perms.push_back({perm, Fmt(p.at("distance_cm").get<double>(), 1),
-                     Fmt(p.at("speed_m_per_min").get<double>(), 2),
-                     Fmt(p.at("heading_deg").get<double>(), 1),
-                     i < gaps.size() ? Signed(gaps[i].get<double>(), 1) : ""});
-    paths.emplace_back("motors " + perm, p.at("path"));
+    for (int v : p.permutation) perm += std::to_string(v);
+    perms.push_back({perm, Fmt(p.distance_cm, 1), Fmt(p.speed_m_per_min, 2), Fmt(p.heading_deg, 1),
+                     i < gaps.size() ? Signed(gaps[i], 1) : ""});
+    paths.emplace_back("motors " + perm, p.path);
     ++i;
   }
   d.Heading(3, "The three rotations of the base motors");
@@ -275,29 +246,24 @@ void PrototypeGait(Document& d, const Json& j) {
              "Top view of the three permutations' paths over the long run");
 }
 
-void Surfaces(Document& d, const Json& j) {
-  const Json& s = j.at("settings");
+void Surfaces(Document& d, const records::SurfacesResult& j) {
   d.Paragraph("Each surface: Coulomb friction mu (both directions) and ODE's soft CFM at dt = " +
-              Fmt(1e3 * s.at("dt_s").get<double>(), 1) + " ms with ERP " +
-              Fmt(s.at("erp").get<double>(), 2) + " (the default ground: mu " +
-              Fmt(s.at("nominal_mu").get<double>(), 1) + ", CFM " +
-              Fmt(s.at("nominal_cfm").get<double>(), 3) + "); larger CFM is softer. Speed over " +
-              Fmt(s.at("duration_s").get<double>(), 1) + " s, relative to the default ground.");
-  for (const Json& c : j.at("controllers")) {
-    d.Heading(3, c.at("controller").at("label").get<std::string>());
-    ControllerLine(d, c.at("controller"));
-    std::vector<double> cfms;
-    for (const Json& v : s.at("cfm")) cfms.push_back(v.get<double>());
+              Fmt(1e3 * j.dt_s, 1) + " ms with ERP " + Fmt(j.erp, 2) + " (the default ground: mu " +
+              Fmt(j.nominal_mu, 1) + ", CFM " + Fmt(j.nominal_cfm, 3) +
+              "); larger CFM is softer. Speed over " + Fmt(j.duration_s, 1) +
+              " s, relative to the default ground.");
+  for (const records::SurfaceController& c : j.controllers) {
+    d.Heading(3, c.controller.label);
+    ControllerLine(d, c.controller);
     std::vector<std::string> header{"mu \\ CFM"};
-    for (double v : cfms) header.push_back(Fmt(v, 3));
+    for (double v : j.cfm) header.push_back(Fmt(v, 3));
     std::vector<std::vector<std::string>> rows;
     std::map<double, std::vector<std::string>> by_mu;
-    for (const Json& g : c.at("grid")) {
-      std::string cell = g.at("healthy").get<bool>()
-                             ? Fmt(g.at("speed_m_per_min").get<double>(), 2) + " (" +
-                                   Fmt(100 * g.at("relative_speed").get<double>(), 0) + " %)"
-                             : "unhealthy";
-      by_mu[g.at("mu").get<double>()].push_back(cell);
+    for (const records::SurfaceCell& g : c.grid) {
+      std::string cell =
+          g.healthy ? Fmt(g.speed_m_per_min, 2) + " (" + Fmt(100 * g.relative_speed, 0) + " %)"
+                    : "unhealthy";
+      by_mu[g.mu].push_back(cell);
     }
     for (const auto& [mu, cells] : by_mu) {
       std::vector<std::string> r{Fmt(mu, 2)};
@@ -305,41 +271,35 @@ void Surfaces(Document& d, const Json& j) {
       rows.push_back(r);
     }
     d.Table(header, rows);
-    d.Paragraph("Default ground: " + Fmt(c.at("nominal_speed_m_per_min").get<double>(), 2) +
-                " m/min. At least half that speed on " +
-                Pct(c.at("share_at_least_half_speed").get<double>()) +
-                " of the surfaces; the slowest keeps " +
-                Fmt(100 * c.at("worst_relative_speed").get<double>(), 0) + " %.");
+    d.Paragraph("Default ground: " + Fmt(c.nominal_speed_m_per_min, 2) +
+                " m/min. At least half that speed on " + Pct(c.share_at_least_half_speed) +
+                " of the surfaces; the slowest keeps " + Fmt(100 * c.worst_relative_speed, 0) +
+                " %.");
   }
 }
 
-void Robot(Document& d, const Json& j) {
+void Robot(Document& d, const records::RobotResult& j) {
   std::vector<std::vector<std::string>> rows;
   rows.push_back(
-      {"eq. (4) sphere / frame", Fmt(j.at("eq4").at("sphere_hz").get<double>(), 3) + " / " +
-                                     Fmt(j.at("eq4").at("frame_hz").get<double>(), 3) + " Hz"});
-  for (const Json& n : j.at("natural")) {
-    rows.push_back({n.at("label").get<std::string>(), Fmt(n.at("frequency_hz").get<double>(), 3) +
-                                                          " Hz (" +
-                                                          n.at("source").get<std::string>() + ")"});
+      {"eq. (4) sphere / frame", Fmt(j.eq4_sphere_hz, 3) + " / " + Fmt(j.eq4_frame_hz, 3) + " Hz"});
+  for (const analysis::NaturalFrequency& n : j.natural) {
+    rows.push_back({n.label, Fmt(n.frequency_hz, 3) + " Hz (" + n.source + ")"});
   }
-  const Json& r = j.at("rolling");
+  const records::RollingRecord& r = j.rolling;
   rows.push_back({"sphere speed that tips the frame over an edge",
-                  Fmt(r.at("threshold_m_per_s").get<double>(), 2) + " m/s at " +
-                      Fmt(r.at("direction_deg").get<double>(), 0) +
+                  Fmt(r.threshold_m_per_s, 2) + " m/s at " + Fmt(r.direction_deg, 0) +
                       " deg above the outward horizontal (half step: " +
-                      Fmt(r.at("threshold_half_dt_m_per_s").get<double>(), 2) + ")"});
+                      Fmt(r.threshold_half_dt_m_per_s, 2) + ")"});
   rows.push_back({"energy bounds (frame centroid / both bodies lifted)",
-                  Fmt(r.at("energy_bound_frame_m_per_s").get<double>(), 2) + " / " +
-                      Fmt(r.at("energy_bound_both_m_per_s").get<double>(), 2) + " m/s"});
-  rows.push_back({"edge reaction at the threshold",
-                  "least normal force " + Fmt(r.at("edge_min_normal_n").get<double>(), 1) +
-                      " N, friction needed " + Fmt(r.at("edge_max_friction").get<double>(), 1)});
-  rows.push_back({"power at rest", Fmt(j.at("rest").at("mean_power_w").get<double>(), 3) + " W"});
-  rows.push_back({"battery energy", Fmt(j.at("battery").at("energy_wh").get<double>(), 1) + " Wh"});
-  rows.push_back({"battery life at the paper's " +
-                      Fmt(j.at("settings").at("paper_gait_power_w").get<double>(), 2) + " W",
-                  Fmt(j.at("battery").at("life_at_paper_gait_power_h").get<double>(), 1) + " h"});
+                  Fmt(r.energy_bound_frame_m_per_s, 2) + " / " +
+                      Fmt(r.energy_bound_both_m_per_s, 2) + " m/s"});
+  rows.push_back(
+      {"edge reaction at the threshold", "least normal force " + Fmt(r.edge_min_normal_n, 1) +
+                                             " N, friction needed " + Fmt(r.edge_max_friction, 1)});
+  rows.push_back({"power at rest", Fmt(j.rest.mean_power_w, 3) + " W"});
+  rows.push_back({"battery energy", Fmt(j.battery_energy_wh, 1) + " Wh"});
+  rows.push_back({"battery life at the paper's " + Fmt(j.paper_gait_power_w, 2) + " W",
+                  Fmt(j.battery_life_at_paper_gait_power_h, 1) + " h"});
   d.Table({"quantity", "value"}, rows);
 }
 
@@ -348,16 +308,10 @@ void Robot(Document& d, const Json& j) {
 Results LoadResults(const std::string& dir) {
   Results r;
   auto load = [&](const fs::path& p) {
-    Json j;
-    try {
-      j = Json::parse(io::ReadTextFile(p.string()));
-    } catch (const nlohmann::json::exception& e) {
-      throw io::InputError(p.string() + ": malformed result: " + std::string(e.what()));
-    }
-    if (j.value("format", "") != "tetrabot-experiment-result") {
-      throw io::InputError(p.string() + ": format: expected 'tetrabot-experiment-result'");
-    }
-    r[j.at("experiment").get<std::string>()] = j;
+    records::ExperimentResult x =
+        records::ParseExperimentResult(io::ReadTextFile(p.string()), p.string());
+    const std::string name = x.experiment;
+    r[name] = std::move(x);
   };
   if (fs::exists(fs::path(dir) / "result.json") && fs::exists(fs::path(dir) / "experiment.yaml")) {
     load(fs::path(dir) / "result.json");
@@ -439,7 +393,7 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
                   (c == p.value("source_commit", "") ? "" : " at " + c);
       }
     }
-    prov.push_back({name, j.value("scale", ""), "`" + p.value("command", "") + "`", commit,
+    prov.push_back({name, j.scale, "`" + p.value("command", "") + "`", commit,
                     p.value("started_utc", ""), WallTime(t)});
   }
   d.Paragraph(
@@ -459,18 +413,17 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       "outcome; differs — the same kind of result with another value; not reproduced — "
       "the claim does not hold here; not run — the experiment is not in this directory.");
 
-  const std::vector<std::pair<std::string, void (*)(Document&, const Json&)>> sections{
-      {"optimisers", Optimisers},
-      {"best-gait", BestGait},
-      {"prototype-gait", PrototypeGait},
-      {"surfaces", Surfaces},
-      {"robot", Robot}};
-  for (const auto& [kind, section] : sections) {
+  // one section per experiment, the kinds in the paper's order
+  for (const auto& [kind, kind_name] : experiment::kKindNames) {
     for (const auto& [name, j] : results) {
-      if (j.value("kind", "") != kind) continue;
-      d.Heading(2, j.value("title", name) + " — `" + name + "`");
-      if (!j.value("description", "").empty()) d.Paragraph(j.value("description", ""));
-      section(d, j);
+      if (j.kind != kind) continue;
+      d.Heading(2, j.title + " — `" + name + "`");
+      if (!j.description.empty()) d.Paragraph(j.description);
+      if (j.optimisers) Optimisers(d, *j.optimisers);
+      if (j.best_gait) BestGait(d, *j.best_gait);
+      if (j.prototype_gait) PrototypeGait(d, *j.prototype_gait);
+      if (j.surfaces) Surfaces(d, *j.surfaces);
+      if (j.robot_result) Robot(d, *j.robot_result);
     }
   }
   return d;

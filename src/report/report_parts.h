@@ -4,21 +4,20 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "document.h"
+#include "tetrabot/records/experiments.h"
 #include "tetrabot/report/report.h"
 
 namespace tetrabot::report {
 
-using Json = nlohmann::ordered_json;
+using Json = io::Json;
 // result.json of each experiment, by experiment name
-using Results = std::map<std::string, Json>;
+using Results = std::map<std::string, records::ExperimentResult>;
 
 std::string Fmt(double x, int decimals);
 std::string Signed(double x, int decimals);
-std::string MeanSd(const Json& stats, int decimals);  // {mean, sd, n}
-std::string Range(const Json& stats, int decimals);   // {min, max}
+std::string MeanSd(const records::Stats& stats, int decimals);  // mean ± sd (sd when n > 1)
+std::string Range(const records::Stats& stats, int decimals);   // min–max
 
 // DIR/*/result.json, or DIR/result.json when DIR is one experiment's directory
 Results LoadResults(const std::string& dir);

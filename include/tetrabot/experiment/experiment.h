@@ -38,9 +38,12 @@
 //   (figures are drawn by tetrabot report, into DIR/figures/)
 #pragma once
 #include <atomic>
+#include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -49,6 +52,21 @@ namespace tetrabot::experiment {
 
 inline constexpr const char* kExperimentFormat = "tetrabot-experiment";
 inline constexpr int kExperimentFormatVersion = 1;
+
+// What an experiment does: each kind is one file of src/experiment/.
+enum class Kind { kOptimisers, kBestGait, kPrototypeGait, kSurfaces, kRobot };
+// Every kind and its name in experiment and result files.
+inline constexpr std::pair<Kind, const char*> kKindNames[] = {
+    {Kind::kOptimisers, "optimisers"},
+    {Kind::kBestGait, "best-gait"},
+    {Kind::kPrototypeGait, "prototype-gait"},
+    {Kind::kSurfaces, "surfaces"},
+    {Kind::kRobot, "robot"}};
+const char* ToString(Kind k);
+// The kind of a name; std::nullopt for a name no kind has.
+std::optional<Kind> ParseKind(const std::string& name);
+// "optimisers, best-gait, ...", for messages.
+std::string KindNames();
 
 // A controller an experiment uses.
 struct ControllerRef {
@@ -71,7 +89,7 @@ struct Experiment {
   std::string file;  // as given
   std::string text;  // the file's bytes
   std::string name;
-  std::string kind;
+  Kind kind = Kind::kOptimisers;
   std::string title;
   std::string description;
   std::string robot;                      // a built-in name or a resolved path
@@ -101,12 +119,32 @@ Experiment LoadExperiment(const std::string& path, const std::string& scale);
 Experiment ParseExperiment(const std::string& text, const std::string& path,
                            const std::string& scale);
 
+// What the experiments are doing, for a progress display: one experiment at
+// a time, made of units (episodes, runs, analyses), some of them running.
+struct ExperimentProgress {
+  enum class Event {
+    kBegin,   // an experiment begins (`total` units)
+    kUpdate,  // a unit's state changed
+    kDone,    // a unit is done
+    kEnd,     // the experiment ended (finished, interrupted or failed)
+  };
+  Event event = Event::kUpdate;
+  std::string experiment;
+  int total = 0;                                             // units of the experiment
+  int done = 0;                                              // of them done
+  std::vector<std::pair<std::string, std::string>> running;  // unit, its state in words
+  double elapsed_s = 0;                                      // s since the experiment began
+};
+// Called from the experiments' threads, one call at a time (never two at
+// once); it must not throw.
+using ExperimentProgressFn = std::function<void(const ExperimentProgress&)>;
+
 struct ExperimentOptions {
   std::string scale = "quick";
-  int threads = 0;       // 0: every core. The results do not depend on it.
-  bool resume = false;   // continue what DIR holds (else each DIR/NAME must be new)
-  bool progress = true;  // one progress line on stderr
-  std::string command;   // the command line, for provenance
+  int threads = 0;                // 0: every core. The results do not depend on it.
+  bool resume = false;            // continue what DIR holds (else each DIR/NAME must be new)
+  ExperimentProgressFn progress;  // none: no progress reported
+  std::string command;            // the command line, for provenance
   const std::atomic<bool>* interrupt = nullptr;
 };
 

@@ -1,0 +1,211 @@
+// The result records of `tetrabot experiment` (DIR/NAME/result.json), one
+// struct and one field table per kind, written by the experiments and read,
+// typed, by `tetrabot report`. A result file is the header's fields followed
+// by the kind's.
+#pragma once
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tetrabot/analysis/power.h"
+#include "tetrabot/analysis/resonance.h"
+#include "tetrabot/experiment/experiment.h"
+#include "tetrabot/io/record.h"
+#include "tetrabot/records/analysis.h"
+#include "tetrabot/sim/episode.h"
+
+namespace tetrabot::records {
+
+inline constexpr const char* kExperimentResultFormat = "tetrabot-experiment-result";
+inline constexpr int kExperimentResultVersion = 1;
+
+// A controller an experiment used, and where it came from.
+struct ControllerUsed {
+  std::string label;   // as written in the experiment file
+  std::string source;  // built-in name, file, or run directory
+  int sines_per_motor = 0;
+  io::Json controller;  // the controller file's JSON
+};
+const io::Table<ControllerUsed>& ControllerUsedFields();
+
+// ---------------------------------------------------------------- optimisers (II.C)
+
+struct OptimisersSettings {
+  std::vector<int> sines;
+  std::vector<long long> seeds;
+  int population = 0, survivors = 0;
+  double mutation_rate = 0, convergence_share = 0;
+  int max_generations = 0, patience = 0;
+  double duration_s = 0;
+};
+struct LocalMaximum {
+  int step = 0;
+  long long simulations = 0;
+  double best_cm = 0;
+};
+struct BestCurve {  // best fitness against simulations, where it changes
+  std::vector<long long> simulations;
+  std::vector<double> best_cm;
+};
+struct OptimiserRun {
+  std::string id;         // e.g. ga-n2-s1
+  std::string algorithm;  // the evolve config's name of the algorithm
+  int sines = 0;
+  long long seed = 0;
+  std::string reason;  // why the run stopped
+  int generations = 0;
+  long long evaluations = 0, simulations = 0, unhealthy = 0;
+  double best_cm = 0;
+  double final_mean_cm = 0;  // of the final population (a climber's: its chromosome)
+  double final_converged = 0;
+  std::string best;  // its best.json, relative to the experiment directory
+  // hill climbers only: the simulations it was given (its GA's), and its
+  // first local maximum (none within the budget: nullopt)
+  std::optional<long long> budget;
+  std::optional<LocalMaximum> first_local_maximum;
+  BestCurve curve;
+};
+struct Stats {  // over the seeds
+  double mean = 0, sd = 0, min = 0, max = 0;
+  int n = 0;
+};
+struct SinesSummary {
+  int sines = 0;
+  Stats ga_best_cm, ga_final_mean_cm, ga_generations, ga_simulations, hc_best_cm,
+      hc_first_local_maximum_cm, hc_first_local_maximum_simulations;
+  double gap_cm = 0;  // mean GA best - mean HC best
+};
+struct OptimisersResult {
+  OptimisersSettings settings;
+  std::vector<OptimiserRun> runs;
+  std::vector<SinesSummary> summary;
+  bool ga_better_in_every_case = false;
+  bool gap_grows_with_sines = false;
+};
+const io::Table<OptimisersResult>& OptimisersFields();
+// Mean, sample standard deviation, min, max and n of x (not empty).
+Stats StatsOf(const std::vector<double>& x);
+
+// ---------------------------------------------------------------- best-gait (III.A)
+
+struct MotorDrive {
+  int motor = 0;
+  FrequencyMatch genes;          // the controller's largest term
+  FrequencyMatch angle;          // the simulated motor angle
+  FrequencyMatch spring_length;  // the simulated spring length
+};
+struct ResonanceRecord {
+  std::vector<analysis::NaturalFrequency> natural;
+  std::vector<MotorDrive> motors;
+  FrequencyMatch sphere;  // the sphere relative to the frame
+  bool resonant = false;
+  std::string rule;  // the rule `resonant` follows, in words
+};
+struct BestGaitResult {
+  double duration_s = 0, power_duration_s = 0;
+  ControllerUsed controller;
+  sim::EpisodeResult episode;
+  analysis::GaitShares gait;
+  PathXY path;
+  ResonanceRecord resonance;
+  analysis::PowerResult power;
+};
+const io::Table<BestGaitResult>& BestGaitFields();
+
+// ---------------------------------------------------------------- prototype-gait (III.B)
+
+struct TermFrequency {
+  double frequency_hz = 0;
+  double amplitude_rad = 0;
+};
+struct FrequencyCandidate {
+  double frequency_hz = 0;
+  double distance_7_5s_cm = 0;
+};
+struct PermutationRun {
+  std::array<int, 4> permutation{};
+  bool healthy = false;
+  double distance_cm = 0, speed_m_per_min = 0, heading_deg = 0;
+  PathXY path;
+};
+struct PrototypeGaitResult {
+  double duration_s = 0, frequency_step_hz = 0, window_s = 0, power_duration_s = 0;
+  ControllerUsed controller;
+  std::vector<std::vector<TermFrequency>> original_frequencies;  // per motor, per term
+  double weighted_mean_hz = 0, weighted_spread_hz = 0;
+  std::vector<FrequencyCandidate> candidates;
+  double common_frequency_hz = 0;
+  io::Json prototype_controller;  // the controller file's JSON
+  sim::EpisodeResult original_7_5s, rounded_7_5s, episode;
+  analysis::GaitShares gait;
+  PathShapeRecord path_shape;
+  PathXY path;
+  std::vector<PermutationRun> permutations;
+  std::vector<double> gaps_deg;
+  analysis::PowerResult power;
+};
+const io::Table<PrototypeGaitResult>& PrototypeGaitFields();
+
+// ---------------------------------------------------------------- surfaces (III.B)
+
+struct SurfaceCell {
+  double mu = 0, cfm = 0, stiffness_n_per_m = 0, damping_ns_per_m = 0;
+  bool healthy = false;
+  std::string reason;
+  double distance_cm = 0, speed_m_per_min = 0, relative_speed = 0, max_hop_cm = 0;
+};
+struct SurfaceController {
+  ControllerUsed controller;
+  double nominal_speed_m_per_min = 0, nominal_distance_cm = 0;
+  std::vector<SurfaceCell> grid;
+  double worst_relative_speed = 0, share_at_least_half_speed = 0;
+};
+struct SurfacesResult {
+  std::vector<double> mu, cfm;
+  double erp = 0, duration_s = 0, dt_s = 0, nominal_cfm = 0, nominal_erp = 0, nominal_mu = 0;
+  std::vector<SurfaceController> controllers;
+};
+const io::Table<SurfacesResult>& SurfacesFields();
+
+// ---------------------------------------------------------------- robot
+
+struct RollingRecord {
+  double threshold_m_per_s = 0, direction_deg = 0, threshold_half_dt_m_per_s = 0,
+         energy_bound_frame_m_per_s = 0, energy_bound_both_m_per_s = 0, edge_min_normal_n = 0,
+         edge_max_friction = 0;
+};
+struct RobotResult {
+  int rolling_directions = 0;
+  double power_duration_s = 0, paper_gait_power_w = 0;
+  std::vector<analysis::NaturalFrequency> natural;
+  double eq4_sphere_hz = 0, eq4_frame_hz = 0;
+  RollingRecord rolling;
+  analysis::PowerResult rest;
+  double battery_energy_wh = 0, battery_life_at_paper_gait_power_h = 0, battery_life_at_rest_h = 0;
+};
+const io::Table<RobotResult>& RobotFields();
+
+// ---------------------------------------------------------------- the file
+
+struct ExperimentResult {
+  std::string experiment;  // its name (the directory)
+  experiment::Kind kind = experiment::Kind::kOptimisers;
+  std::string title, description, scale, robot;
+  // the kind's part: the one of `kind` is set
+  std::optional<OptimisersResult> optimisers;
+  std::optional<BestGaitResult> best_gait;
+  std::optional<PrototypeGaitResult> prototype_gait;
+  std::optional<SurfacesResult> surfaces;
+  std::optional<RobotResult> robot_result;
+};
+
+// The result file's text (JSON, two-space indent, newline at the end).
+std::string ToJson(const ExperimentResult& r);
+// Reads a result file's text; throws io::InputError naming `file` and the
+// field that is missing, of the wrong type or unknown.
+ExperimentResult ParseExperimentResult(const std::string& text, const std::string& file);
+
+}  // namespace tetrabot::records

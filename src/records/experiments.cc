@@ -1,0 +1,529 @@
+#include "tetrabot/records/experiments.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tetrabot/records/episode.h"
+
+namespace tetrabot::records {
+
+using io::Custom;
+using io::Json;
+using io::List;
+using io::Member;
+using io::Nested;
+using io::Optional;
+using io::Table;
+using io::Where;
+
+namespace {
+
+// A group of the record's members written as one object ("settings": {...}),
+// for files whose nesting is not a struct of its own.
+template <class R>
+io::Field<R> Group(std::string name, std::string meaning, Table<R> inner) {
+  auto t = std::make_shared<Table<R>>(std::move(inner));
+  return Custom<R>(
+      std::move(name), "", std::move(meaning), [t](const R& r) { return io::Write(r, *t); },
+      [t](R& r, const Json& j, const Where& w) { r = io::Read<R>(j, *t, w, r); }, false);
+}
+
+// A member holding a whole JSON value (a controller file's object).
+template <class R>
+io::Field<R> Raw(std::string name, std::string meaning, Json R::*m) {
+  return Custom<R>(
+      std::move(name), "", std::move(meaning), [m](const R& r) { return r.*m; },
+      [m](R& r, const Json& j, const Where& w) {
+        if (!j.is_object()) w.Fail("expected an object");
+        r.*m = j;
+      },
+      false);
+}
+
+}  // namespace
+
+const Table<ControllerUsed>& ControllerUsedFields() {
+  using R = ControllerUsed;
+  static const Table<R> t{
+      Member("label", "", "as written in the experiment file", &R::label),
+      Member("source", "", "built-in name, file, or run directory", &R::source),
+      Member("sines_per_motor", "1", "n of equation (5)", &R::sines_per_motor),
+      Raw<R>("controller", "the controller file", &R::controller),
+  };
+  return t;
+}
+
+// ---------------------------------------------------------------- optimisers
+
+Stats StatsOf(const std::vector<double>& x) {
+  Stats s;
+  for (double v : x) s.mean += v;
+  s.mean /= static_cast<double>(x.size());
+  double var = 0;
+  for (double v : x) var += (v - s.mean) * (v - s.mean);
+  s.sd = x.size() > 1 ? std::sqrt(var / static_cast<double>(x.size() - 1)) : 0.0;
+  s.min = *std::min_element(x.begin(), x.end());
+  s.max = *std::max_element(x.begin(), x.end());
+  s.n = static_cast<int>(x.size());
+  return s;
+}
+
+namespace {
+
+const Table<Stats>& StatsFields() {
+  static const Table<Stats> t{
+      Member("mean", "", "mean over the seeds", &Stats::mean),
+      Member("sd", "", "sample standard deviation (0 for one seed)", &Stats::sd),
+      Member("min", "", "smallest", &Stats::min),
+      Member("max", "", "largest", &Stats::max),
+      Member("n", "1", "seeds", &Stats::n),
+  };
+  return t;
+}
+
+const Table<LocalMaximum>& LocalMaximumFields() {
+  static const Table<LocalMaximum> t{
+      Member("step", "1", "the step at which `patience` tries had failed", &LocalMaximum::step),
+      Member("simulations", "1", "simulations to it", &LocalMaximum::simulations),
+      Member("best_cm", "cm", "its fitness", &LocalMaximum::best_cm),
+  };
+  return t;
+}
+
+const Table<BestCurve>& CurveFields() {
+  static const Table<BestCurve> t{
+      Member("simulations", "1", "simulations at each change", &BestCurve::simulations),
+      Member("best_cm", "cm", "best fitness from there", &BestCurve::best_cm),
+  };
+  return t;
+}
+
+const Table<OptimiserRun>& RunFields() {
+  using R = OptimiserRun;
+  const auto climber = [](const R& r) { return r.budget.has_value(); };
+  static const Table<R> t{
+      Member("id", "", "run directory under runs/", &R::id),
+      Member("algorithm", "", "the evolve config's algorithm", &R::algorithm),
+      Member("sines", "1", "sines per motor", &R::sines),
+      Member("seed", "1", "the run's seed", &R::seed),
+      Member("reason", "", "why the run stopped", &R::reason),
+      Member("generations", "1", "generations (GA) or steps (hill climber)", &R::generations),
+      Member("evaluations", "1", "fitness evaluations, cache hits included", &R::evaluations),
+      Member("simulations", "1", "episodes simulated", &R::simulations),
+      Member("unhealthy", "1", "unhealthy episodes", &R::unhealthy),
+      Member("best_cm", "cm", "best fitness", &R::best_cm),
+      Member("final_mean_cm", "cm", "mean fitness of the final population", &R::final_mean_cm),
+      Member("final_converged", "1", "share of genes converged at the end", &R::final_converged),
+      Member("best", "", "its best.json, relative to the experiment directory", &R::best),
+      Optional(Custom<R>(
+                   "budget", "1", "simulations given (those of its GA run)",
+                   [](const R& r) { return Json(*r.budget); },
+                   [](R& r, const Json& j, const Where& w) {
+                     r.budget = io::detail::FromJsonValue<long long>(j, w);
+                   }),
+               climber),
+      Optional(
+          io::NestedOrNull<R, LocalMaximum>("first_local_maximum", "null: none within the budget",
+                                            &R::first_local_maximum, LocalMaximumFields),
+          climber),
+      Nested<R, BestCurve>("curve", "best fitness against simulations", &R::curve, CurveFields),
+  };
+  return t;
+}
+
+const Table<OptimisersSettings>& OptimisersSettingsFields() {
+  using R = OptimisersSettings;
+  static const Table<R> t{
+      Member("sines", "1", "sines per motor of the runs", &R::sines),
+      Member("seeds", "1", "seeds of the runs", &R::seeds),
+      Member("population", "1", "GA population", &R::population),
+      Member("survivors", "1", "GA survivors", &R::survivors),
+      Member("mutation_rate", "1", "GA mutation rate per gene", &R::mutation_rate),
+      Member("convergence_share", "1", "GA convergence share", &R::convergence_share),
+      Member("max_generations", "1", "GA generation cap", &R::max_generations),
+      Member("patience", "1", "hill climber's tries to a local maximum", &R::patience),
+      Member("duration_s", "s", "episode length", &R::duration_s),
+  };
+  return t;
+}
+
+const Table<SinesSummary>& SummaryFields() {
+  using R = SinesSummary;
+  static const Table<R> t{
+      Member("sines", "1", "sines per motor", &R::sines),
+      Nested<R, Stats>("ga_best_cm", "cm", &R::ga_best_cm, StatsFields),
+      Nested<R, Stats>("ga_final_mean_cm", "cm", &R::ga_final_mean_cm, StatsFields),
+      Nested<R, Stats>("ga_generations", "1", &R::ga_generations, StatsFields),
+      Nested<R, Stats>("ga_simulations", "1", &R::ga_simulations, StatsFields),
+      Nested<R, Stats>("hc_best_cm", "cm", &R::hc_best_cm, StatsFields),
+      Nested<R, Stats>("hc_first_local_maximum_cm", "cm", &R::hc_first_local_maximum_cm,
+                       StatsFields),
+      Nested<R, Stats>("hc_first_local_maximum_simulations", "1",
+                       &R::hc_first_local_maximum_simulations, StatsFields),
+      Member("gap_cm", "cm", "mean GA best minus mean hill-climber best", &R::gap_cm),
+  };
+  return t;
+}
+
+}  // namespace
+
+const Table<OptimisersResult>& OptimisersFields() {
+  using R = OptimisersResult;
+  static const Table<R> t{
+      Nested<R, OptimisersSettings>("settings", "the runs' settings", &R::settings,
+                                    OptimisersSettingsFields),
+      List<R, OptimiserRun>("runs", "every run", &R::runs, RunFields),
+      List<R, SinesSummary>("summary", "per number of sines", &R::summary, SummaryFields),
+      Group<R>("claims", "the paper's claims II.C",
+               {Member("ga_better_in_every_case", "", "GA beats its hill climber in every pair",
+                       &R::ga_better_in_every_case),
+                Member("gap_grows_with_sines", "", "the mean gap grows with the sines",
+                       &R::gap_grows_with_sines)}),
+  };
+  return t;
+}
+
+}  // namespace tetrabot::records
+
+namespace tetrabot::records {
+
+namespace {
+
+// ---------------------------------------------------------------- best-gait
+
+const Table<MotorDrive>& MotorDriveFields() {
+  using R = MotorDrive;
+  static const Table<R> t{
+      Member("motor", "1", "motor index", &R::motor),
+      Nested<R, FrequencyMatch>("genes", "the controller's largest term", &R::genes, MatchFields),
+      Nested<R, FrequencyMatch>("angle", "the simulated motor angle", &R::angle, MatchFields),
+      Nested<R, FrequencyMatch>("spring_length", "the simulated spring length", &R::spring_length,
+                                MatchFields),
+  };
+  return t;
+}
+
+const Table<ResonanceRecord>& ResonanceFields() {
+  using R = ResonanceRecord;
+  static const Table<R> t{
+      List<R, analysis::NaturalFrequency>("natural", "the natural frequencies", &R::natural,
+                                          NaturalFields),
+      List<R, MotorDrive>("motors", "each motor's drive", &R::motors, MotorDriveFields),
+      Nested<R, FrequencyMatch>("sphere", "the sphere relative to the frame", &R::sphere,
+                                MatchFields),
+      Member("resonant", "", "the rule holds", &R::resonant),
+      Member("rule", "", "the rule, in words", &R::rule),
+  };
+  return t;
+}
+
+}  // namespace
+
+const Table<BestGaitResult>& BestGaitFields() {
+  using R = BestGaitResult;
+  static const Table<R> t{
+      Group<R>("settings", "the experiment's settings",
+               {Member("duration_s", "s", "the episode analysed", &R::duration_s),
+                Member("power_duration_s", "s", "the episode of the power estimate",
+                       &R::power_duration_s)}),
+      Nested<R, ControllerUsed>("controller", "the gait", &R::controller, ControllerUsedFields),
+      Nested<R, sim::EpisodeResult>("episode", "its episode", &R::episode, EpisodeFields),
+      Nested<R, analysis::GaitShares>("gait", "its gait phases", &R::gait, GaitFields),
+      Nested<R, PathXY>("path", "its path, every 0.05 s", &R::path, PathFields),
+      Nested<R, ResonanceRecord>("resonance", "drive against natural frequencies", &R::resonance,
+                                 ResonanceFields),
+      Nested<R, analysis::PowerResult>("power", "its power", &R::power, PowerFields),
+  };
+  return t;
+}
+
+// ---------------------------------------------------------------- prototype-gait
+
+namespace {
+
+const Table<TermFrequency>& TermFrequencyFields() {
+  static const Table<TermFrequency> t{
+      Member("frequency_hz", "Hz", "C / 2 pi", &TermFrequency::frequency_hz),
+      Member("amplitude_rad", "rad", "|B|", &TermFrequency::amplitude_rad),
+  };
+  return t;
+}
+
+const Table<FrequencyCandidate>& CandidateFields() {
+  static const Table<FrequencyCandidate> t{
+      Member("frequency_hz", "Hz", "the common frequency tried", &FrequencyCandidate::frequency_hz),
+      Member("distance_7_5s_cm", "cm", "distance in 7.5 s with it (0 when unhealthy)",
+             &FrequencyCandidate::distance_7_5s_cm),
+  };
+  return t;
+}
+
+const Table<PermutationRun>& PermutationFields() {
+  using R = PermutationRun;
+  static const Table<R> t{
+      Member("permutation", "", "motor i driven by channel P[i]", &R::permutation),
+      Member("healthy", "", "the episode stayed healthy", &R::healthy),
+      Member("distance_cm", "cm", "distance over the long run", &R::distance_cm),
+      Member("speed_m_per_min", "m/min", "speed over the long run", &R::speed_m_per_min),
+      Member("heading_deg", "deg", "direction of travel", &R::heading_deg),
+      Nested<R, PathXY>("path", "its path (at most about 400 points)", &R::path, PathFields),
+  };
+  return t;
+}
+
+}  // namespace
+
+const Table<PrototypeGaitResult>& PrototypeGaitFields() {
+  using R = PrototypeGaitResult;
+  static const Table<R> t{
+      Group<R>("settings", "the experiment's settings",
+               {Member("duration_s", "s", "the long run", &R::duration_s),
+                Member("frequency_step_hz", "Hz", "the common frequency's rounding",
+                       &R::frequency_step_hz),
+                Member("window_s", "s", "window of the path's headings", &R::window_s),
+                Member("power_duration_s", "s", "the episode of the power estimate",
+                       &R::power_duration_s)}),
+      Nested<R, ControllerUsed>("controller", "the evolved controller", &R::controller,
+                                ControllerUsedFields),
+      Custom<R>(
+          "original_frequencies", "", "each motor's terms as evolved",
+          [](const R& r) {
+            Json a = Json::array();
+            for (const auto& motor : r.original_frequencies) {
+              Json m = Json::array();
+              for (const TermFrequency& x : motor) m.push_back(io::Write(x, TermFrequencyFields()));
+              a.push_back(m);
+            }
+            return a;
+          },
+          [](R& r, const Json& j, const Where& w) {
+            if (!j.is_array()) w.Fail("expected a list");
+            r.original_frequencies.clear();
+            for (size_t i = 0; i < j.size(); ++i) {
+              if (!j[i].is_array()) w.At(i).Fail("expected a list");
+              std::vector<TermFrequency> m;
+              for (size_t k = 0; k < j[i].size(); ++k) {
+                m.push_back(io::Read<TermFrequency>(j[i][k], TermFrequencyFields(), w.At(i).At(k)));
+              }
+              r.original_frequencies.push_back(m);
+            }
+          },
+          false),
+      Member("weighted_mean_hz", "Hz", "amplitude-weighted mean term frequency",
+             &R::weighted_mean_hz),
+      Member("weighted_spread_hz", "Hz", "amplitude-weighted standard deviation",
+             &R::weighted_spread_hz),
+      List<R, FrequencyCandidate>("candidates", "every common frequency tried", &R::candidates,
+                                  CandidateFields),
+      Member("common_frequency_hz", "Hz", "the farthest candidate", &R::common_frequency_hz),
+      Raw<R>("prototype_controller", "the controller at the common frequency",
+             &R::prototype_controller),
+      Nested<R, sim::EpisodeResult>("original_7_5s", "the evolved controller, 7.5 s",
+                                    &R::original_7_5s, EpisodeFields),
+      Nested<R, sim::EpisodeResult>("rounded_7_5s", "the prototype gait, 7.5 s", &R::rounded_7_5s,
+                                    EpisodeFields),
+      Nested<R, sim::EpisodeResult>("episode", "the prototype gait, the long run", &R::episode,
+                                    EpisodeFields),
+      Nested<R, analysis::GaitShares>("gait", "its gait phases", &R::gait, GaitFields),
+      Nested<R, PathShapeRecord>("path_shape", "its path's shape", &R::path_shape, PathShapeFields),
+      Nested<R, PathXY>("path", "its path, every 0.25 s", &R::path, PathFields),
+      List<R, PermutationRun>("permutations", "the three rotations of the base motors",
+                              &R::permutations, PermutationFields),
+      Member("gaps_deg", "deg", "heading of rotation k+1 minus k", &R::gaps_deg),
+      Nested<R, analysis::PowerResult>("power", "its power", &R::power, PowerFields),
+  };
+  return t;
+}
+
+// ---------------------------------------------------------------- surfaces
+
+namespace {
+
+const Table<SurfaceCell>& SurfaceCellFields() {
+  using R = SurfaceCell;
+  static const Table<R> t{
+      Member("mu", "1", "Coulomb friction, both directions", &R::mu),
+      Member("cfm", "1", "ODE's soft CFM at the spec's time step", &R::cfm),
+      Member("stiffness_n_per_m", "N/m", "contact stiffness it gives", &R::stiffness_n_per_m),
+      Member("damping_ns_per_m", "N*s/m", "contact damping it gives", &R::damping_ns_per_m),
+      Member("healthy", "", "the episode stayed healthy", &R::healthy),
+      Member("reason", "", "why not", &R::reason),
+      Member("distance_cm", "cm", "distance (0 when unhealthy)", &R::distance_cm),
+      Member("speed_m_per_min", "m/min", "speed (0 when unhealthy)", &R::speed_m_per_min),
+      Member("relative_speed", "1", "speed over the default ground's", &R::relative_speed),
+      Member("max_hop_cm", "cm", "highest hop", &R::max_hop_cm),
+  };
+  return t;
+}
+
+const Table<SurfaceController>& SurfaceControllerFields() {
+  using R = SurfaceController;
+  static const Table<R> t{
+      Nested<R, ControllerUsed>("controller", "the gait", &R::controller, ControllerUsedFields),
+      Member("nominal_speed_m_per_min", "m/min", "speed on the default ground",
+             &R::nominal_speed_m_per_min),
+      Member("nominal_distance_cm", "cm", "distance on the default ground",
+             &R::nominal_distance_cm),
+      List<R, SurfaceCell>("grid", "every surface", &R::grid, SurfaceCellFields),
+      Member("worst_relative_speed", "1", "the slowest surface's relative speed",
+             &R::worst_relative_speed),
+      Member("share_at_least_half_speed", "1", "share of surfaces with at least half the speed",
+             &R::share_at_least_half_speed),
+  };
+  return t;
+}
+
+}  // namespace
+
+const Table<SurfacesResult>& SurfacesFields() {
+  using R = SurfacesResult;
+  static const Table<R> t{
+      Group<R>("settings", "the surfaces",
+               {Member("mu", "1", "friction values", &R::mu),
+                Member("cfm", "1", "soft CFM values", &R::cfm),
+                Member("erp", "1", "ERP of every surface", &R::erp),
+                Member("duration_s", "s", "each episode", &R::duration_s),
+                Member("dt_s", "s", "the spec's time step", &R::dt_s),
+                Member("nominal_cfm", "1", "the default ground's CFM", &R::nominal_cfm),
+                Member("nominal_erp", "1", "the default ground's ERP", &R::nominal_erp),
+                Member("nominal_mu", "1", "the default ground's friction", &R::nominal_mu)}),
+      List<R, SurfaceController>("controllers", "each gait on every surface", &R::controllers,
+                                 SurfaceControllerFields),
+  };
+  return t;
+}
+
+// ---------------------------------------------------------------- robot
+
+namespace {
+
+const Table<RollingRecord>& RollingFields() {
+  using R = RollingRecord;
+  static const Table<R> t{
+      Member("threshold_m_per_s", "m/s", "least sphere speed that tips the frame",
+             &R::threshold_m_per_s),
+      Member("direction_deg", "deg", "its direction above the outward horizontal",
+             &R::direction_deg),
+      Member("threshold_half_dt_m_per_s", "m/s", "the same at half the time step",
+             &R::threshold_half_dt_m_per_s),
+      Member("energy_bound_frame_m_per_s", "m/s", "energy bound, frame centroid lifted",
+             &R::energy_bound_frame_m_per_s),
+      Member("energy_bound_both_m_per_s", "m/s", "energy bound, both bodies lifted",
+             &R::energy_bound_both_m_per_s),
+      Member("edge_min_normal_n", "N", "least normal force on the edge", &R::edge_min_normal_n),
+      Member("edge_max_friction", "1", "friction coefficient the edge needs",
+             &R::edge_max_friction),
+  };
+  return t;
+}
+
+}  // namespace
+
+const Table<RobotResult>& RobotFields() {
+  using R = RobotResult;
+  static const Table<R> t{
+      Group<R>("settings", "the experiment's settings",
+               {Member("rolling_directions", "1", "directions of the tipping search",
+                       &R::rolling_directions),
+                Member("power_duration_s", "s", "the episode at rest", &R::power_duration_s),
+                Member("paper_gait_power_w", "W", "the paper's gait power, for battery life",
+                       &R::paper_gait_power_w)}),
+      List<R, analysis::NaturalFrequency>("natural", "natural frequencies", &R::natural,
+                                          NaturalFields),
+      Group<R>("eq4", "equation (4)",
+               {Member("sphere_hz", "Hz", "sqrt(4k/m_s) / 2 pi", &R::eq4_sphere_hz),
+                Member("frame_hz", "Hz", "the same for the frame", &R::eq4_frame_hz)}),
+      Nested<R, RollingRecord>("rolling", "tipping over an edge", &R::rolling, RollingFields),
+      Nested<R, analysis::PowerResult>("rest", "power at rest", &R::rest, PowerFields),
+      Group<R>("battery", "battery",
+               {Member("energy_wh", "W*h", "energy of the packs", &R::battery_energy_wh),
+                Member("life_at_paper_gait_power_h", "h", "at the paper's gait power",
+                       &R::battery_life_at_paper_gait_power_h),
+                Member("life_at_rest_h", "h", "at rest", &R::battery_life_at_rest_h)}),
+  };
+  return t;
+}
+
+// ---------------------------------------------------------------- the file
+
+namespace {
+
+const Table<ExperimentResult>& HeaderFields() {
+  using R = ExperimentResult;
+  static const Table<R> t{
+      io::Derived<R>("format", "", "tetrabot-experiment-result",
+                     [](const R&) { return Json(kExperimentResultFormat); }),
+      io::Derived<R>("version", "", "1", [](const R&) { return Json(kExperimentResultVersion); }),
+      Member("experiment", "", "its name", &R::experiment),
+      Custom<R>(
+          "kind", "", "what it does", [](const R& r) { return Json(experiment::ToString(r.kind)); },
+          [](R& r, const Json& j, const Where& w) {
+            const auto k = experiment::ParseKind(io::detail::FromJsonValue<std::string>(j, w));
+            if (!k) w.Fail("not a kind, allowed " + experiment::KindNames());
+            r.kind = *k;
+          }),
+      Member("title", "", "for the report", &R::title),
+      Member("description", "", "for the report", &R::description),
+      Member("scale", "", "the scale it ran at", &R::scale),
+      Member("robot", "", "the robot", &R::robot),
+  };
+  return t;
+}
+
+template <class K>
+void Append(Json& j, const std::optional<K>& part, const Table<K>& table) {
+  if (!part) return;
+  const Json body = io::Write(*part, table);
+  for (auto it = body.begin(); it != body.end(); ++it) j[it.key()] = it.value();
+}
+
+}  // namespace
+
+std::string ToJson(const ExperimentResult& r) {
+  Json j = io::Write(r, HeaderFields());
+  Append(j, r.optimisers, OptimisersFields());
+  Append(j, r.best_gait, BestGaitFields());
+  Append(j, r.prototype_gait, PrototypeGaitFields());
+  Append(j, r.surfaces, SurfacesFields());
+  Append(j, r.robot_result, RobotFields());
+  return j.dump(2) + "\n";
+}
+
+ExperimentResult ParseExperimentResult(const std::string& text, const std::string& file) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::exception& e) {
+    throw io::InputError(file + ": malformed result: " + std::string(e.what()));
+  }
+  const Where w{file, ""};
+  if (!j.is_object() || j.value("format", "") != kExperimentResultFormat) {
+    throw io::InputError(file + ": format: expected '" + std::string(kExperimentResultFormat) +
+                         "'");
+  }
+  if (j.value("version", 0) != kExperimentResultVersion) {
+    throw io::InputError(file + ": field 'version': this program reads version " +
+                         std::to_string(kExperimentResultVersion));
+  }
+  ExperimentResult r = io::Read<ExperimentResult>(j, HeaderFields(), w);
+  switch (r.kind) {
+    case experiment::Kind::kOptimisers:
+      r.optimisers = io::Read<OptimisersResult>(j, OptimisersFields(), w);
+      break;
+    case experiment::Kind::kBestGait:
+      r.best_gait = io::Read<BestGaitResult>(j, BestGaitFields(), w);
+      break;
+    case experiment::Kind::kPrototypeGait:
+      r.prototype_gait = io::Read<PrototypeGaitResult>(j, PrototypeGaitFields(), w);
+      break;
+    case experiment::Kind::kSurfaces:
+      r.surfaces = io::Read<SurfacesResult>(j, SurfacesFields(), w);
+      break;
+    case experiment::Kind::kRobot:
+      r.robot_result = io::Read<RobotResult>(j, RobotFields(), w);
+      break;
+  }
+  return r;
+}
+
+}  // namespace tetrabot::records
