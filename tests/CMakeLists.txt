@@ -20,12 +20,15 @@ add_executable(tetrabot_tests
   analysis/power_test.cc
   analysis/gait_test.cc
   io/svg_test.cc
+  records/record_test.cc
 )
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
+target_compile_definitions(tetrabot_tests PRIVATE TETRABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)
 
 # end-to-end tests of the CLI binary (exit codes, messages, files)
-add_executable(tetrabot_cli_tests apps/cli_test.cc apps/view_cli_test.cc apps/experiment_cli_test.cc)
+add_executable(tetrabot_cli_tests apps/cli_test.cc apps/view_cli_test.cc apps/experiment_cli_test.cc
+               apps/results_cli_test.cc)
 target_link_libraries(tetrabot_cli_tests PRIVATE tetrabot_warnings GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(tetrabot_cli_tests PRIVATE

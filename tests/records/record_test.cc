@@ -1,0 +1,152 @@
+// Result records: one field table drives the writer and the typed reader, so
+// a record survives a round trip, and a reader meeting a file without a
+// field, or with a value of the wrong type, names the file and the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "../input_error.h"
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/files.h"
+#include "tetrabot/io/record.h"
+#include "tetrabot/records/episode.h"
+#include "tetrabot/records/experiments.h"
+
+namespace tetrabot::records {
+namespace {
+
+namespace fs = std::filesystem;
+using io::Json;
+using testing::ErrorOf;
+
+sim::EpisodeResult ShortEpisode() {
+  sim::EpisodeSettings s;
+  s.duration = 0.5;
+  return sim::RunEpisode(model::Compile(model::RobotSpec{}), control::ResolveController("demo"), s);
+}
+
+TEST(EpisodeRecord, RoundTripsThroughItsTable) {
+  const sim::EpisodeResult r = ShortEpisode();
+  ASSERT_TRUE(r.healthy());
+  const Json j = io::Write(r, EpisodeFields());
+  EXPECT_EQ(j.at("steps").get<int>(), r.steps);
+  EXPECT_EQ(j.at("distance_cm").get<double>(), r.distance * 100);  // the file's unit
+  EXPECT_EQ(j.at("status").get<std::string>(), "ok");
+  EXPECT_TRUE(j.at("healthy").get<bool>());
+  const sim::EpisodeResult back = io::Read<sim::EpisodeResult>(j, EpisodeFields(), {"f.json", ""});
+  EXPECT_EQ(back.steps, r.steps);
+  EXPECT_NEAR(back.distance, r.distance, 1e-15);
+  EXPECT_EQ(back.frame_final.position, r.frame_final.position);
+  EXPECT_EQ(back.start_position, r.start_position);
+  EXPECT_EQ(io::Write(back, EpisodeFields()), j);
+}
+
+TEST(EpisodeRecord, AnUnhealthyStatusIsReadBackByItsName) {
+  sim::EpisodeResult r;
+  r.status = sim::Status::kPenetration;
+  r.reason = "vertex 2 1 m deep";
+  const Json j = io::Write(r, EpisodeFields());
+  EXPECT_FALSE(j.at("healthy").get<bool>());
+  const auto back = io::Read<sim::EpisodeResult>(j, EpisodeFields(), {"f.json", ""});
+  EXPECT_EQ(back.status, sim::Status::kPenetration);
+  EXPECT_EQ(back.reason, r.reason);
+  Json bad = j;
+  bad["status"] = "exploded";
+  EXPECT_NE(ErrorOf([&] {
+              io::Read<sim::EpisodeResult>(bad, EpisodeFields(), {"f.json", "e"});
+            }).find("f.json: field 'e.status': 'exploded' is not a status"),
+            std::string::npos);
+}
+
+TEST(EpisodeRecord, AMissingOrMistypedFieldNamesTheFileAndTheField) {
+  Json j = io::Write(ShortEpisode(), EpisodeFields());
+  j.erase("max_hop_cm");
+  EXPECT_EQ(ErrorOf([&] {
+              io::Read<sim::EpisodeResult>(j, EpisodeFields(), {"dir/result.json", "episode"});
+            }),
+            "dir/result.json: field 'episode.max_hop_cm': missing");
+  j = io::Write(ShortEpisode(), EpisodeFields());
+  j["steps"] = "many";
+  EXPECT_EQ(ErrorOf([&] {
+              io::Read<sim::EpisodeResult>(j, EpisodeFields(), {"r.json", ""});
+            }),
+            "r.json: field 'steps': expected an integer");
+  j = io::Write(ShortEpisode(), EpisodeFields());
+  j["end_position_m"] = Json::array({1.0, 2.0});
+  EXPECT_EQ(ErrorOf([&] {
+              io::Read<sim::EpisodeResult>(j, EpisodeFields(), {"r.json", ""});
+            }),
+            "r.json: field 'end_position_m': expected 3 values");
+}
+
+TEST(EpisodeRecord, CsvHasOneColumnPerScalarFieldInTableOrder) {
+  const sim::EpisodeResult r = ShortEpisode();
+  const std::string header = io::CsvHeader(EpisodeFields());
+  EXPECT_EQ(header.rfind("duration_s,dt_s,steps,healthy,status,reason,", 0), 0u) << header;
+  EXPECT_EQ(header.find("start_position_m"), std::string::npos) << "a vector is not a column";
+  const std::string row = io::CsvRow(r, EpisodeFields());
+  const auto count = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
+  EXPECT_EQ(count(row), count(header));
+  EXPECT_NE(row.find(",ok,,"), std::string::npos) << row;  // status, then an empty reason
+}
+
+TEST(Record, TextWithCommasIsQuotedInCsvAndNonFiniteNumbersAreNull) {
+  EXPECT_EQ(io::CsvCell(Json("a,b \"c\"")), "\"a,b \"\"c\"\"\"");
+  EXPECT_EQ(io::CsvCell(Json(0.1)), "0.1");
+  analysis::PowerResult p;
+  p.cost_of_transport = std::numeric_limits<double>::infinity();
+  const Json j = io::Write(p, PowerFields());
+  EXPECT_TRUE(j.at("cost_of_transport").is_null());
+  const auto back = io::Read<analysis::PowerResult>(j, PowerFields(), {"p.json", ""});
+  EXPECT_TRUE(std::isinf(back.cost_of_transport));
+}
+
+TEST(Record, AnOptionalFieldIsWrittenOnlyWhereItIsPresent) {
+  FrequencyMatch none;
+  none.frequency_hz = 3.5;
+  const Json j = io::Write(none, MatchFields());
+  EXPECT_EQ(j.dump(), R"({"frequency_hz":3.5,"natural":null})");
+  EXPECT_FALSE(io::Read<FrequencyMatch>(j, MatchFields(), {"m.json", ""}).natural.has_value());
+  FrequencyMatch some = none;
+  some.natural = "vertical";
+  some.natural_hz = 3.3;
+  some.ratio = 3.5 / 3.3;
+  const Json k = io::Write(some, MatchFields());
+  const FrequencyMatch back = io::Read<FrequencyMatch>(k, MatchFields(), {"m.json", ""});
+  ASSERT_TRUE(back.natural.has_value());
+  EXPECT_EQ(*back.natural, "vertical");
+  EXPECT_EQ(back.ratio, some.ratio);
+}
+
+// Every committed experiment result is read and written back to the same
+// bytes: the tables are the schema of the files, both ways.
+TEST(ExperimentRecord, EveryCommittedResultRoundTripsByteForByte) {
+  int files = 0;
+  for (const auto& e :
+       fs::recursive_directory_iterator(fs::path(TETRABOT_SOURCE_DIR) / "docs" / "results")) {
+    if (e.path().filename() != "result.json" ||
+        !fs::exists(e.path().parent_path() / "experiment.yaml")) {
+      continue;
+    }
+    const std::string text = io::ReadTextFile(e.path().string());
+    const ExperimentResult r = ParseExperimentResult(text, e.path().string());
+    EXPECT_EQ(ToJson(r), text) << e.path();
+    ++files;
+  }
+  EXPECT_EQ(files, 10) << "five experiments in each of docs/results/paper and quick";
+}
+
+TEST(ExperimentRecord, AResultOfAnotherFormatOrAnUnknownKindIsRefused) {
+  EXPECT_EQ(ErrorOf([] { ParseExperimentResult(R"({"format": "x"})", "r.json"); }),
+            "r.json: format: expected 'tetrabot-experiment-result'");
+  const std::string unknown =
+      R"({"format": "tetrabot-experiment-result", "version": 1, "experiment": "e",
+          "kind": "juggling", "title": "", "description": "", "scale": "tiny", "robot": "default"})";
+  EXPECT_NE(ErrorOf([&] {
+              ParseExperimentResult(unknown, "r.json");
+            }).find("r.json: field 'kind': not a kind, allowed optimisers, best-gait"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace tetrabot::records
