@@ -146,36 +146,27 @@ bool IsEmptyDir(const fs::path& p) { return fs::is_directory(p) && fs::is_empty(
 // experiment: the first run and each resume. A session still "running" when
 // the next one opens was killed (SIGKILL, a crash, a reboot): its time is not
 // known, and the total is then a lower bound ("complete": false).
-void WriteTiming(const fs::path& file, Json& t) {
-  double total = 0;
-  bool complete = true;
-  for (const Json& s : t.at("sessions")) {
-    if (s.contains("wall_s")) total += s.at("wall_s").get<double>();
-    if (s.value("end", "") == "killed") complete = false;
-  }
-  t["wall_s"] = total;
-  t["complete"] = complete;
-  t["threads"] = t.at("sessions").back().at("threads");
-  io::WriteFileAtomically(file.string(), t.dump(2) + "\n");
+void WriteTiming(const fs::path& file, records::Timing& t) {
+  t.Total();
+  io::WriteFileAtomically(file.string(), records::ToJson(t));
 }
 
-Json OpenSession(const fs::path& file, int threads) {
-  Json t = fs::exists(file) ? Json::parse(io::ReadTextFile(file.string())) : Json::object();
-  if (!t["sessions"].is_array()) t["sessions"] = Json::array();
-  for (Json& s : t["sessions"]) {
-    if (s.value("end", "") == "running") s["end"] = "killed";
+records::Timing OpenSession(const fs::path& file, int threads) {
+  records::Timing t;
+  if (fs::exists(file)) t = records::ParseTiming(io::ReadTextFile(file.string()), file.string());
+  for (records::Session& s : t.sessions) {
+    if (s.end == "running") s.end = "killed";
   }
-  t["sessions"].push_back(
-      Json{{"started_utc", UtcNow()}, {"threads", threads}, {"end", "running"}});
+  t.sessions.push_back({UtcNow(), threads, "running", std::nullopt, std::nullopt});
   WriteTiming(file, t);
   return t;
 }
 
-void CloseSession(const fs::path& file, Json& t, double wall_s, const char* end) {
-  Json& s = t["sessions"].back();
-  s["wall_s"] = wall_s;
-  s["end"] = end;
-  s["ended_utc"] = UtcNow();
+void CloseSession(const fs::path& file, records::Timing& t, double wall_s, const char* end) {
+  records::Session& s = t.sessions.back();
+  s.wall_s = wall_s;
+  s.end = end;
+  s.ended_utc = UtcNow();
   WriteTiming(file, t);
 }
 
@@ -258,10 +249,12 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
         throw InputError(e.file + ": differs from " + stored.string() + ", the file the run in " +
                          dir.string() + " began with");
       }
-      const Json prov = Json::parse(io::ReadTextFile((dir / "provenance.json").string()));
-      if (prov.value("scale", "") != e.scale) {
+      const fs::path prov_file = dir / "provenance.json";
+      const records::Provenance prov =
+          records::ParseProvenance(io::ReadTextFile(prov_file.string()), prov_file.string());
+      if (prov.scale != e.scale) {
         throw InputError("--scale: " + e.scale + " differs from the scale of the run in " +
-                         dir.string() + " (" + prov.value("scale", "") + ")");
+                         dir.string() + " (" + prov.scale + ")");
       }
     }
     // the kind's settings, read as the run will read them
@@ -292,15 +285,9 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
     const bool begun = fs::exists(dir / "provenance.json");  // by an earlier session
     if (!begun) {
       io::WriteFileAtomically((dir / "experiment.yaml").string(), e.text);
-      Json prov{{"format", "tetrabot-provenance"},
-                {"version", 1},
-                {"command", options.command},
-                {"file", e.file},
-                {"scale", e.scale},
-                {"tetrabot_version", Version()},
-                {"source_commit", SourceCommit()},
-                {"started_utc", UtcNow()}};
-      io::WriteFileAtomically((dir / "provenance.json").string(), prov.dump(2) + "\n");
+      const records::Provenance prov{options.command, e.file,   e.scale, Version(),
+                                     SourceCommit(),  UtcNow(), {},      {}};
+      io::WriteFileAtomically((dir / "provenance.json").string(), records::ToJson(prov));
     }
     if (fs::exists(dir / "result.json")) {
       result.done.push_back(e.name);
@@ -308,14 +295,14 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
     }
     if (begun) {
       // what continued it, and from which source (the runs resume bit for bit)
-      Json prov = Json::parse(io::ReadTextFile((dir / "provenance.json").string()));
-      prov["resumed"].push_back(Json{{"command", options.command + " --resume"},
-                                     {"source_commit", SourceCommit()},
-                                     {"utc", UtcNow()}});
-      io::WriteFileAtomically((dir / "provenance.json").string(), prov.dump(2) + "\n");
+      const fs::path prov_file = dir / "provenance.json";
+      records::Provenance prov =
+          records::ParseProvenance(io::ReadTextFile(prov_file.string()), prov_file.string());
+      prov.resumed.push_back({options.command + " --resume", SourceCommit(), UtcNow()});
+      io::WriteFileAtomically(prov_file.string(), records::ToJson(prov));
     }
     const fs::path timing = dir / "timing.json";
-    Json sessions = OpenSession(timing, threads);
+    records::Timing sessions = OpenSession(timing, threads);
     const auto start = std::chrono::steady_clock::now();
     const auto elapsed = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

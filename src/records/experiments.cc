@@ -444,6 +444,98 @@ const Table<RobotResult>& RobotFields() {
   return t;
 }
 
+// ---------------------------------------------------------------- provenance, timing
+
+namespace {
+
+const Table<Resume>& ResumeFields() {
+  static const Table<Resume> t{
+      Member("command", "", "the command that resumed", &Resume::command),
+      Member("source_commit", "", "its source commit", &Resume::source_commit),
+      Member("utc", "", "when", &Resume::utc),
+  };
+  return t;
+}
+
+const Table<Provenance>& ProvenanceFields() {
+  using R = Provenance;
+  static const Table<R> t{
+      io::Derived<R>("format", "", kProvenanceFormat,
+                     [](const R&) { return Json(kProvenanceFormat); }),
+      io::Derived<R>("version", "", "1", [](const R&) { return Json(1); }),
+      Member("command", "", "the command line that began it", &R::command),
+      Member("file", "", "the experiment file", &R::file),
+      Member("scale", "", "the scale", &R::scale),
+      Member("tetrabot_version", "", "the program's version", &R::tetrabot_version),
+      Member("source_commit", "", "the source commit it was built from", &R::source_commit),
+      Member("started_utc", "", "when it began", &R::started_utc),
+      Optional(List<R, Resume>("resumed", "each resume", &R::resumed, ResumeFields),
+               [](const R& r) { return !r.resumed.empty(); }),
+      Optional(Member("notes", "", "an operator's notes, printed by the report", &R::notes),
+               [](const R& r) { return !r.notes.empty(); }),
+  };
+  return t;
+}
+
+const Table<Session>& SessionFields() {
+  using R = Session;
+  static const Table<R> t{
+      Member("started_utc", "", "when it began", &R::started_utc),
+      Member("threads", "1", "its threads", &R::threads),
+      Member("end", "", "running, finished, interrupted, failed or killed", &R::end),
+      io::OptionalMember("wall_s", "s", "its wall time, once it ended", &R::wall_s),
+      io::OptionalMember("ended_utc", "", "when it ended", &R::ended_utc),
+  };
+  return t;
+}
+
+const Table<Timing>& TimingFields() {
+  using R = Timing;
+  static const Table<R> t{
+      List<R, Session>("sessions", "every session", &R::sessions, SessionFields),
+      Member("wall_s", "s", "the sessions' known wall times, summed", &R::wall_s),
+      Member("complete", "", "no session was killed", &R::complete),
+      Member("threads", "1", "threads of the last session", &R::threads),
+  };
+  return t;
+}
+
+Json ParseObject(const std::string& text, const std::string& file) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::exception& e) {
+    throw io::InputError(file + ": malformed: " + std::string(e.what()));
+  }
+}
+
+}  // namespace
+
+std::string ToJson(const Provenance& p) { return io::Write(p, ProvenanceFields()).dump(2) + "\n"; }
+
+Provenance ParseProvenance(const std::string& text, const std::string& file) {
+  const Json j = ParseObject(text, file);
+  if (!j.is_object() || j.value("format", "") != kProvenanceFormat) {
+    throw io::InputError(file + ": format: expected '" + std::string(kProvenanceFormat) + "'");
+  }
+  return io::Read<Provenance>(j, ProvenanceFields(), {file, ""});
+}
+
+void Timing::Total() {
+  wall_s = 0;
+  complete = true;
+  for (const Session& s : sessions) {
+    if (s.wall_s) wall_s += *s.wall_s;
+    if (s.end == "killed") complete = false;
+  }
+  threads = sessions.empty() ? 0 : sessions.back().threads;
+}
+
+std::string ToJson(const Timing& t) { return io::Write(t, TimingFields()).dump(2) + "\n"; }
+
+Timing ParseTiming(const std::string& text, const std::string& file) {
+  return io::Read<Timing>(ParseObject(text, file), TimingFields(), {file, ""});
+}
+
 // ---------------------------------------------------------------- the file
 
 namespace {

@@ -337,25 +337,22 @@ std::string Duration(double s) {
   return std::to_string(m / 60) + " h " + std::to_string(m % 60) + " min";
 }
 
-std::string WallTime(const Json& t) {
-  if (t.is_null()) return "";
-  const std::string total = Duration(t.value("wall_s", 0.0));
-  const Json sessions = t.value("sessions", Json::array());
-  if (sessions.size() <= 1) {
-    return total + " on " + std::to_string(t.value("threads", 0)) + " threads";
-  }
+std::string WallTime(const std::optional<records::Timing>& t) {
+  if (!t) return "";
+  const std::string total = Duration(t->wall_s);
+  if (t->sessions.size() <= 1) return total + " on " + std::to_string(t->threads) + " threads";
   std::string each;
   int killed = 0;
-  for (const Json& s : sessions) {
-    if (!s.contains("wall_s")) {
+  for (const records::Session& s : t->sessions) {
+    if (!s.wall_s) {
       ++killed;
       continue;
     }
-    each += (each.empty() ? "" : ", ") + Duration(s.at("wall_s").get<double>()) + " on " +
-            std::to_string(s.value("threads", 0)) + " threads (" + s.value("end", "") + ")";
+    each += (each.empty() ? "" : ", ") + Duration(*s.wall_s) + " on " + std::to_string(s.threads) +
+            " threads (" + s.end + ")";
   }
   std::string text = (killed > 0 ? "at least " : "") + total + " in " +
-                     std::to_string(sessions.size()) + " sessions: " + each;
+                     std::to_string(t->sessions.size()) + " sessions: " + each;
   if (killed > 0) {
     text += "; " + std::to_string(killed) + " killed, time not known";
   }
@@ -372,29 +369,23 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
   for (const auto& [name, j] : results) {
     fs::path base = fs::path(dir) / name;
     if (!fs::exists(base / "provenance.json")) base = fs::path(dir);
-    Json p;
-    Json t;
-    try {
-      p = Json::parse(io::ReadTextFile((base / "provenance.json").string()));
-      if (fs::exists(base / "timing.json"))
-        t = Json::parse(io::ReadTextFile((base / "timing.json").string()));
-      // what an operator added to the record by hand (a moved directory, a
-      // session reconstructed from file times), printed so no reader misses it
-      for (const Json& n : p.value("notes", Json::array()))
-        notes.push_back(name + ": " + n.get<std::string>());
-    } catch (const nlohmann::json::exception& e) {
-      throw io::InputError((base / "provenance.json").string() + ": malformed: " + e.what());
+    const fs::path prov_file = base / "provenance.json";
+    const records::Provenance p =
+        records::ParseProvenance(io::ReadTextFile(prov_file.string()), prov_file.string());
+    std::optional<records::Timing> t;
+    if (fs::exists(base / "timing.json")) {
+      t = records::ParseTiming(io::ReadTextFile((base / "timing.json").string()),
+                               (base / "timing.json").string());
     }
-    std::string commit = p.value("source_commit", "");
-    if (p.contains("resumed")) {
-      for (const Json& r : p.at("resumed")) {
-        const std::string c = r.value("source_commit", "");
-        commit += "; resumed " + r.value("utc", "") +
-                  (c == p.value("source_commit", "") ? "" : " at " + c);
-      }
+    // what an operator added to the record by hand (a moved directory, a
+    // session reconstructed from file times), printed so no reader misses it
+    for (const std::string& n : p.notes) notes.push_back(name + ": " + n);
+    std::string commit = p.source_commit;
+    for (const records::Resume& r : p.resumed) {
+      commit += "; resumed " + r.utc +
+                (r.source_commit == p.source_commit ? "" : " at " + r.source_commit);
     }
-    prov.push_back({name, j.scale, "`" + p.value("command", "") + "`", commit,
-                    p.value("started_utc", ""), WallTime(t)});
+    prov.push_back({name, j.scale, "`" + p.command + "`", commit, p.started_utc, WallTime(t)});
   }
   d.Paragraph(
       "Made by `tetrabot report` from the result files of `tetrabot experiment`; "

@@ -136,6 +136,30 @@ TEST(ExperimentRecord, EveryCommittedResultRoundTripsByteForByte) {
   EXPECT_EQ(files, 10) << "five experiments in each of docs/results/paper and quick";
 }
 
+// provenance.json and timing.json too, the hand-amended ones of the paper
+// set (notes, a resume, a session reconstructed) among them
+TEST(ExperimentRecord, EveryCommittedProvenanceAndTimingRoundTripsByteForByte) {
+  int files = 0;
+  for (const auto& e :
+       fs::recursive_directory_iterator(fs::path(TETRABOT_SOURCE_DIR) / "docs" / "results")) {
+    const std::string name = e.path().filename().string();
+    if (name != "provenance.json" && name != "timing.json") continue;
+    const std::string text = io::ReadTextFile(e.path().string());
+    if (name == "provenance.json") {
+      EXPECT_EQ(ToJson(ParseProvenance(text, e.path().string())), text) << e.path();
+      ++files;
+    } else if (name == "timing.json") {
+      const Timing t = ParseTiming(text, e.path().string());
+      EXPECT_EQ(ToJson(t), text) << e.path();
+      Timing total = t;
+      total.Total();
+      EXPECT_EQ(ToJson(total), text) << e.path() << ": wall_s, complete, threads follow";
+      ++files;
+    }
+  }
+  EXPECT_EQ(files, 20);
+}
+
 TEST(ExperimentRecord, AResultOfAnotherFormatOrAnUnknownKindIsRefused) {
   EXPECT_EQ(ErrorOf([] { ParseExperimentResult(R"({"format": "x"})", "r.json"); }),
             "r.json: format: expected 'tetrabot-experiment-result'");

@@ -155,6 +155,19 @@ Field<R> Custom(std::string name, std::string unit, std::string meaning,
       scalar};
 }
 
+// A std::optional member: written when it holds a value, read when the file
+// has it.
+template <class R, class T>
+Field<R> OptionalMember(std::string name, std::string unit, std::string meaning,
+                        std::optional<T> R::*m) {
+  Field<R> f{std::move(name),     std::move(unit), std::move(meaning), {}, {}, {},
+             detail::kIsScalar<T>};
+  f.write = [m](const R& r) { return detail::ToJsonValue(*(r.*m)); };
+  f.read = [m](R& r, const Json& j, const Where& w) { r.*m = detail::FromJsonValue<T>(j, w); };
+  f.present = [m](const R& r) { return (r.*m).has_value(); };
+  return f;
+}
+
 // The field only where `present` says so; a file without it leaves the
 // member as it is.
 template <class R>

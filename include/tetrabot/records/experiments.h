@@ -188,6 +188,46 @@ struct RobotResult {
 };
 const io::Table<RobotResult>& RobotFields();
 
+// ---------------------------------------------------------------- provenance.json, timing.json
+
+// What made an experiment's results: the command, file, scale, version and
+// source commit ("-dirty" when the tracked sources differed), and each
+// resume. An operator may add notes (text), which the report prints.
+struct Resume {
+  std::string command, source_commit, utc;
+};
+struct Provenance {
+  std::string command, file, scale, tetrabot_version, source_commit, started_utc;
+  std::vector<Resume> resumed;     // written when not empty
+  std::vector<std::string> notes;  // written when not empty
+};
+inline constexpr const char* kProvenanceFormat = "tetrabot-provenance";
+std::string ToJson(const Provenance& p);
+// Throws io::InputError naming `file` and the field.
+Provenance ParseProvenance(const std::string& text, const std::string& file);
+
+// The wall time of each session that worked on an experiment (the first run
+// and each resume). A session still "running" when the next opens was killed:
+// its time is not known.
+struct Session {
+  std::string started_utc;
+  int threads = 0;
+  std::string end;               // running, finished, interrupted, failed, killed
+  std::optional<double> wall_s;  // s; once it ended
+  std::optional<std::string> ended_utc;
+};
+struct Timing {
+  std::vector<Session> sessions;
+  double wall_s = 0;     // s, the sessions' sum (of those whose time is known)
+  bool complete = true;  // no session was killed: wall_s is the whole time
+  int threads = 0;       // of the last session
+  // wall_s, complete and threads from the sessions
+  void Total();
+};
+std::string ToJson(const Timing& t);
+// Throws io::InputError naming `file` and the field.
+Timing ParseTiming(const std::string& text, const std::string& file);
+
 // ---------------------------------------------------------------- the file
 
 struct ExperimentResult {
