@@ -1,10 +1,5 @@
 #include "tetrabot/optimise/evaluator.h"
 
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <cstring>
 
 namespace tetrabot::optimise {
@@ -17,27 +12,17 @@ std::vector<Evaluation> SerialEvaluator::Evaluate(const Problem& p,
   return out;
 }
 
-struct ThreadEvaluator::Arena {
-  explicit Arena(int n) : arena(n) {}
-  tbb::task_arena arena;
-};
-
-ThreadEvaluator::ThreadEvaluator(int threads)
-    : threads_(threads > 0 ? threads : tbb::info::default_concurrency()),
-      arena_(std::make_unique<Arena>(threads_)) {}
-
-ThreadEvaluator::~ThreadEvaluator() = default;
+ThreadEvaluator::ThreadEvaluator(int threads) : workers_(threads) {}
 
 std::vector<Evaluation> ThreadEvaluator::Evaluate(const Problem& p,
                                                   const std::vector<Genome>& genomes) {
   std::vector<Evaluation> out(genomes.size());
   // one genome per task: episodes take milliseconds, so scheduling is cheap
-  // and dynamic load balancing keeps both cores busy to the end of a batch
-  arena_->arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, genomes.size(), 1),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                        for (size_t i = r.begin(); i != r.end(); ++i) out[i] = p.Evaluate(genomes[i]);
-                      });
+  // and dynamic load balancing keeps every thread busy to the end of a
+  // batch; each task writes its own slot, so the results do not depend on
+  // which thread ran it
+  workers_.For(static_cast<int>(genomes.size()), [&](int i) {
+    out[static_cast<size_t>(i)] = p.Evaluate(genomes[static_cast<size_t>(i)]);
   });
   return out;
 }

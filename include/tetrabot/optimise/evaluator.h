@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "tetrabot/common/parallel.h"
 #include "tetrabot/optimise/problem.h"
 
 namespace tetrabot::optimise {
@@ -17,9 +18,13 @@ namespace tetrabot::optimise {
 class Evaluator {
  public:
   virtual ~Evaluator() = default;
-  // results[i] is the evaluation of genomes[i]
-  virtual std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes) = 0;
-  // workers it uses, for the progress display
+  // results[i] is the evaluation of genomes[i] by p.Evaluate, whoever
+  // computed it. Throws what Problem::Evaluate throws (std::invalid_argument
+  // for a genome of the wrong length); an unhealthy episode is a result
+  // (Evaluation::healthy false), never an exception.
+  virtual std::vector<Evaluation> Evaluate(const Problem& p,
+                                           const std::vector<Genome>& genomes) = 0;
+  // workers it uses (threads, or threads of all ranks), for the progress display
   virtual int workers() const = 0;
 };
 
@@ -30,21 +35,23 @@ class SerialEvaluator final : public Evaluator {
   int workers() const override { return 1; }
 };
 
-// A TBB thread pool; threads = 0 uses every core.
+// The library's thread pool (tetrabot::Workers), kept between batches: one
+// genome per task, handed out in order to whichever thread is free. If an
+// evaluation throws, the batch stops and the first exception is rethrown.
 class ThreadEvaluator final : public Evaluator {
  public:
+  // threads > 0: that many; 0: one per core. Throws std::invalid_argument
+  // for threads < 0.
   explicit ThreadEvaluator(int threads = 0);
-  ~ThreadEvaluator() override;
   std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes) override;
-  int workers() const override { return threads_; }
+  int workers() const override { return workers_.threads(); }
 
  private:
-  struct Arena;
-  int threads_;
-  std::unique_ptr<Arena> arena_;
+  Workers workers_;
 };
 
-// The evaluator to use for `threads` (1: serial, 0: all cores).
+// The evaluator to use for `threads` (1: serial, 0: all cores; throws
+// std::invalid_argument for threads < 0).
 std::unique_ptr<Evaluator> MakeEvaluator(int threads);
 
 // Remembers the fitness of recently used genomes, keyed on their exact bits,
@@ -53,8 +60,10 @@ std::unique_ptr<Evaluator> MakeEvaluator(int threads);
 // a run's checkpoint, so a resumed run counts the same hits.
 class FitnessCache {
  public:
+  // capacity: entries kept; 0 = nothing is remembered
   explicit FitnessCache(int capacity) : capacity_(capacity) {}
-  // the cached evaluation, marked as just used; nullptr if absent
+  // the cached evaluation, marked as just used; nullptr if absent (the
+  // pointer is valid until the next Insert)
   const Evaluation* Find(const Genome& g);
   void Insert(const Genome& g, const Evaluation& e);
   int size() const { return static_cast<int>(entries_.size()); }
@@ -83,7 +92,11 @@ struct EvaluationCounts {
 // Evaluates through the cache and counts; what algorithms are given.
 class CachedEvaluator {
  public:
+  // `inner` must outlive it; capacity: cache entries, 0 = no cache.
   CachedEvaluator(Evaluator& inner, int capacity) : inner_(inner), cache_(capacity) {}
+  // As Evaluator::Evaluate: genomes found in the cache, or repeated within
+  // the batch (when the cache is on), are answered without simulating.
+  // Throws what the inner evaluator throws.
   std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes);
   const EvaluationCounts& counts() const { return counts_; }
   EvaluationCounts& counts() { return counts_; }
