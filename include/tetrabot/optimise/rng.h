@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
@@ -41,7 +42,7 @@ class Rng {
   double Normal() {
     const double u1 = 1.0 - Uniform01();  // (0, 1]
     const double u2 = Uniform01();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
   }
 
   // Fisher-Yates shuffle of [first, last)
