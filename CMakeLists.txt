@@ -83,7 +83,10 @@ add_library(tetrabot
   src/optimise/evaluator.cc
   src/optimise/operators.cc
   src/optimise/ga.cc
+  src/optimise/hill_climber.cc
+  src/optimise/registry.cc
   src/optimise/run.cc
+  src/optimise/run_files.cc
   src/analysis/spectrum.cc
   src/analysis/modes.cc
   src/analysis/directions.cc

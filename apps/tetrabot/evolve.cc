@@ -112,8 +112,9 @@ int Run(const EvolveOptions& o) {
   }
 #else
   if (o.mpi) {
-    throw io::InputError("--mpi: this tetrabot was built without MPI (install libopenmpi-dev "
-                         "and configure with -DTETRABOT_MPI=ON)");
+    throw io::InputError(
+        "--mpi: this tetrabot was built without MPI (install libopenmpi-dev "
+        "and configure with -DTETRABOT_MPI=ON)");
   }
 #endif
   options.progress = MakeProgress(o.quiet);
@@ -125,32 +126,16 @@ int Run(const EvolveOptions& o) {
   std::string dir;
   if (resume) {
     dir = o.resume;
-    const optimise::EvolveConfig stored = optimise::LoadRunConfig(dir);
-    // what defines the run cannot change on resume; the caps can
-    if (o.robot_given || o.config_given) {
-      throw io::InputError("--resume: the run's robot and config are in " + dir +
-                           "; --robot and --config cannot be given with --resume");
-    }
-    if (o.sines && *o.sines != stored.sines_per_motor) {
-      throw io::InputError("--sines: " + std::to_string(*o.sines) + " differs from the resumed run's " +
-                           "sines_per_motor " + std::to_string(stored.sines_per_motor));
-    }
-    if (o.algorithm && *o.algorithm != stored.algorithm) {
-      throw io::InputError("--algorithm: '" + *o.algorithm + "' differs from the resumed run's '" +
-                           stored.algorithm + "'");
-    }
-    if (o.seed && *o.seed != stored.seed) {
-      throw io::InputError("--seed: differs from the resumed run's seed " +
-                           std::to_string(stored.seed));
-    }
-    std::optional<optimise::StopConfig> stop;
-    if (o.max_generations || time_budget || o.eval_budget) {
-      stop = stored.stop;
-      if (o.max_generations) stop->max_generations = *o.max_generations;
-      if (time_budget) stop->time_budget = *time_budget;
-      if (o.eval_budget) stop->eval_budget = *o.eval_budget;
-    }
-    r = optimise::ResumeRun(dir, stop, options);
+    optimise::ResumeOverrides overrides;
+    overrides.robot_given = o.robot_given;
+    overrides.config_given = o.config_given;
+    overrides.sines_per_motor = o.sines;
+    if (o.algorithm) overrides.algorithm = optimise::ParseAlgorithm(*o.algorithm, "--algorithm");
+    overrides.seed = o.seed;
+    overrides.max_generations = o.max_generations;
+    overrides.time_budget = time_budget;
+    overrides.eval_budget = o.eval_budget;
+    r = optimise::ResumeRun(dir, overrides, options);
   } else {
     dir = o.out.empty() ? DefaultRunDirectory() : o.out;
     const model::RobotSpec robot = model::ResolveRobotSpec(o.robot);
@@ -158,26 +143,24 @@ int Run(const EvolveOptions& o) {
         o.config.empty() ? optimise::EvolveConfig{} : optimise::LoadEvolveConfig(o.config);
     const std::string src = o.config.empty() ? "command line" : o.config;
     if (o.sines) config.sines_per_motor = *o.sines;
-    if (o.algorithm) config.algorithm = *o.algorithm;
+    if (o.algorithm) config.algorithm = optimise::ParseAlgorithm(*o.algorithm, src);
     if (o.seed) config.seed = *o.seed;
     if (o.max_generations) config.stop.max_generations = *o.max_generations;
     if (time_budget) config.stop.time_budget = *time_budget;
     if (o.eval_budget) config.stop.eval_budget = *o.eval_budget;
-    optimise::Validate(config, src);
-    optimise::CheckNewRunDirectory(dir);
+    optimise::Validate(config, src);  // naming where the values came from
     r = optimise::StartRun(robot, config, dir, options);
   }
   if (!o.quiet && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   std::printf("run         %s\n", dir.c_str());
-  std::printf("stopped     %s after %d generations\n", r.reason.c_str(), r.generations);
-  std::printf("evaluations %lld (%lld simulated, %lld from the cache, %lld unhealthy)\n",
-              static_cast<long long>(r.counts.evaluations),
-              static_cast<long long>(r.counts.simulations),
-              static_cast<long long>(r.counts.cache_hits),
-              static_cast<long long>(r.counts.unhealthy));
+  std::printf("stopped     %s after %d generations\n", optimise::ToString(r.reason), r.generations);
+  std::printf(
+      "evaluations %lld (%lld simulated, %lld from the cache, %lld unhealthy)\n",
+      static_cast<long long>(r.counts.evaluations), static_cast<long long>(r.counts.simulations),
+      static_cast<long long>(r.counts.cache_hits), static_cast<long long>(r.counts.unhealthy));
   std::printf("best        %.2f cm in the episode\n", r.best.eval.fitness * 100);
   std::printf("wall time   %s\n", Clock(r.elapsed_s).c_str());
-  if (r.reason == "interrupted") {
+  if (r.reason == optimise::StopReason::kInterrupted) {
     std::printf("continue    tetrabot evolve --resume %s\n", dir.c_str());
     return 130;
   }

@@ -25,7 +25,7 @@ namespace {
 
 struct Unit {
   std::string id;
-  std::string algorithm;
+  optimise::Algorithm algorithm;
   int sines;
   long long seed;
   int pair = -1;  // hill climber: the GA unit whose simulations are its budget
@@ -60,6 +60,7 @@ Json RunOptimisers(Context& c) {
   base.ga.population = e.Integer("population", 2, 100000);
   base.ga.survivors = e.Integer("survivors", 2, 100000);
   base.ga.mutation_rate = e.Number("mutation_rate", 0, 1);
+  base.hillclimb.mutation_rate = base.ga.mutation_rate;  // the hill climber mutates as the GA
   base.ga.convergence_share = e.Number("convergence_share", 0.01, 1);
   base.stop.max_generations = e.Integer("max_generations", 1, 1000000);
   base.hillclimb.patience = e.Integer("patience", 1, 100000000);
@@ -73,14 +74,15 @@ Json RunOptimisers(Context& c) {
   std::sort(order.begin(), order.end(), std::greater<>());
   for (int n : order) {
     for (long long s : seeds) {
-      units.push_back({"ga-n" + std::to_string(n) + "-s" + std::to_string(s), "ga", n, s});
+      units.push_back(
+          {"ga-n" + std::to_string(n) + "-s" + std::to_string(s), optimise::Algorithm::kGa, n, s});
     }
   }
   const int gas = static_cast<int>(units.size());
   for (int i = 0; i < gas; ++i) {
     Unit hc = units[i];
     hc.id = "hc" + hc.id.substr(2);
-    hc.algorithm = "hillclimb";
+    hc.algorithm = optimise::Algorithm::kHillClimb;
     hc.pair = i;
     units.push_back(hc);
   }
@@ -104,11 +106,11 @@ Json RunOptimisers(Context& c) {
     config.algorithm = u.algorithm;
     config.sines_per_motor = u.sines;
     config.seed = u.seed;
-    if (u.algorithm == "hillclimb") {
+    if (u.algorithm == optimise::Algorithm::kHillClimb) {
       const Json ga = result_of(units[u.pair]);
       config.stop.max_generations = 0;
       config.stop.eval_budget = ga["counts"]["simulations"].get<long>();
-      config.hillclimb.at_local_maximum = "continue";
+      config.hillclimb.at_local_maximum = optimise::AtLocalMaximum::kContinue;
     }
     optimise::RunOptions o;
     o.threads = 1;
@@ -129,7 +131,7 @@ Json RunOptimisers(Context& c) {
     };
     const std::string dir = run_dir(u);
     if (fs::exists(dir + "/checkpoint.json")) {
-      optimise::ResumeRun(dir, std::nullopt, o);
+      optimise::ResumeRun(dir, {}, o);
     } else {
       fs::remove_all(dir);  // a start killed before its first checkpoint
       optimise::StartRun(robot, config, dir, o);
@@ -205,7 +207,7 @@ Json RunOptimisers(Context& c) {
     const std::vector<optimise::HistoryCsvRow> h =
         optimise::ReadHistoryCsv(run_dir(u) + "/history.csv");
     Json run{{"id", u.id},
-             {"algorithm", u.algorithm},
+             {"algorithm", optimise::ToString(u.algorithm)},
              {"sines", u.sines},
              {"seed", u.seed},
              {"reason", r["reason"]},

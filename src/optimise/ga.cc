@@ -5,12 +5,58 @@
 // 95 % of the chromosomes share one value.
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
+#include "registry.h"
 #include "state_json.h"
+#include "tetrabot/io/error.h"
 #include "tetrabot/optimise/algorithm.h"
 
 namespace tetrabot::optimise {
 namespace {
+
+using io::InputError;
+using io::yaml::Range;
+
+// The ga section of config.yaml.
+constexpr auto kVisitGa = [](auto& v, auto& c) {
+  v.Section("ga", "genetic algorithm, paper II.C");
+  v.Field("ga.population", c.ga.population, Range{2, 1e6}, "1", "paper: 100");
+  v.Field("ga.survivors", c.ga.survivors, Range{2, 1e6}, "1",
+          "paper: the best 50 survive and mate");
+  v.Field("ga.mutation_rate", c.ga.mutation_rate, Range{0, 1}, "1", "paper: 5 % per gene");
+  EnumChoice(v, "ga.mutation", c.ga.mutation, kMutationNames,
+             "uniform: a new value within the bounds (paper: random mutation)");
+  v.Field("ga.gaussian_sigma", c.ga.gaussian_sigma, Range{0, 10, true}, "1",
+          "step size as a share of the gene's range (gaussian mutation only)");
+  v.Field("ga.convergence_share", c.ga.convergence_share, Range{0, 1, true}, "1",
+          "paper: converged when 95 % share one value at every gene");
+};
+
+// The GA's rules between fields: the survivors mate in pairs and their
+// children fill the other places; the cache holds a whole generation, so
+// that the survivors are never simulated again.
+void ValidateGa(const EvolveConfig& c, const std::string& source) {
+  if (c.ga.survivors > c.ga.population) {
+    throw InputError(source + ": field 'ga.survivors': " + std::to_string(c.ga.survivors) +
+                     " is more than ga.population (" + std::to_string(c.ga.population) + ")");
+  }
+  if (c.ga.survivors % 2 != 0) {
+    throw InputError(source + ": field 'ga.survivors': " + std::to_string(c.ga.survivors) +
+                     " is odd; the survivors mate in pairs, allowed an even number >= 2");
+  }
+  if (c.ga.population - c.ga.survivors > c.ga.survivors) {
+    throw InputError(source + ": field 'ga.population': the " + std::to_string(c.ga.survivors / 2) +
+                     " pairs of survivors make " + std::to_string(c.ga.survivors) +
+                     " children, fewer than the " +
+                     std::to_string(c.ga.population - c.ga.survivors) +
+                     " places; allowed population <= 2 * survivors");
+  }
+  if (c.cache_capacity != 0 && c.cache_capacity < c.ga.population) {
+    throw InputError(source + ": field 'cache_capacity': must be 0 or >= ga.population (" +
+                     std::to_string(c.ga.population) + ")");
+  }
+}
 
 class GeneticAlgorithm final : public Optimiser {
  public:
@@ -28,13 +74,13 @@ class GeneticAlgorithm final : public Optimiser {
   }
 
   void Step(CachedEvaluator& ev) override {
-    if (!finished_.empty()) return;
+    if (finished_) return;
     const int survivors = ga_.survivors;
     std::vector<const Genome*> parents;
     for (int i = 0; i < survivors; ++i) parents.push_back(&pop_[i].genome);
     const auto pairs = PairParents(parents, rng_);
     if (pairs.empty()) {
-      finished_ = "no-disparate-parents";  // all survivors identical: nothing can mate
+      finished_ = StopReason::kNoDisparateParents;  // all survivors identical: nothing can mate
       return;
     }
     // the survivors stay; children fill the places of the worst
@@ -63,9 +109,10 @@ class GeneticAlgorithm final : public Optimiser {
     ++generation_;
   }
 
-  std::string Finished() const override {
-    if (!finished_.empty()) return finished_;
-    return Converged() >= 1.0 ? "converged" : "";
+  std::optional<StopReason> Finished() const override {
+    if (finished_) return finished_;
+    if (Converged() >= 1.0) return StopReason::kConverged;
+    return std::nullopt;
   }
 
   Summary Summarise() const override {
@@ -80,14 +127,21 @@ class GeneticAlgorithm final : public Optimiser {
   nlohmann::json Save() const override {
     nlohmann::json pop = nlohmann::json::array();
     for (const Individual& x : pop_) pop.push_back(detail::ToJson(x));
-    return {{"algorithm", "ga"}, {"generation", generation_}, {"rng", rng_.Save()},
-            {"finished", finished_}, {"population", pop}};
+    // "finished": "" while it can go on (as version 1 of the checkpoint wrote it)
+    return {{"generation", generation_},
+            {"rng", rng_.Save()},
+            {"finished", finished_ ? ToString(*finished_) : ""},
+            {"population", pop}};
   }
 
   void Load(const nlohmann::json& j) override {
     generation_ = j.at("generation").get<int>();
     rng_.Load(j.at("rng").get<std::string>());
-    finished_ = j.at("finished").get<std::string>();
+    const std::string finished = j.at("finished").get<std::string>();
+    finished_ = finished.empty() ? std::nullopt : kStopReasonNames.Parse(finished);
+    if (!finished.empty() && finished_ != StopReason::kNoDisparateParents) {
+      throw std::invalid_argument("GA state: field 'finished': '" + finished + "' is not allowed");
+    }
     pop_.clear();
     for (const auto& x : j.at("population")) pop_.push_back(detail::IndividualFromJson(x));
   }
@@ -112,96 +166,19 @@ class GeneticAlgorithm final : public Optimiser {
   const Problem& problem_;
   Rng rng_;
   std::vector<Individual> pop_;
-  std::string finished_;
-};
-
-// The hill climber: from a random chromosome, mutate (at least one gene) and
-// keep the child when it is at least as fit; a local maximum after `patience`
-// tries without improvement.
-class HillClimber final : public Optimiser {
- public:
-  HillClimber(const GaConfig& ga, const HillClimbConfig& hc, const Problem& problem,
-              std::uint64_t seed)
-      : ga_(ga), hc_(hc), problem_(problem), rng_(seed) {}
-
-  void Initialise(CachedEvaluator& ev) override {
-    const control::GenomeBounds& b = problem_.bounds();
-    Genome g(problem_.dimension());
-    for (size_t i = 0; i < g.size(); ++i) g[i] = rng_.Uniform(b.lower[i], b.upper[i]);
-    const std::vector<Evaluation> e = ev.Evaluate(problem_, {g});
-    current_ = {std::move(g), e[0]};
-    batch_ = {current_};
-    generation_ = 0;
-  }
-
-  void Step(CachedEvaluator& ev) override {
-    std::vector<Genome> mutants(hc_.batch, current_.genome);
-    for (Genome& m : mutants) Mutate(m, problem_.bounds(), ga_, rng_, true);
-    const std::vector<Evaluation> evals = ev.Evaluate(problem_, mutants);
-    size_t best = 0;
-    for (size_t i = 1; i < evals.size(); ++i) {
-      if (evals[i].fitness > evals[best].fitness) best = i;
-    }
-    batch_.clear();
-    for (size_t i = 0; i < mutants.size(); ++i) batch_.push_back({mutants[i], evals[i]});
-    if (evals[best].fitness > current_.eval.fitness) {
-      tries_ = 0;
-    } else {
-      tries_ += hc_.batch;
-    }
-    if (evals[best].fitness >= current_.eval.fitness) current_ = batch_[best];
-    ++generation_;
-  }
-
-  std::string Finished() const override {
-    if (hc_.at_local_maximum == "continue") return "";
-    return tries_ >= hc_.patience ? "local-maximum" : "";
-  }
-
-  // best: the current chromosome; mean, median and worst: of the step's mutants
-  Summary Summarise() const override {
-    Summary s = detail::Summarise(batch_);
-    s.best = current_.eval.healthy ? current_.eval.fitness : kUnhealthyFitness;
-    return s;
-  }
-
-  const Individual& Best() const override { return current_; }
-  std::vector<Individual> Population() const override { return {current_}; }
-
-  nlohmann::json Save() const override {
-    nlohmann::json batch = nlohmann::json::array();
-    for (const Individual& x : batch_) batch.push_back(detail::ToJson(x));
-    return {{"algorithm", "hillclimb"}, {"generation", generation_}, {"rng", rng_.Save()},
-            {"tries", tries_}, {"current", detail::ToJson(current_)}, {"batch", batch}};
-  }
-
-  void Load(const nlohmann::json& j) override {
-    generation_ = j.at("generation").get<int>();
-    rng_.Load(j.at("rng").get<std::string>());
-    tries_ = j.at("tries").get<int>();
-    current_ = detail::IndividualFromJson(j.at("current"));
-    batch_.clear();
-    for (const auto& x : j.at("batch")) batch_.push_back(detail::IndividualFromJson(x));
-  }
-
- private:
-  GaConfig ga_;
-  HillClimbConfig hc_;
-  const Problem& problem_;
-  Rng rng_;
-  Individual current_;
-  std::vector<Individual> batch_;
-  int tries_ = 0;
+  std::optional<StopReason> finished_;  // kNoDisparateParents once nothing could mate
 };
 
 }  // namespace
 
-std::unique_ptr<Optimiser> MakeOptimiser(const EvolveConfig& c, const Problem& problem) {
-  const auto seed = static_cast<std::uint64_t>(c.seed);
-  if (c.algorithm == "hillclimb") {
-    return std::make_unique<HillClimber>(c.ga, c.hillclimb, problem, seed);
-  }
-  return std::make_unique<GeneticAlgorithm>(c.ga, problem, seed);
+const AlgorithmEntry& GeneticAlgorithmEntry() {
+  static const AlgorithmEntry entry{
+      Algorithm::kGa, SectionOf<decltype(kVisitGa)>(), ValidateGa,
+      [](const EvolveConfig& c, const Problem& problem) -> std::unique_ptr<Optimiser> {
+        return std::make_unique<GeneticAlgorithm>(c.ga, problem,
+                                                  static_cast<std::uint64_t>(c.seed));
+      }};
+  return entry;
 }
 
 }  // namespace tetrabot::optimise

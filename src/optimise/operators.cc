@@ -26,11 +26,11 @@ std::pair<Genome, Genome> TwoPointCrossover(const Genome& p1, const Genome& p2, 
 
 namespace {
 
-void MutateGene(Genome& g, int i, const control::GenomeBounds& bounds, const GaConfig& ga,
+void MutateGene(Genome& g, int i, const control::GenomeBounds& bounds, const MutationConfig& m,
                 Rng& rng) {
   const double lo = bounds.lower[i], hi = bounds.upper[i];
-  if (ga.mutation == "gaussian") {
-    g[i] = std::clamp(g[i] + ga.gaussian_sigma * (hi - lo) * rng.Normal(), lo, hi);
+  if (m.mutation == Mutation::kGaussian) {
+    g[i] = std::clamp(g[i] + m.gaussian_sigma * (hi - lo) * rng.Normal(), lo, hi);
   } else {
     g[i] = rng.Uniform(lo, hi);
   }
@@ -38,17 +38,17 @@ void MutateGene(Genome& g, int i, const control::GenomeBounds& bounds, const GaC
 
 }  // namespace
 
-int Mutate(Genome& g, const control::GenomeBounds& bounds, const GaConfig& ga, Rng& rng,
+int Mutate(Genome& g, const control::GenomeBounds& bounds, const MutationConfig& m, Rng& rng,
            bool at_least_one) {
   int mutated = 0;
   for (int i = 0; i < static_cast<int>(g.size()); ++i) {
-    if (rng.Bernoulli(ga.mutation_rate)) {
-      MutateGene(g, i, bounds, ga, rng);
+    if (rng.Bernoulli(m.mutation_rate)) {
+      MutateGene(g, i, bounds, m, rng);
       ++mutated;
     }
   }
   if (mutated == 0 && at_least_one && !g.empty()) {
-    MutateGene(g, static_cast<int>(rng.Below(g.size())), bounds, ga, rng);
+    MutateGene(g, static_cast<int>(rng.Below(g.size())), bounds, m, rng);
     mutated = 1;
   }
   return mutated;

@@ -1,15 +1,15 @@
+// The run loop: an optimiser stepped until it finishes, a cap is reached or
+// it is interrupted, with the run directory rewritten after generations.
+// What is written and read is in run_files.cc.
 #include "tetrabot/optimise/run.h"
 
 #include <chrono>
 #include <filesystem>
-#include <nlohmann/json.hpp>
-#include <sstream>
+#include <stdexcept>
 
-#include "state_json.h"
-#include "tetrabot/control/controller_io.h"
+#include "run_files.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
-#include "tetrabot/io/number.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/spec_io.h"
 
@@ -18,117 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using io::InputError;
-using nlohmann::json;
-
-constexpr const char* kCheckpointFormat = "tetrabot-checkpoint";
-constexpr int kCheckpointVersion = 1;
-
-// One row of history.csv: deterministic numbers only.
-struct HistoryRow {
-  int generation;
-  EvaluationCounts counts;
-  Summary summary;
-};
-
-// One row of timing.csv.
-struct TimingRow {
-  int generation;
-  double elapsed_s;
-  double simulations_per_s;
-  int workers;
-};
-
-using io::Shortest;
-
-std::string HistoryCsv(const std::vector<HistoryRow>& rows) {
-  std::string out =
-      "generation,evaluations,simulations,cache_hits,unhealthy,best_cm,mean_cm,median_cm,"
-      "worst_cm,converged_fraction\n";
-  for (const HistoryRow& r : rows) {
-    out += std::to_string(r.generation) + "," + std::to_string(r.counts.evaluations) + "," +
-           std::to_string(r.counts.simulations) + "," + std::to_string(r.counts.cache_hits) + "," +
-           std::to_string(r.counts.unhealthy) + "," + Shortest(r.summary.best * 100.0) + "," +
-           Shortest(r.summary.mean * 100.0) + "," + Shortest(r.summary.median * 100.0) + "," +
-           Shortest(r.summary.worst * 100.0) + "," + Shortest(r.summary.converged) + "\n";
-  }
-  return out;
-}
-
-}  // namespace
-
-std::vector<HistoryCsvRow> ReadHistoryCsv(const std::string& path) {
-  std::vector<HistoryCsvRow> rows;
-  std::istringstream in(io::ReadTextFile(path));
-  std::string line;
-  std::getline(in, line);  // the header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) f.push_back(cell);
-    HistoryCsvRow r;
-    try {
-      if (f.size() != 10) throw std::invalid_argument("columns");
-      r.generation = std::stoi(f[0]);
-      r.counts = {std::stoll(f[1]), std::stoll(f[2]), std::stoll(f[3]), std::stoll(f[4])};
-      r.best_cm = std::stod(f[5]);
-      r.mean_cm = std::stod(f[6]);
-      r.median_cm = std::stod(f[7]);
-      r.worst_cm = std::stod(f[8]);
-      r.converged = std::stod(f[9]);
-    } catch (const std::exception&) {
-      throw InputError(path + ": malformed row " + std::to_string(rows.size() + 1) + ": " + line);
-    }
-    rows.push_back(r);
-  }
-  if (rows.empty()) throw InputError(path + ": no generations");
-  return rows;
-}
-
-namespace {
-
-std::string TimingCsv(const std::vector<TimingRow>& rows) {
-  std::string out = "generation,wall_s,simulations_per_s,workers\n";
-  char line[128];
-  for (const TimingRow& r : rows) {
-    std::snprintf(line, sizeof line, "%d,%.3f,%.2f,%d\n", r.generation, r.elapsed_s,
-                  r.simulations_per_s, r.workers);
-    out += line;
-  }
-  return out;
-}
-
-json CountsJson(const EvaluationCounts& c) {
-  return {{"evaluations", c.evaluations},
-          {"simulations", c.simulations},
-          {"cache_hits", c.cache_hits},
-          {"unhealthy", c.unhealthy}};
-}
-
-EvaluationCounts CountsFromJson(const json& j) {
-  EvaluationCounts c;
-  c.evaluations = j.at("evaluations").get<std::int64_t>();
-  c.simulations = j.at("simulations").get<std::int64_t>();
-  c.cache_hits = j.at("cache_hits").get<std::int64_t>();
-  c.unhealthy = j.at("unhealthy").get<std::int64_t>();
-  return c;
-}
-
-json SummaryJson(const Summary& s) {
-  return {{"best", s.best},   {"mean", s.mean},           {"median", s.median},
-          {"worst", s.worst}, {"converged", s.converged}, {"unhealthy", s.unhealthy}};
-}
-
-Summary SummaryFromJson(const json& j) {
-  Summary s;
-  s.best = j.at("best").get<double>();
-  s.mean = j.at("mean").get<double>();
-  s.median = j.at("median").get<double>();
-  s.worst = j.at("worst").get<double>();
-  s.converged = j.at("converged").get<double>();
-  s.unhealthy = j.at("unhealthy").get<int>();
-  return s;
-}
 
 // Everything of a run: problem, evaluators, optimiser, history; and its files.
 class Run {
@@ -156,41 +45,27 @@ class Run {
 
   void LoadCheckpoint() {
     const std::string path = dir_ + "/checkpoint.json";
-    json j;
+    Checkpoint c = ReadCheckpoint(path);
     try {
-      j = json::parse(io::ReadTextFile(path));
-    } catch (const json::parse_error& e) {
-      throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
-    }
-    try {
-      if (j.at("format").get<std::string>() != kCheckpointFormat ||
-          j.at("version").get<int>() != kCheckpointVersion) {
-        throw InputError(path + ": field 'version': this program reads " + kCheckpointFormat +
-                         " version " + std::to_string(kCheckpointVersion));
-      }
-      if (j.at("algorithm_state").at("algorithm").get<std::string>() != config_.algorithm) {
+      // the state is the algorithm's own; only its name is the loop's
+      if (c.algorithm_state.at("algorithm").get<std::string>() != ToString(config_.algorithm)) {
         throw InputError(path + ": field 'algorithm': the checkpoint is not of '" +
-                         config_.algorithm + "'");
+                         ToString(config_.algorithm) + "'");
       }
-      optimiser_->Load(j.at("algorithm_state"));
-      cached_.counts() = CountsFromJson(j.at("counts"));
-      for (const auto& e : j.at("cache")) {
-        cached_.cache().Insert(e.at("genome").get<Genome>(),
-                               {e.at("fitness").get<double>(), e.at("healthy").get<bool>()});
-      }
-      for (const auto& r : j.at("history")) {
-        history_.push_back({r.at("generation").get<int>(), CountsFromJson(r.at("counts")),
-                            SummaryFromJson(r.at("summary"))});
-      }
-      for (const auto& r : j.at("timing")) {
-        timing_.push_back({r.at("generation").get<int>(), r.at("wall_s").get<double>(),
-                           r.at("simulations_per_s").get<double>(), r.at("workers").get<int>()});
-      }
-      elapsed_before_ = j.at("elapsed_s").get<double>();
-      finished_ = j.at("finished").get<std::string>();
-    } catch (const json::exception& e) {
+      optimiser_->Load(c.algorithm_state);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
+    } catch (const std::invalid_argument& e) {
       throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
     }
+    cached_.counts() = c.counts;
+    // inserted least recently used first, the cache is as it was: the same
+    // hits, so the same simulation counts, as a run that never stopped
+    for (const auto& [g, e] : c.cache) cached_.cache().Insert(g, e);
+    history_ = std::move(c.history);
+    timing_ = std::move(c.timing);
+    elapsed_before_ = c.elapsed_s;
+    finished_ = c.finished;
     if (history_.empty() || history_.back().generation != optimiser_->generation()) {
       throw InputError(path + ": malformed checkpoint: history does not end at its generation");
     }
@@ -202,25 +77,33 @@ class Run {
   }
 
   RunResult Loop() {
-    if (finished_ == "converged" || finished_ == "no-disparate-parents" ||
-        finished_ == "local-maximum") {
-      return Result(finished_);
-    }
-    std::string reason;
+    // stopped by the optimiser's own criterion: over for good (a raised cap
+    // would not change that), and nothing is rewritten
+    if (finished_ && IsOptimiserStop(*finished_)) return Result(*finished_);
+    StopReason reason;
     for (;;) {
-      reason = optimiser_->Finished();
-      if (!reason.empty()) break;
-      reason = CapReached();
-      if (!reason.empty()) break;
+      // the optimiser's criterion first, then the caps, then an interrupt:
+      // a run that converges in the generation that reaches a cap is
+      // recorded as converged
+      if (const auto done = optimiser_->Finished()) {
+        reason = *done;
+        break;
+      }
+      if (const auto cap = CapReached()) {
+        reason = *cap;
+        break;
+      }
       if (options_.interrupt != nullptr && options_.interrupt->load()) {
-        reason = "interrupted";
+        reason = StopReason::kInterrupted;
         break;
       }
       const int before = optimiser_->generation();
       optimiser_->Step(cached_);
       if (optimiser_->generation() != before) Record();  // else it found it had finished
     }
-    finished_ = reason == "interrupted" ? "" : reason;
+    // an interrupted run is not finished: its checkpoint says "" and a
+    // resume goes on from here
+    finished_ = reason == StopReason::kInterrupted ? std::nullopt : std::optional(reason);
     WriteFiles();
     WriteCheckpoint();
     return Result(reason);
@@ -232,25 +115,31 @@ class Run {
            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
 
-  std::string CapReached() const {
+  std::optional<StopReason> CapReached() const {
     const StopConfig& s = config_.stop;
     if (s.max_generations > 0 && optimiser_->generation() >= s.max_generations) {
-      return "generation-cap";
+      return StopReason::kGenerationCap;
     }
-    if (s.eval_budget > 0 && cached_.counts().simulations >= s.eval_budget) return "eval-budget";
-    if (s.time_budget > 0 && Elapsed() >= s.time_budget) return "time-budget";
-    return "";
+    if (s.eval_budget > 0 && cached_.counts().simulations >= s.eval_budget) {
+      return StopReason::kEvalBudget;
+    }
+    if (s.time_budget > 0 && Elapsed() >= s.time_budget) return StopReason::kTimeBudget;
+    return std::nullopt;
   }
 
   // history row, files and progress after a generation
   void Record() {
     const Summary summary = optimiser_->Summarise();
     history_.push_back({optimiser_->generation(), cached_.counts(), summary});
+    // rates over this process's part only: a resumed run's earlier sessions
+    // ran on other machines or thread counts
     const double session = Elapsed() - elapsed_before_;
     const double rate =
         session > 0 ? static_cast<double>(cached_.counts().simulations - sims_at_start_) / session
                     : 0.0;
     timing_.push_back({optimiser_->generation(), Elapsed(), rate, cached_.workers()});
+    // the history and checkpoint are rewritten whole: with a write interval
+    // a kill loses at most that much work, and the resume repeats it exactly
     if (options_.write_interval_s <= 0 || Elapsed() - last_write_s_ >= options_.write_interval_s) {
       WriteFiles();
       WriteCheckpoint();
@@ -289,81 +178,43 @@ class Run {
     return eta;
   }
 
+  // the files derived from the state (the checkpoint holds all of it)
   void WriteFiles() {
     io::WriteFileAtomically(dir_ + "/history.csv", HistoryCsv(history_));
     io::WriteFileAtomically(dir_ + "/timing.csv", TimingCsv(timing_));
-    io::WriteFileAtomically(dir_ + "/best.json", BestJson());
-  }
-
-  std::string BestJson() const {
-    const Individual& best = optimiser_->Best();
-    json j = json::parse(control::ToJson(problem_.ControllerOf(best.genome)));
-    j["fitness_cm"] = best.eval.fitness * 100.0;
-    j["healthy"] = best.eval.healthy;
-    j["generation"] = optimiser_->generation();
-    j["episode"] = {{"duration_s", config_.duration}, {"robot", "robot.yaml"}};
-    return j.dump(2) + "\n";
+    io::WriteFileAtomically(
+        dir_ + "/best.json",
+        BestJson(problem_, optimiser_->Best(), optimiser_->generation(), config_.duration));
   }
 
   void WriteCheckpoint() {
-    json cache = json::array();
-    for (const auto& [g, e] : cached_.cache().Entries()) {
-      cache.push_back({{"genome", g}, {"fitness", e.fitness}, {"healthy", e.healthy}});
-    }
-    json history = json::array();
-    for (const HistoryRow& r : history_) {
-      history.push_back({{"generation", r.generation},
-                         {"counts", CountsJson(r.counts)},
-                         {"summary", SummaryJson(r.summary)}});
-    }
-    json timing = json::array();
-    for (const TimingRow& r : timing_) {
-      timing.push_back({{"generation", r.generation},
-                        {"wall_s", r.elapsed_s},
-                        {"simulations_per_s", r.simulations_per_s},
-                        {"workers", r.workers}});
-    }
-    json j = {{"format", kCheckpointFormat},
-              {"version", kCheckpointVersion},
-              {"algorithm_state", optimiser_->Save()},
-              {"counts", CountsJson(cached_.counts())},
-              {"cache", cache},
-              {"history", history},
-              {"timing", timing},
-              {"elapsed_s", Elapsed()},
-              {"finished", finished_}};
-    io::WriteFileAtomically(dir_ + "/checkpoint.json", j.dump());
+    Checkpoint c;
+    c.algorithm_state = optimiser_->Save();
+    c.algorithm_state["algorithm"] = ToString(config_.algorithm);
+    c.counts = cached_.counts();
+    c.cache = cached_.cache().Entries();
+    c.history = history_;
+    c.timing = timing_;
+    c.elapsed_s = Elapsed();
+    c.finished = finished_;
+    io::WriteFileAtomically(dir_ + "/checkpoint.json", CheckpointJson(c));
   }
 
-  RunResult Result(const std::string& reason) {
+  RunResult Result(StopReason reason) {
     RunResult r;
     r.reason = reason;
     r.generations = optimiser_->generation();
     r.counts = cached_.counts();
     r.best = optimiser_->Best();
     r.elapsed_s = Elapsed();
-    if (reason != "interrupted") {
-      json pop = json::array();
-      for (const Individual& x : optimiser_->Population()) pop.push_back(detail::ToJson(x));
-      io::WriteFileAtomically(dir_ + "/population.json",
-                              json({{"format", "tetrabot-population"},
-                                    {"version", 1},
-                                    {"sines_per_motor", config_.sines_per_motor},
-                                    {"generation", r.generations},
-                                    {"population", pop}})
-                                      .dump(1) +
-                                  "\n");
+    // an interrupted run's population is in its checkpoint; population.json
+    // is the final one only
+    if (reason != StopReason::kInterrupted) {
+      io::WriteFileAtomically(
+          dir_ + "/population.json",
+          PopulationJson(optimiser_->Population(), config_.sines_per_motor, r.generations));
     }
-    json res = {{"format", "tetrabot-result"},
-                {"version", 1},
-                {"reason", reason},
-                {"finished", reason != "interrupted"},
-                {"algorithm", config_.algorithm},
-                {"generations", r.generations},
-                {"counts", CountsJson(r.counts)},
-                {"best_fitness_cm", r.best.eval.fitness * 100.0},
-                {"elapsed_s", r.elapsed_s}};
-    io::WriteFileAtomically(dir_ + "/result.json", res.dump(2) + "\n");
+    io::WriteFileAtomically(dir_ + "/result.json", ResultJson(r, config_.algorithm));
     return r;
   }
 
@@ -379,28 +230,35 @@ class Run {
   std::vector<HistoryRow> history_;
   std::vector<TimingRow> timing_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  double elapsed_before_ = 0;
+  double elapsed_before_ = 0;     // s of wall time of the sessions before this one
   double last_write_s_ = -1e300;  // Elapsed() at the last write of the run directory
   std::int64_t sims_at_start_ = 0;
   int gens_at_start_ = 0;
-  std::string finished_;
+  std::optional<StopReason> finished_;  // why it stopped, as the checkpoint records it
 };
 
-}  // namespace
-
-void CheckNewRunDirectory(const std::string& dir) {
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) return;
-  if (!fs::is_directory(dir, ec)) {
-    throw InputError(dir + ": --out: exists and is not a directory");
+// Refuses overrides that change what defines the run (messages as the
+// evolve options name them).
+void CheckOverrides(const std::string& dir, const EvolveConfig& stored, const ResumeOverrides& o) {
+  if (o.robot_given || o.config_given) {
+    throw InputError("--resume: the run's robot and config are in " + dir +
+                     "; --robot and --config cannot be given with --resume");
   }
-  if (!fs::is_empty(dir, ec)) {
-    throw InputError(dir +
-                     ": --out: the run directory exists and is not empty; continue it "
-                     "with --resume " +
-                     dir + " or choose another --out");
+  if (o.sines_per_motor && *o.sines_per_motor != stored.sines_per_motor) {
+    throw InputError("--sines: " + std::to_string(*o.sines_per_motor) +
+                     " differs from the resumed run's " + "sines_per_motor " +
+                     std::to_string(stored.sines_per_motor));
+  }
+  if (o.algorithm && *o.algorithm != stored.algorithm) {
+    throw InputError(std::string("--algorithm: '") + ToString(*o.algorithm) +
+                     "' differs from the resumed run's '" + ToString(stored.algorithm) + "'");
+  }
+  if (o.seed && *o.seed != stored.seed) {
+    throw InputError("--seed: differs from the resumed run's seed " + std::to_string(stored.seed));
   }
 }
+
+}  // namespace
 
 RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
                    const std::string& dir, const RunOptions& options) {
@@ -415,28 +273,22 @@ RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
   return run.Loop();
 }
 
-EvolveConfig LoadRunConfig(const std::string& dir) {
-  if (!fs::exists(dir + "/checkpoint.json")) {
-    throw InputError(dir + ": --resume: not a run directory (no checkpoint.json)");
-  }
-  return LoadEvolveConfig(dir + "/config.yaml");
-}
-
-RunResult ResumeRun(const std::string& dir, const std::optional<StopConfig>& stop,
+RunResult ResumeRun(const std::string& dir, const ResumeOverrides& overrides,
                     const RunOptions& options) {
   EvolveConfig config = LoadRunConfig(dir);
+  CheckOverrides(dir, config, overrides);
   const model::RobotSpec robot = model::LoadRobotSpec(dir + "/robot.yaml");
-  if (stop) {
-    config.stop = *stop;
+  const bool caps = overrides.max_generations || overrides.eval_budget || overrides.time_budget;
+  if (caps) {
+    if (overrides.max_generations) config.stop.max_generations = *overrides.max_generations;
+    if (overrides.time_budget) config.stop.time_budget = *overrides.time_budget;
+    if (overrides.eval_budget) config.stop.eval_budget = *overrides.eval_budget;
     Validate(config, "--resume");
   }
-  // a run killed during an atomic write leaves its temporary file behind
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path());
-  }
+  RemoveTemporaryFiles(dir);
   Run run(dir, robot, config, options);
   run.LoadCheckpoint();
-  if (stop) io::WriteFileAtomically(dir + "/config.yaml", ToYaml(config));
+  if (caps) io::WriteFileAtomically(dir + "/config.yaml", ToYaml(config));
   return run.Loop();
 }
 

@@ -9,13 +9,13 @@
 #include "tetrabot/analysis/gait.h"
 #include "tetrabot/analysis/resonance.h"
 #include "tetrabot/control/controller_io.h"
+#include "tetrabot/formats/replay.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/svg.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/optimise/run.h"
 #include "tetrabot/sim/episode.h"
-#include "tetrabot/formats/replay.h"
 #include "tetrabot/viewer/viewer.h"
 
 namespace tetrabot::report {
@@ -46,7 +46,7 @@ Document RunReport(const std::string& dir) {
   }
   const std::string name = fs::path(dir).lexically_normal().filename().string();
   Document d("Tetrabot evolve run " + name);
-  const bool ga = config.algorithm == "ga";
+  const bool ga = config.algorithm == optimise::Algorithm::kGa;
   d.Table(
       {"quantity", "value"},
       {{"algorithm", ga ? "genetic algorithm (population " + std::to_string(config.ga.population) +

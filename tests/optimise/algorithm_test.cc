@@ -73,14 +73,16 @@ TEST(GeneticAlgorithm, ConvergesOnASmoothProblemAndStops) {
   ga->Initialise(ev);
   const double first = ga->Summarise().best;
   int gens = 0;
-  while (ga->Finished().empty() && gens < 3000) {
+  while (!ga->Finished() && gens < 3000) {
     ga->Step(ev);
     ++gens;
   }
   // the paper's criterion, or all survivors identical so that no pair can mate
-  const std::string why = ga->Finished();
-  EXPECT_TRUE(why == "converged" || why == "no-disparate-parents") << why;
-  if (why == "converged") {
+  const std::optional<StopReason> why = ga->Finished();
+  ASSERT_TRUE(why.has_value());
+  EXPECT_TRUE(why == StopReason::kConverged || why == StopReason::kNoDisparateParents)
+      << ToString(*why);
+  if (why == StopReason::kConverged) {
     EXPECT_EQ(ga->Summarise().converged, 1.0);
   }
   EXPECT_GT(ga->Summarise().converged, 0.5);
@@ -117,19 +119,19 @@ TEST(HillClimber, KeepsAtLeastAsFitAndStopsAtALocalMaximum) {
   SerialEvaluator serial;
   CachedEvaluator ev(serial, 0);
   EvolveConfig c = Small();
-  c.algorithm = "hillclimb";
+  c.algorithm = Algorithm::kHillClimb;
   c.hillclimb.patience = 200;
   auto hc = MakeOptimiser(c, p);
   hc->Initialise(ev);
   double last = hc->Best().eval.fitness;
   int steps = 0;
-  while (hc->Finished().empty() && steps < 100000) {
+  while (!hc->Finished() && steps < 100000) {
     hc->Step(ev);
     ++steps;
     EXPECT_GE(hc->Best().eval.fitness, last);  // never worse
     last = hc->Best().eval.fitness;
   }
-  EXPECT_EQ(hc->Finished(), "local-maximum");
+  EXPECT_EQ(hc->Finished(), StopReason::kLocalMaximum);
   EXPECT_GT(last, 0.9);  // near the single maximum (1.0)
   EXPECT_EQ(ev.counts().simulations, steps + 1);
 }

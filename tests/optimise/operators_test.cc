@@ -73,7 +73,7 @@ TEST(Mutation, AtLeastOneGeneAndGaussianStaysInBounds) {
   EXPECT_EQ(Mutate(g, bounds, ga, rng, false), 0);
   EXPECT_EQ(Mutate(g, bounds, ga, rng, true), 1);
   ga.mutation_rate = 1.0;
-  ga.mutation = "gaussian";
+  ga.mutation = Mutation::kGaussian;
   ga.gaussian_sigma = 5.0;  // steps far beyond the range are clamped
   for (int k = 0; k < 200; ++k) {
     Mutate(g, bounds, ga, rng, false);

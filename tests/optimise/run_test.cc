@@ -52,7 +52,7 @@ TEST_F(RunTest, WritesEveryFileAndBestReplaysToItsFitness) {
   RunOptions o;
   o.threads = 2;
   const RunResult r = StartRun(model::RobotSpec{}, Small(), Dir("a"), o);
-  EXPECT_EQ(r.reason, "generation-cap");
+  EXPECT_EQ(r.reason, StopReason::kGenerationCap);
   EXPECT_EQ(r.generations, 4);
   for (const char* f : {"config.yaml", "robot.yaml", "history.csv", "timing.csv", "best.json",
                         "checkpoint.json", "population.json", "result.json"}) {
@@ -97,44 +97,115 @@ TEST_F(RunTest, ResumeContinuesToTheSameResult) {
   EvolveConfig first = Small(3);
   first.stop.max_generations = 2;
   StartRun(model::RobotSpec{}, first, Dir("parts"), o);
-  StopConfig stop = first.stop;
-  stop.max_generations = 4;
+  ResumeOverrides more;
+  more.max_generations = 4;
   RunOptions serial;
   serial.threads = 1;  // another thread count on resume changes nothing
-  const RunResult r = ResumeRun(Dir("parts"), stop, serial);
+  const RunResult r = ResumeRun(Dir("parts"), more, serial);
   EXPECT_EQ(r.generations, 4);
   for (const char* f : {"history.csv", "best.json", "population.json", "config.yaml"}) {
     EXPECT_EQ(Read(Dir("whole") + "/" + f), Read(Dir("parts") + "/" + f)) << f;
   }
 }
 
+TEST_F(RunTest, ResumeRefusesToChangeWhatDefinesTheRunAndLeavesItUntouched) {
+  RunOptions o;
+  o.threads = 1;
+  EvolveConfig c = Small(3);
+  c.stop.max_generations = 1;
+  StartRun(model::RobotSpec{}, c, Dir("run"), o);
+  const std::string checkpoint = Read(Dir("run") + "/checkpoint.json");
+  const std::string history = Read(Dir("run") + "/history.csv");
+  const std::string config = Read(Dir("run") + "/config.yaml");
+  struct Case {
+    void (*edit)(ResumeOverrides&);
+    std::string message;
+  };
+  const Case cases[] = {
+      {[](ResumeOverrides& r) { r.robot_given = true; },
+       "--resume: the run's robot and config are in " + Dir("run") +
+           "; --robot and --config cannot be given with --resume"},
+      {[](ResumeOverrides& r) { r.config_given = true; },
+       "--resume: the run's robot and config are in " + Dir("run") +
+           "; --robot and --config cannot be given with --resume"},
+      {[](ResumeOverrides& r) { r.sines_per_motor = 3; },
+       "--sines: 3 differs from the resumed run's sines_per_motor 1"},
+      {[](ResumeOverrides& r) { r.algorithm = Algorithm::kHillClimb; },
+       "--algorithm: 'hillclimb' differs from the resumed run's 'ga'"},
+      {[](ResumeOverrides& r) { r.seed = 4; }, "--seed: differs from the resumed run's seed 3"},
+      {[](ResumeOverrides& r) { r.max_generations = -1; },
+       "--resume: field 'stop.max_generations': -1 is out of range, allowed [0, 1e+09] 1"},
+  };
+  for (const Case& k : cases) {
+    ResumeOverrides r;
+    r.max_generations = 3;  // a cap may change, but not with the refused one
+    k.edit(r);
+    try {
+      ResumeRun(Dir("run"), r, o);
+      ADD_FAILURE() << "no error for " << k.message;
+    } catch (const io::InputError& e) {
+      EXPECT_EQ(std::string(e.what()), k.message);
+    }
+    EXPECT_EQ(Read(Dir("run") + "/checkpoint.json"), checkpoint);
+    EXPECT_EQ(Read(Dir("run") + "/history.csv"), history);
+    EXPECT_EQ(Read(Dir("run") + "/config.yaml"), config);
+  }
+  // what is the run's own may be given again
+  ResumeOverrides same;
+  same.sines_per_motor = 1;
+  same.algorithm = Algorithm::kGa;
+  same.seed = 3;
+  same.max_generations = 2;
+  EXPECT_EQ(ResumeRun(Dir("run"), same, o).generations, 2);
+  EXPECT_EQ(LoadRunConfig(Dir("run")).stop.max_generations, 2);
+}
+
+TEST_F(RunTest, HillClimberMutatesWithItsOwnSettingsNotTheGas) {
+  EvolveConfig c = Small();
+  c.algorithm = Algorithm::kHillClimb;
+  c.stop.max_generations = 8;
+  RunOptions o;
+  o.threads = 1;
+  StartRun(model::RobotSpec{}, c, Dir("plain"), o);
+  EvolveConfig ga_changed = c;
+  ga_changed.ga.mutation = Mutation::kGaussian;
+  ga_changed.ga.mutation_rate = 1.0;
+  StartRun(model::RobotSpec{}, ga_changed, Dir("ga"), o);
+  EvolveConfig own_changed = c;
+  own_changed.hillclimb.mutation = Mutation::kGaussian;
+  own_changed.hillclimb.mutation_rate = 1.0;
+  StartRun(model::RobotSpec{}, own_changed, Dir("own"), o);
+  EXPECT_EQ(Read(Dir("plain") + "/history.csv"), Read(Dir("ga") + "/history.csv"));
+  EXPECT_NE(Read(Dir("plain") + "/history.csv"), Read(Dir("own") + "/history.csv"));
+}
+
 TEST_F(RunTest, HillClimberRunsToItsBudget) {
   EvolveConfig c = Small();
-  c.algorithm = "hillclimb";
+  c.algorithm = Algorithm::kHillClimb;
   c.stop.max_generations = 0;
   c.stop.eval_budget = 6;
   RunOptions o;
   const RunResult r = StartRun(model::RobotSpec{}, c, Dir("hc"), o);
-  EXPECT_EQ(r.reason, "eval-budget");
+  EXPECT_EQ(r.reason, StopReason::kEvalBudget);
   EXPECT_EQ(r.counts.simulations, 6);
   EXPECT_EQ(r.generations, 5);
 }
 
 TEST_F(RunTest, HillClimberContinuesPastItsLocalMaximumWhenAsked) {
   EvolveConfig c = Small();
-  c.algorithm = "hillclimb";
+  c.algorithm = Algorithm::kHillClimb;
   c.hillclimb.patience = 3;
   c.stop.max_generations = 0;
   c.stop.eval_budget = 40;
   RunOptions o;
   o.threads = 1;
   const RunResult stopped = StartRun(model::RobotSpec{}, c, Dir("stop"), o);
-  ASSERT_EQ(stopped.reason, "local-maximum");
+  ASSERT_EQ(stopped.reason, StopReason::kLocalMaximum);
   ASSERT_LT(stopped.counts.simulations, 40);
-  c.hillclimb.at_local_maximum = "continue";
+  c.hillclimb.at_local_maximum = AtLocalMaximum::kContinue;
   o.write_interval_s = 1e9;  // only the first and the final state are written
   const RunResult went_on = StartRun(model::RobotSpec{}, c, Dir("continue"), o);
-  EXPECT_EQ(went_on.reason, "eval-budget");
+  EXPECT_EQ(went_on.reason, StopReason::kEvalBudget);
   EXPECT_EQ(went_on.counts.simulations, 40);
   EXPECT_GE(went_on.best.eval.fitness, stopped.best.eval.fitness);
   // the same steps up to the local maximum, then more: its history begins with the other's
@@ -185,7 +256,7 @@ TEST_F(RunTest, BadConfigValuesNameTheField) {
       {[](EvolveConfig& c) { c.ga.survivors = 5; }, "ga.survivors"},
       {[](EvolveConfig& c) { c.ga.mutation_rate = 1.5; }, "ga.mutation_rate"},
       {[](EvolveConfig& c) { c.ga.mutation_rate = -0.1; }, "ga.mutation_rate"},
-      {[](EvolveConfig& c) { c.algorithm = "annealing"; }, "algorithm"},
+      {[](EvolveConfig& c) { c.algorithm = static_cast<Algorithm>(99); }, "algorithm"},
   };
   for (const Case& k : cases) {
     EvolveConfig c = Small();
@@ -206,7 +277,10 @@ TEST(EvolveConfigYaml, RoundTripAndDurations) {
   c.stop.time_budget = 123.5;
   EXPECT_EQ(ToYaml(ParseEvolveConfig(ToYaml(c), "c.yaml")), ToYaml(c));
   EXPECT_EQ(ParseEvolveConfig("format: tetrabot-evolve\nversion: 1\nextends: default\nga:\n  "
-                              "population: 40\n  survivors: 20\n", "p.yaml").ga.population, 40);
+                              "population: 40\n  survivors: 20\n",
+                              "p.yaml")
+                .ga.population,
+            40);
   EXPECT_EQ(ParseDuration("90s", "--t"), 90.0);
   EXPECT_EQ(ParseDuration("10m", "--t"), 600.0);
   EXPECT_EQ(ParseDuration("1h30m", "--t"), 5400.0);

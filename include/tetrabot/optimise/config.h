@@ -1,59 +1,114 @@
 // The configuration of an evolution run (`tetrabot evolve --config`): plain
 // structs whose defaults are the paper's setting (section II.C). Read from
 // YAML with the same strict rules as robot specs: a file gives every field or
-// starts with `extends: default`.
+// starts with `extends: default`. Each algorithm has its own section; its
+// fields, its rules and its optimiser are registered in its own .cc file
+// (src/optimise/registry.h), so adding an algorithm adds a value to
+// `Algorithm`, a section here and that file.
 #pragma once
 
 #include <string>
 
+#include "tetrabot/optimise/names.h"
+
 namespace tetrabot::optimise {
 
-// The genetic algorithm of section II.C.
-struct GaConfig {
-  int population = 100;              // chromosomes per generation
-  int survivors = 50;                // the best survive (elitism) and are the parents
-  double mutation_rate = 0.05;       // per gene of a child
-  std::string mutation = "uniform";  // uniform: a new value in the bounds; gaussian: a step
-  double gaussian_sigma = 0.1;       // share of a gene's range, for gaussian mutation
-  double convergence_share = 0.95;   // a gene has converged when this share share one value
+// ---- names
+
+// The optimisers (pagmo's "algorithm").
+enum class Algorithm {
+  kGa,         // the genetic algorithm of section II.C
+  kHillClimb,  // the hill climber the paper compares against
+};
+inline constexpr NameTable<Algorithm, 2> kAlgorithmNames{{"ga", "hillclimb"}};
+inline const char* ToString(Algorithm a) { return kAlgorithmNames(a); }
+
+// How a gene is mutated.
+enum class Mutation {
+  kUniform,   // a new value drawn uniformly within the gene's bounds (the paper)
+  kGaussian,  // a Gaussian step of gaussian_sigma * range, clamped to the bounds
+};
+inline constexpr NameTable<Mutation, 2> kMutationNames{{"uniform", "gaussian"}};
+inline const char* ToString(Mutation m) { return kMutationNames(m); }
+
+// What the hill climber does at a local maximum.
+enum class AtLocalMaximum {
+  kStop,      // the run stops (reason local-maximum)
+  kContinue,  // it keeps climbing until a cap or budget, e.g. to give it a GA run's budget
+};
+inline constexpr NameTable<AtLocalMaximum, 2> kAtLocalMaximumNames{{"stop", "continue"}};
+inline const char* ToString(AtLocalMaximum a) { return kAtLocalMaximumNames(a); }
+
+// ---- sections
+
+// Mutation of a genome (Mutate() in algorithm.h), shared by the GA's
+// children and the hill climber's mutants; each has its own copy.
+struct MutationConfig {
+  Mutation mutation = Mutation::kUniform;
+  double mutation_rate = 0.05;  // 1, probability per gene
+  double gaussian_sigma = 0.1;  // 1, share of a gene's range (gaussian mutation only)
 };
 
-// The hill climber the paper compares against.
-struct HillClimbConfig {
-  int patience = 500;   // tries without improvement that make a local maximum
-  int batch = 1;        // mutants evaluated per step (the best is taken); 1 = classic
-  // at a local maximum: "stop" the run, or "continue" climbing (until a
-  // budget or cap), e.g. to give it the same budget as a GA run
-  std::string at_local_maximum = "stop";
+// The genetic algorithm of section II.C (its section "ga").
+struct GaConfig : MutationConfig {
+  int population = 100;             // chromosomes per generation
+  int survivors = 50;               // the best survive (elitism) and are the parents
+  double convergence_share = 0.95;  // 1; a gene has converged when this share share one value
 };
 
-// When a run stops (besides convergence or a local maximum).
+// The hill climber the paper compares against (its section "hillclimb").
+// Its mutation settings were the ga section's before config version 2; a
+// version-1 file's hill climber still takes them from there.
+struct HillClimbConfig : MutationConfig {
+  int patience = 500;  // tries without improvement that make a local maximum
+  int batch = 1;       // mutants evaluated per step (the best is taken); 1 = classic
+  AtLocalMaximum at_local_maximum = AtLocalMaximum::kStop;
+};
+
+// When a run stops (besides the algorithm's own criterion).
 struct StopConfig {
-  int max_generations = 600;   // generations (GA) or steps (hill climber); 0 = no cap
-  long eval_budget = 0;        // simulations; 0 = no budget
-  double time_budget = 0.0;    // s of wall time; 0 = none (not deterministic: see README)
+  int max_generations = 600;  // generations (GA) or steps (hill climber); 0 = no cap
+  long eval_budget = 0;       // simulations; 0 = no budget
+  double time_budget = 0.0;   // s of wall time; 0 = none (not deterministic: see README)
 };
 
 struct EvolveConfig {
-  std::string algorithm = "ga";     // ga | hillclimb
-  int sines_per_motor = 2;          // n of equation (5)
-  long long seed = 1;               // of the run's random generator
-  double duration = 7.5;            // s, episode length (paper: 7.5 s)
-  int cache_capacity = 200;         // fitness cache entries (recently used genomes)
+  Algorithm algorithm = Algorithm::kGa;
+  int sines_per_motor = 2;   // n of equation (5)
+  long long seed = 1;        // of the run's random generator
+  double duration = 7.5;     // s, episode length (paper: 7.5 s)
+  int cache_capacity = 200;  // fitness cache entries (recently used genomes); 0 = no cache
   GaConfig ga;
   HillClimbConfig hillclimb;
   StopConfig stop;
 };
 
-inline constexpr const char* kEvolveFormat = "tetrabot-evolve";
-inline constexpr int kEvolveFormatVersion = 1;
+// ---- files
 
-// Throws io::InputError naming `source` and the field.
+inline constexpr const char* kEvolveFormat = "tetrabot-evolve";
+// 2: the hillclimb section has its own mutation, mutation_rate and
+// gaussian_sigma. Version 1 files are still read (see HillClimbConfig).
+inline constexpr int kEvolveFormatVersion = 2;
+
+// Checks every field of every section against its range, then the rules
+// between fields of `c.algorithm` (for the GA: survivors <= population <=
+// 2 * survivors, survivors even, cache_capacity 0 or >= population); another
+// algorithm's section is only range-checked. Throws io::InputError naming
+// `source` and the field, e.g. "evolve.yaml: field 'ga.survivors': ...".
 void Validate(const EvolveConfig& c, const std::string& source);
+// Reads a config of version 1 or 2 and validates it. Throws io::InputError
+// naming `source`, the line and the field: malformed YAML, a wrong format or
+// version, an unknown or missing field, a value out of range.
 EvolveConfig ParseEvolveConfig(const std::string& yaml_text, const std::string& source);
+// ParseEvolveConfig of the file at `path` (throws io::InputError, also when
+// it cannot be read).
 EvolveConfig LoadEvolveConfig(const std::string& path);
-// Complete, commented YAML (round-trips exactly).
+// Complete, commented YAML of the current version (round-trips exactly).
 std::string ToYaml(const EvolveConfig& c);
+
+// The algorithm named `name` (as in kAlgorithmNames); throws io::InputError
+// "<source>: field 'algorithm': 'x' is not allowed, allowed ga, hillclimb".
+Algorithm ParseAlgorithm(const std::string& name, const std::string& source);
 
 // Parses a duration such as "90s", "10m", "1h30m", "2h" or plain seconds;
 // throws io::InputError naming `option`.

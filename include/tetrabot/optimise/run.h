@@ -2,7 +2,7 @@
 // evaluator, and a run directory written atomically after every generation
 // so that a run killed at any moment resumes to exactly the same result.
 //
-// Run directory:
+// Run directory (written by src/optimise/run_files.cc; fitness in cm):
 //   config.yaml      the resolved evolution config (all fields)
 //   robot.yaml       the resolved robot spec (all fields)
 //   history.csv      one row per generation; deterministic: the same seed gives
@@ -26,29 +26,32 @@
 
 namespace tetrabot::optimise {
 
+// What the progress callback is given after every generation.
 struct Progress {
-  int generation = 0;
-  int max_generations = 0;  // 0: no cap
-  Summary summary;          // of this generation (m)
-  EvaluationCounts counts;
+  int generation = 0;            // generations (GA) or steps (hill climber) done
+  int max_generations = 0;       // the cap; 0: no cap
+  Summary summary;               // of this generation (m)
+  EvaluationCounts counts;       // of the whole run, resumes included
   double simulations_per_s = 0;  // over this process's part of the run
   double elapsed_s = 0;          // wall time of the whole run, resumes included
-  double eta_s = -1;             // time left at the current rate; < 0 unknown
-  int workers = 1;
+  double eta_s = -1;             // s left at the current rate to the nearest cap; < 0 unknown
+  int workers = 1;               // the evaluator's workers
 };
 using ProgressFn = std::function<void(const Progress&)>;
 
+// How a run ended (result.json holds the same).
 struct RunResult {
-  std::string reason;  // converged, no-disparate-parents, local-maximum,
-                       // generation-cap, eval-budget, time-budget, interrupted
-  int generations = 0;
-  EvaluationCounts counts;
-  Individual best;
-  double elapsed_s = 0;
+  // why it stopped; kInterrupted: asked to stop, and it resumes where it
+  // stopped; any other: finished (a cap can be raised on resume)
+  StopReason reason = StopReason::kInterrupted;
+  int generations = 0;      // generations (GA) or steps (hill climber) done
+  EvaluationCounts counts;  // of the whole run, resumes included
+  Individual best;          // the fittest so far (fitness in m)
+  double elapsed_s = 0;     // s of wall time of the whole run, resumes included
 };
 
 struct RunOptions {
-  int threads = 0;                               // 0: every core
+  int threads = 0;                               // worker threads; 0: every core
   ProgressFn progress;                           // called after every generation
   const std::atomic<bool>* interrupt = nullptr;  // set to stop after the current generation
   // an evaluator to use instead of a thread pool of `threads` (e.g. MPI), and
@@ -63,16 +66,39 @@ struct RunOptions {
   double write_interval_s = 0;
 };
 
+// What a resume is asked to change (`tetrabot evolve --resume` with other
+// options). What defines the run cannot change: a robot or config given at
+// all, or sines, algorithm or seed other than the run's, is refused. The caps
+// can: those given replace the run's (and are written to its config.yaml).
+struct ResumeOverrides {
+  bool robot_given = false;   // a robot spec given (refused: the run's is its robot.yaml)
+  bool config_given = false;  // a config given (refused: the run's is its config.yaml)
+  std::optional<int> sines_per_motor;
+  std::optional<Algorithm> algorithm;
+  std::optional<long long> seed;
+  std::optional<int> max_generations;  // generations (GA) or steps; 0 = no cap
+  std::optional<long> eval_budget;     // simulations; 0 = none
+  std::optional<double> time_budget;   // s of wall time; 0 = none
+};
+
 // Throws io::InputError unless `dir` is absent or an empty directory.
 void CheckNewRunDirectory(const std::string& dir);
 
-// A new run in `dir` (created; must be absent or empty).
+// A new run in `dir` (created; must be absent or empty), to its end.
+// Throws io::InputError (nothing written) for an invalid config or robot, a
+// directory that exists and is not empty, or one that cannot be created;
+// afterwards io::InputError or what the evaluator throws (e.g. a file that
+// cannot be written), the directory then holding the last checkpoint.
 RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
                    const std::string& dir, const RunOptions& options);
 
-// Continues the run in `dir` from its checkpoint; `stop`, when given,
-// replaces the stop caps (and is written to its config.yaml).
-RunResult ResumeRun(const std::string& dir, const std::optional<StopConfig>& stop,
+// Continues the run in `dir` from its checkpoint, bit for bit as if it had
+// not stopped. Throws io::InputError, with the run directory untouched, when
+// `dir` is not a run directory, its files are malformed or of a version this
+// program does not read, or `overrides` changes what defines the run (the
+// messages name the evolve options: "--sines: 3 differs from the resumed
+// run's sines_per_motor 1"); afterwards as StartRun.
+RunResult ResumeRun(const std::string& dir, const ResumeOverrides& overrides,
                     const RunOptions& options);
 
 // A row of a run's history.csv as written (fitness in cm).
@@ -82,10 +108,12 @@ struct HistoryCsvRow {
   double best_cm = 0, mean_cm = 0, median_cm = 0, worst_cm = 0;
   double converged = 0;
 };
-// Reads history.csv (throws io::InputError naming the file and the row).
+// Reads history.csv (throws io::InputError naming the file, and the row of a
+// malformed row).
 std::vector<HistoryCsvRow> ReadHistoryCsv(const std::string& path);
 
-// The config and robot a run directory holds (throws io::InputError).
+// The config a run directory holds. Throws io::InputError when `dir` has no
+// checkpoint.json or its config.yaml is missing or malformed.
 EvolveConfig LoadRunConfig(const std::string& dir);
 
 }  // namespace tetrabot::optimise

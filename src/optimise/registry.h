@@ -1,0 +1,83 @@
+// The registry of optimisers: what the config reader and the run loop need
+// of each algorithm, in one entry defined in the algorithm's own .cc file.
+// Internal to src/optimise/.
+//
+// To add an algorithm: a value of `Algorithm` and its name (config.h), its
+// section struct in EvolveConfig (config.h), and one .cc file defining its
+// Optimiser and its entry, listed in Algorithms() (registry.cc).
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "../io/yaml_fields.h"
+#include "tetrabot/optimise/algorithm.h"
+#include "tetrabot/optimise/config.h"
+
+namespace tetrabot::optimise {
+
+// An algorithm's section of the config file: its field table (see
+// io/yaml_fields.h) instantiated for the visitors the config uses. Make one
+// with SectionOf<decltype(visit)>() from a captureless generic lambda
+// `[](auto& v, auto& c) { ... }` over EvolveConfig.
+struct ConfigSection {
+  void (*collect)(io::yaml::KeyCollector&, EvolveConfig&);
+  void (*read)(io::yaml::Reader&, EvolveConfig&);
+  void (*check)(io::yaml::RangeChecker&, const EvolveConfig&);
+  void (*write)(io::yaml::Writer&, const EvolveConfig&);
+
+  void Visit(io::yaml::KeyCollector& v, EvolveConfig& c) const { collect(v, c); }
+  void Visit(io::yaml::Reader& v, EvolveConfig& c) const { read(v, c); }
+  void Visit(io::yaml::RangeChecker& v, const EvolveConfig& c) const { check(v, c); }
+  void Visit(io::yaml::Writer& v, const EvolveConfig& c) const { write(v, c); }
+};
+
+template <class VisitFn>
+constexpr ConfigSection SectionOf() {
+  return {[](io::yaml::KeyCollector& v, EvolveConfig& c) { VisitFn{}(v, c); },
+          [](io::yaml::Reader& v, EvolveConfig& c) { VisitFn{}(v, c); },
+          [](io::yaml::RangeChecker& v, const EvolveConfig& c) { VisitFn{}(v, c); },
+          [](io::yaml::Writer& v, const EvolveConfig& c) { VisitFn{}(v, c); }};
+}
+
+// An enum field of a field table as a choice of the names in its table,
+// e.g. EnumChoice(v, "ga.mutation", c.ga.mutation, kMutationNames, "...").
+template <class V, class E, class Table, std::size_t... I>
+void EnumChoice(V& v, const char* path, E& x, const Table& names, const char* source,
+                std::index_sequence<I...>) {
+  std::string name = names(x);
+  v.Choice(path, name, {names.names[I]...}, source);
+  if constexpr (!std::is_const_v<E>) {
+    if (const auto parsed = names.Parse(name)) x = *parsed;
+  }
+}
+template <class V, class E, class Table>
+void EnumChoice(V& v, const char* path, E& x, const Table& names, const char* source) {
+  EnumChoice(v, path, x, names, source, std::make_index_sequence<Table::size()>());
+}
+
+struct AlgorithmEntry {
+  Algorithm algorithm;
+  // its section of config.yaml, written in the order of Algorithms()
+  ConfigSection section;
+  // its rules between fields (ranges are checked before); called only when
+  // this algorithm runs. Throws io::InputError naming `source` and the field.
+  void (*validate)(const EvolveConfig& c, const std::string& source);
+  // a new optimiser of `c` over `problem` (which must outlive it), before
+  // Initialise; `c` has been validated
+  std::unique_ptr<Optimiser> (*make)(const EvolveConfig& c, const Problem& problem);
+};
+
+// The entries, defined in each algorithm's .cc.
+const AlgorithmEntry& GeneticAlgorithmEntry();  // ga.cc
+const AlgorithmEntry& HillClimberEntry();       // hill_climber.cc
+
+// Every registered algorithm, in the order their sections are written.
+std::span<const AlgorithmEntry* const> Algorithms();
+// The entry of `a`, or nullptr if none is registered (a value outside the enum).
+const AlgorithmEntry* FindAlgorithm(Algorithm a);
+
+}  // namespace tetrabot::optimise

@@ -1,0 +1,254 @@
+#include "run_files.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "state_json.h"
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/io/files.h"
+#include "tetrabot/io/number.h"
+
+namespace tetrabot::optimise {
+namespace {
+
+namespace fs = std::filesystem;
+using io::InputError;
+using io::Shortest;
+using nlohmann::json;
+
+constexpr const char* kCheckpointFormat = "tetrabot-checkpoint";
+constexpr int kCheckpointVersion = 1;
+
+json CountsJson(const EvaluationCounts& c) {
+  return {{"evaluations", c.evaluations},
+          {"simulations", c.simulations},
+          {"cache_hits", c.cache_hits},
+          {"unhealthy", c.unhealthy}};
+}
+
+EvaluationCounts CountsFromJson(const json& j) {
+  EvaluationCounts c;
+  c.evaluations = j.at("evaluations").get<std::int64_t>();
+  c.simulations = j.at("simulations").get<std::int64_t>();
+  c.cache_hits = j.at("cache_hits").get<std::int64_t>();
+  c.unhealthy = j.at("unhealthy").get<std::int64_t>();
+  return c;
+}
+
+json SummaryJson(const Summary& s) {
+  return {{"best", s.best},   {"mean", s.mean},           {"median", s.median},
+          {"worst", s.worst}, {"converged", s.converged}, {"unhealthy", s.unhealthy}};
+}
+
+Summary SummaryFromJson(const json& j) {
+  Summary s;
+  s.best = j.at("best").get<double>();
+  s.mean = j.at("mean").get<double>();
+  s.median = j.at("median").get<double>();
+  s.worst = j.at("worst").get<double>();
+  s.converged = j.at("converged").get<double>();
+  s.unhealthy = j.at("unhealthy").get<int>();
+  return s;
+}
+
+}  // namespace
+
+// ---- history.csv, timing.csv
+
+std::string HistoryCsv(const std::vector<HistoryRow>& rows) {
+  std::string out =
+      "generation,evaluations,simulations,cache_hits,unhealthy,best_cm,mean_cm,median_cm,"
+      "worst_cm,converged_fraction\n";
+  for (const HistoryRow& r : rows) {
+    out += std::to_string(r.generation) + "," + std::to_string(r.counts.evaluations) + "," +
+           std::to_string(r.counts.simulations) + "," + std::to_string(r.counts.cache_hits) + "," +
+           std::to_string(r.counts.unhealthy) + "," + Shortest(r.summary.best * 100.0) + "," +
+           Shortest(r.summary.mean * 100.0) + "," + Shortest(r.summary.median * 100.0) + "," +
+           Shortest(r.summary.worst * 100.0) + "," + Shortest(r.summary.converged) + "\n";
+  }
+  return out;
+}
+
+std::vector<HistoryCsvRow> ReadHistoryCsv(const std::string& path) {
+  std::vector<HistoryCsvRow> rows;
+  std::istringstream in(io::ReadTextFile(path));
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(cell);
+    HistoryCsvRow r;
+    try {
+      if (f.size() != 10) throw std::invalid_argument("columns");
+      r.generation = std::stoi(f[0]);
+      r.counts = {std::stoll(f[1]), std::stoll(f[2]), std::stoll(f[3]), std::stoll(f[4])};
+      r.best_cm = std::stod(f[5]);
+      r.mean_cm = std::stod(f[6]);
+      r.median_cm = std::stod(f[7]);
+      r.worst_cm = std::stod(f[8]);
+      r.converged = std::stod(f[9]);
+    } catch (const std::exception&) {
+      throw InputError(path + ": malformed row " + std::to_string(rows.size() + 1) + ": " + line);
+    }
+    rows.push_back(r);
+  }
+  if (rows.empty()) throw InputError(path + ": no generations");
+  return rows;
+}
+
+std::string TimingCsv(const std::vector<TimingRow>& rows) {
+  std::string out = "generation,wall_s,simulations_per_s,workers\n";
+  char line[128];
+  for (const TimingRow& r : rows) {
+    std::snprintf(line, sizeof line, "%d,%.3f,%.2f,%d\n", r.generation, r.elapsed_s,
+                  r.simulations_per_s, r.workers);
+    out += line;
+  }
+  return out;
+}
+
+// ---- best.json, population.json, result.json
+
+std::string BestJson(const Problem& problem, const Individual& best, int generation,
+                     double duration) {
+  json j = json::parse(control::ToJson(problem.ControllerOf(best.genome)));
+  j["fitness_cm"] = best.eval.fitness * 100.0;
+  j["healthy"] = best.eval.healthy;
+  j["generation"] = generation;
+  j["episode"] = {{"duration_s", duration}, {"robot", "robot.yaml"}};
+  return j.dump(2) + "\n";
+}
+
+std::string PopulationJson(const std::vector<Individual>& population, int sines_per_motor,
+                           int generation) {
+  json pop = json::array();
+  for (const Individual& x : population) pop.push_back(detail::ToJson(x));
+  return json({{"format", "tetrabot-population"},
+               {"version", 1},
+               {"sines_per_motor", sines_per_motor},
+               {"generation", generation},
+               {"population", pop}})
+             .dump(1) +
+         "\n";
+}
+
+std::string ResultJson(const RunResult& r, Algorithm algorithm) {
+  const json res = {
+      {"format", "tetrabot-result"},      {"version", 1},
+      {"reason", ToString(r.reason)},     {"finished", r.reason != StopReason::kInterrupted},
+      {"algorithm", ToString(algorithm)}, {"generations", r.generations},
+      {"counts", CountsJson(r.counts)},   {"best_fitness_cm", r.best.eval.fitness * 100.0},
+      {"elapsed_s", r.elapsed_s}};
+  return res.dump(2) + "\n";
+}
+
+// ---- checkpoint.json
+
+std::string CheckpointJson(const Checkpoint& c) {
+  json cache = json::array();
+  for (const auto& [g, e] : c.cache) {
+    cache.push_back({{"genome", g}, {"fitness", e.fitness}, {"healthy", e.healthy}});
+  }
+  json history = json::array();
+  for (const HistoryRow& r : c.history) {
+    history.push_back({{"generation", r.generation},
+                       {"counts", CountsJson(r.counts)},
+                       {"summary", SummaryJson(r.summary)}});
+  }
+  json timing = json::array();
+  for (const TimingRow& r : c.timing) {
+    timing.push_back({{"generation", r.generation},
+                      {"wall_s", r.elapsed_s},
+                      {"simulations_per_s", r.simulations_per_s},
+                      {"workers", r.workers}});
+  }
+  // an object's keys are written sorted (nlohmann::json), whatever the order here
+  const json j = {{"format", kCheckpointFormat},
+                  {"version", kCheckpointVersion},
+                  {"algorithm_state", c.algorithm_state},
+                  {"counts", CountsJson(c.counts)},
+                  {"cache", cache},
+                  {"history", history},
+                  {"timing", timing},
+                  {"elapsed_s", c.elapsed_s},
+                  {"finished", c.finished ? ToString(*c.finished) : ""}};
+  return j.dump();
+}
+
+Checkpoint ReadCheckpoint(const std::string& path) {
+  json j;
+  try {
+    j = json::parse(io::ReadTextFile(path));
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
+  }
+  Checkpoint c;
+  try {
+    if (j.at("format").get<std::string>() != kCheckpointFormat ||
+        j.at("version").get<int>() != kCheckpointVersion) {
+      throw InputError(path + ": field 'version': this program reads " + kCheckpointFormat +
+                       " version " + std::to_string(kCheckpointVersion));
+    }
+    c.algorithm_state = j.at("algorithm_state");
+    c.counts = CountsFromJson(j.at("counts"));
+    for (const auto& e : j.at("cache")) {
+      c.cache.emplace_back(e.at("genome").get<Genome>(),
+                           Evaluation{e.at("fitness").get<double>(), e.at("healthy").get<bool>()});
+    }
+    for (const auto& r : j.at("history")) {
+      c.history.push_back({r.at("generation").get<int>(), CountsFromJson(r.at("counts")),
+                           SummaryFromJson(r.at("summary"))});
+    }
+    for (const auto& r : j.at("timing")) {
+      c.timing.push_back({r.at("generation").get<int>(), r.at("wall_s").get<double>(),
+                          r.at("simulations_per_s").get<double>(), r.at("workers").get<int>()});
+    }
+    c.elapsed_s = j.at("elapsed_s").get<double>();
+    const std::string finished = j.at("finished").get<std::string>();
+    if (!finished.empty()) {
+      c.finished = kStopReasonNames.Parse(finished);
+      if (!c.finished || *c.finished == StopReason::kInterrupted) {
+        throw InputError(path + ": malformed checkpoint: field 'finished': '" + finished +
+                         "' is not a reason a run stops for");
+      }
+    }
+  } catch (const json::exception& e) {
+    throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
+  }
+  return c;
+}
+
+// ---- the directory
+
+void CheckNewRunDirectory(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(dir + ": --out: exists and is not a directory");
+  }
+  if (!fs::is_empty(dir, ec)) {
+    throw InputError(dir +
+                     ": --out: the run directory exists and is not empty; continue it "
+                     "with --resume " +
+                     dir + " or choose another --out");
+  }
+}
+
+EvolveConfig LoadRunConfig(const std::string& dir) {
+  if (!fs::exists(dir + "/checkpoint.json")) {
+    throw InputError(dir + ": --resume: not a run directory (no checkpoint.json)");
+  }
+  return LoadEvolveConfig(dir + "/config.yaml");
+}
+
+void RemoveTemporaryFiles(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path());
+  }
+}
+
+}  // namespace tetrabot::optimise

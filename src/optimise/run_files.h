@@ -1,0 +1,65 @@
+// The files of a run directory (listed in tetrabot/optimise/run.h): their
+// writers and readers, apart from the run loop that decides when to write
+// them. Each writer returns the file's exact bytes. Internal to src/optimise/.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tetrabot/optimise/algorithm.h"
+#include "tetrabot/optimise/run.h"
+
+namespace tetrabot::optimise {
+
+// One row of history.csv: deterministic numbers only (fitness in m here,
+// written in cm).
+struct HistoryRow {
+  int generation = 0;
+  EvaluationCounts counts;  // of the whole run up to this generation
+  Summary summary;
+};
+
+// One row of timing.csv: wall-clock numbers, which differ between runs.
+struct TimingRow {
+  int generation = 0;
+  double elapsed_s = 0;          // s of wall time of the run, resumes included
+  double simulations_per_s = 0;  // over this process's part of the run
+  int workers = 1;
+};
+
+// Everything of a run that checkpoint.json holds.
+struct Checkpoint {
+  // Optimiser::Save() plus "algorithm": the algorithm's name
+  nlohmann::json algorithm_state;
+  EvaluationCounts counts;
+  std::vector<std::pair<Genome, Evaluation>> cache;  // least recently used first
+  std::vector<HistoryRow> history;
+  std::vector<TimingRow> timing;
+  double elapsed_s = 0;                // s of wall time of the run so far
+  std::optional<StopReason> finished;  // why it stopped (not when interrupted)
+};
+
+std::string HistoryCsv(const std::vector<HistoryRow>& rows);
+std::string TimingCsv(const std::vector<TimingRow>& rows);
+// best.json: the controller of `best` (loadable by `tetrabot simulate`), its
+// fitness in cm and the episode it was measured in (duration in s).
+std::string BestJson(const Problem& problem, const Individual& best, int generation,
+                     double duration);
+// population.json: the final population.
+std::string PopulationJson(const std::vector<Individual>& population, int sines_per_motor,
+                           int generation);
+// result.json: why and where the run stopped.
+std::string ResultJson(const RunResult& r, Algorithm algorithm);
+std::string CheckpointJson(const Checkpoint& c);
+// Reads the checkpoint at `path`; throws io::InputError naming the file for
+// an unreadable or malformed file, or a format or version it does not know.
+Checkpoint ReadCheckpoint(const std::string& path);
+
+// Removes the temporary files that a run killed during an atomic write
+// leaves behind in `dir`.
+void RemoveTemporaryFiles(const std::string& dir);
+
+}  // namespace tetrabot::optimise
