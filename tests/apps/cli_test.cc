@@ -344,6 +344,52 @@ TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
   EXPECT_NEAR(JsonNumber(replay.out, "distance_cm"), JsonNumber(best, "fitness_cm"), 1e-9);
 }
 
+namespace {
+
+// result.json without its wall-time line (elapsed_s differs between runs).
+std::string WithoutElapsed(const std::string& json) {
+  std::string out;
+  for (const std::string& line : Split(json, '\n')) {
+    if (line.find("\"elapsed_s\"") == std::string::npos) out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+// The evolve main job (the default config) for seed 1, cut to one generation,
+// against the files committed for it (tests/data/README.md): any change to
+// the GA, the evaluator, the physics or the run directory's formats shows.
+TEST_F(CliTest, EvolveMainJobSeed1IsByteIdenticalToItsCommittedFiles) {
+  const RunResult r = Run({"evolve", "--seed", "1", "--max-generations", "1", "--threads", "2",
+                           "--quiet", "--out", "run"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  for (const char* f : {"history.csv", "best.json", "population.json", "config.yaml"}) {
+    EXPECT_EQ(ReadFile(dir_ / "run" / f), SourceFile(std::string("tests/data/evolve-seed1/") + f))
+        << f;
+  }
+  EXPECT_EQ(WithoutElapsed(ReadFile(dir_ / "run/result.json")),
+            SourceFile("tests/data/evolve-seed1/result.json"));
+}
+
+// A run directory of config version 1 (whose hill climber mutates with the
+// ga section's settings) continues as the program that made it continued it.
+TEST_F(CliTest, EvolveResumesAVersion1RunDirectoryBitForBit) {
+  const fs::path data = fs::path(TETRABOT_SOURCE_DIR) / "tests/data/evolve-v1-resume";
+  fs::copy(data / "before", dir_ / "run");
+  ASSERT_NE(ReadFile(dir_ / "run/config.yaml").find("version: 1\n"), std::string::npos);
+  const RunResult r =
+      Run({"evolve", "--resume", "run", "--max-generations", "10", "--threads", "2", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("stopped     generation-cap after 10 generations"), std::string::npos)
+      << r.out;
+  for (const char* f : {"history.csv", "best.json", "population.json", "config.yaml"}) {
+    EXPECT_EQ(ReadFile(dir_ / "run" / f), ReadFile(data / "after" / f)) << f;
+  }
+  EXPECT_EQ(WithoutElapsed(ReadFile(dir_ / "run/result.json")),
+            ReadFile(data / "after/result.json"));
+}
+
 // ---------------------------------------------------------------- analyze power
 
 TEST_F(CliTest, AnalyzePowerDemoJsonHasTheTableAndTheBattery) {
