@@ -143,7 +143,9 @@ int Run(const EvolveOptions& o) {
         o.config.empty() ? optimise::EvolveConfig{} : optimise::LoadEvolveConfig(o.config);
     const std::string src = o.config.empty() ? "command line" : o.config;
     if (o.sines) config.sines_per_motor = *o.sines;
-    if (o.algorithm) config.algorithm = optimise::ParseAlgorithm(*o.algorithm, src);
+    if (o.algorithm) {
+      config.algorithm = optimise::ParseAlgorithm(*o.algorithm, src + ": field 'algorithm'");
+    }
     if (o.seed) config.seed = *o.seed;
     if (o.max_generations) config.stop.max_generations = *o.max_generations;
     if (time_budget) config.stop.time_budget = *time_budget;

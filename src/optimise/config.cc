@@ -103,10 +103,9 @@ std::string ToYaml(const EvolveConfig& c) {
   return out.str();
 }
 
-Algorithm ParseAlgorithm(const std::string& name, const std::string& source) {
+Algorithm ParseAlgorithm(const std::string& name, const std::string& where) {
   if (const auto a = kAlgorithmNames.Parse(name)) return *a;
-  throw InputError(source + ": field 'algorithm': '" + name + "' is not allowed, allowed " +
-                   kAlgorithmNames.List());
+  throw InputError(where + ": '" + name + "' is not allowed, allowed " + kAlgorithmNames.List());
 }
 
 double ParseDuration(const std::string& text, const std::string& option) {

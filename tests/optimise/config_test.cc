@@ -45,7 +45,7 @@ TEST(OptimiserNames, AreTheSpellingsOfTheFilesAndRoundTrip) {
   EXPECT_EQ(kAlgorithmNames.List(), "ga, hillclimb");
   EXPECT_STREQ(ToString(static_cast<Algorithm>(7)), "?");
   EXPECT_EQ(ParseAlgorithm("hillclimb", "x"), Algorithm::kHillClimb);
-  EXPECT_EQ(InputErrorOf([] { ParseAlgorithm("annealing", "cfg.yaml"); }),
+  EXPECT_EQ(InputErrorOf([] { ParseAlgorithm("annealing", "cfg.yaml: field 'algorithm'"); }),
             "cfg.yaml: field 'algorithm': 'annealing' is not allowed, allowed ga, hillclimb");
 }
 

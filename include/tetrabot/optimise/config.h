@@ -73,10 +73,10 @@ struct StopConfig {
 };
 
 struct EvolveConfig {
-  Algorithm algorithm = Algorithm::kGa;
-  int sines_per_motor = 2;   // n of equation (5)
-  long long seed = 1;        // of the run's random generator
-  double duration = 7.5;     // s, episode length (paper: 7.5 s)
+  Algorithm algorithm = Algorithm::kGa;  // the optimiser that runs
+  int sines_per_motor = 2;               // n of equation (5)
+  long long seed = 1;                    // of the run's random generator
+  double duration = 7.5;                 // s, episode length (paper: 7.5 s)
   int cache_capacity = 200;  // fitness cache entries (recently used genomes); 0 = no cache
   GaConfig ga;
   HillClimbConfig hillclimb;
@@ -107,8 +107,9 @@ EvolveConfig LoadEvolveConfig(const std::string& path);
 std::string ToYaml(const EvolveConfig& c);
 
 // The algorithm named `name` (as in kAlgorithmNames); throws io::InputError
-// "<source>: field 'algorithm': 'x' is not allowed, allowed ga, hillclimb".
-Algorithm ParseAlgorithm(const std::string& name, const std::string& source);
+// "<where>: 'x' is not allowed, allowed ga, hillclimb", `where` naming what
+// gave it (e.g. "evolve.yaml: field 'algorithm'" or "--algorithm").
+Algorithm ParseAlgorithm(const std::string& name, const std::string& where);
 
 // Parses a duration such as "90s", "10m", "1h30m", "2h" or plain seconds;
 // throws io::InputError naming `option`.

@@ -4,6 +4,10 @@
 // ranks are never idle while a slow one finishes; each worker rank evaluates
 // its items with its own thread pool. Results are stored by index, so a run
 // is byte-identical to a single-process run with the same seed.
+//
+// Errors: MPI's default error handler ends every rank on a failed MPI call,
+// so these functions throw nothing of their own; a run that must stop on one
+// rank calls MpiSession::Abort.
 #pragma once
 
 #include <memory>
@@ -30,7 +34,9 @@ class MpiSession {
 
 // Rank 0's evaluator. Start() sends the job (robot spec YAML, sines per
 // motor, episode duration) to the workers; the destructor tells them to stop
-// (or, if no job was ever sent, that there is none).
+// (or, if no job was ever sent, that there is none). Evaluate must follow
+// Start; with a single rank it evaluates locally on `threads_per_rank`
+// threads (0: every core) and throws what that evaluator throws.
 class MpiEvaluator final : public Evaluator {
  public:
   MpiEvaluator(const MpiSession& session, int threads_per_rank);
@@ -48,7 +54,9 @@ class MpiEvaluator final : public Evaluator {
 };
 
 // The loop of a worker rank: waits for the job, evaluates work items until
-// told to stop. Returns when the run ends (or had no job).
+// told to stop. Returns when the run ends (or had no job). Throws
+// io::InputError if rank 0's robot spec does not parse (rank 0 validated it,
+// so a bug), and what its evaluator throws.
 void RunMpiWorker(const MpiSession& session, int threads);
 
 }  // namespace tetrabot::optimise

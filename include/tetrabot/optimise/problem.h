@@ -19,7 +19,7 @@ using Genome = std::vector<double>;
 inline constexpr double kUnhealthyFitness = -1.0;
 
 struct Evaluation {
-  double fitness = 0.0;   // m; kUnhealthyFitness when unhealthy
+  double fitness = 0.0;  // m; kUnhealthyFitness when unhealthy
   bool healthy = true;
 };
 
@@ -35,10 +35,14 @@ class Problem {
   // analyses), with the bounds of `genome`.
   Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness);
 
-  // Thread-safe: the model is shared read-only, every episode has its own state.
+  // Thread-safe: the model is shared read-only, every episode has its own
+  // state. An episode that blows up is an unhealthy Evaluation (fitness
+  // kUnhealthyFitness), not an exception. Throws std::invalid_argument for a
+  // genome whose length is not dimension(), and what a given FitnessFn throws.
   Evaluation Evaluate(const Genome& genome) const;
 
   int sines_per_motor() const { return sines_; }
+  // genes of a genome: L = 4 * motors * sines_per_motor (control/genome layout)
   int dimension() const { return control::GenomeLength(sines_); }
   const control::GenomeBounds& bounds() const { return bounds_; }
   control::Controller ControllerOf(const Genome& genome) const;
