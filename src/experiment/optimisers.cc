@@ -144,7 +144,7 @@ records::OptimisersResult RunOptimisers(Context& c) {
         optimise::ReadHistoryCsv(run_dir(u) + "/history.csv");
     records::OptimiserRun run;
     run.id = u.id;
-    run.algorithm = optimise::ToString(u.algorithm);
+    run.algorithm = u.algorithm;
     run.sines = u.sines;
     run.seed = u.seed;
     run.reason = r["reason"].get<std::string>();

@@ -138,26 +138,6 @@ std::string ControllerRef::Label() const {
   return "best of " + best_of + (sines > 0 ? " (" + std::to_string(sines) + " sines)" : "");
 }
 
-const char* ToString(Kind k) {
-  for (const auto& [kind, name] : kKindNames) {
-    if (kind == k) return name;
-  }
-  return "?";
-}
-
-std::optional<Kind> ParseKind(const std::string& name) {
-  for (const auto& [kind, n] : kKindNames) {
-    if (name == n) return kind;
-  }
-  return std::nullopt;
-}
-
-std::string KindNames() {
-  std::string out;
-  for (const auto& [kind, n] : kKindNames) out += (out.empty() ? "" : ", ") + std::string(n);
-  return out;
-}
-
 Experiment ParseExperiment(const std::string& text, const std::string& path,
                            const std::string& scale) {
   YAML::Node root;
@@ -198,10 +178,10 @@ Experiment ParseExperiment(const std::string& text, const std::string& path,
                      "' is not allowed: 1 to 64 of a-z, 0-9 and -");
   }
   const std::string kind = Scalar(root, "kind", path, true);
-  const std::optional<Kind> k = ParseKind(kind);
+  const std::optional<Kind> k = kKindNames.Parse(kind);
   if (!k) {
     throw InputError(Where(path, root["kind"]) + ": kind: '" + kind + "' is not allowed, allowed " +
-                     KindNames());
+                     kKindNames.List());
   }
   e.kind = *k;
   e.title = Scalar(root, "title", path, true);

@@ -103,7 +103,15 @@ const Table<OptimiserRun>& RunFields() {
   const auto climber = [](const R& r) { return r.budget.has_value(); };
   static const Table<R> t{
       Member("id", "", "run directory under runs/", &R::id),
-      Member("algorithm", "", "the evolve config's algorithm", &R::algorithm),
+      Custom<R>(
+          "algorithm", "", "the evolve config's algorithm",
+          [](const R& r) { return Json(optimise::kAlgorithmNames(r.algorithm)); },
+          [](R& r, const Json& j, const Where& w) {
+            const auto a =
+                optimise::kAlgorithmNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
+            if (!a) w.Fail("not an algorithm, allowed " + optimise::kAlgorithmNames.List());
+            r.algorithm = *a;
+          }),
       Member("sines", "1", "sines per motor", &R::sines),
       Member("seed", "1", "the run's seed", &R::seed),
       Member("reason", "", "why the run stopped", &R::reason),
@@ -550,8 +558,9 @@ const Table<ExperimentResult>& HeaderFields() {
       Custom<R>(
           "kind", "", "what it does", [](const R& r) { return Json(experiment::ToString(r.kind)); },
           [](R& r, const Json& j, const Where& w) {
-            const auto k = experiment::ParseKind(io::detail::FromJsonValue<std::string>(j, w));
-            if (!k) w.Fail("not a kind, allowed " + experiment::KindNames());
+            const auto k =
+                experiment::kKindNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
+            if (!k) w.Fail("not a kind, allowed " + experiment::kKindNames.List());
             r.kind = *k;
           }),
       Member("title", "", "for the report", &R::title),

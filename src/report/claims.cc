@@ -82,11 +82,11 @@ std::vector<Claim> Claims(const Results& results) {
         gaps += (gaps.empty() ? "" : ", ") + std::string("n = ") + std::to_string(s.sines) + ": " +
                 Signed(s.gap_cm, 1) + " cm";
       }
-      // a hill climber's pair: the GA run its budget came from
+      using optimise::Algorithm;
       for (const records::OptimiserRun& r : opt->runs) {
-        if (!r.budget) continue;
+        if (r.algorithm != Algorithm::kHillClimb) continue;
         for (const records::OptimiserRun& g : opt->runs) {
-          if (!g.budget && g.sines == r.sines && g.seed == r.seed) {
+          if (g.algorithm == Algorithm::kGa && g.sines == r.sines && g.seed == r.seed) {
             ++pairs;
             if (g.best_cm > r.best_cm) ++better;
           }

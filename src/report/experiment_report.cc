@@ -70,14 +70,14 @@ void Optimisers(Document& d, const records::OptimisersResult& j) {
   std::vector<std::vector<std::string>> runs;
   for (const records::OptimiserRun& r : j.runs) {
     std::string local = "";
-    if (r.budget) {
+    if (r.algorithm == optimise::Algorithm::kHillClimb) {
       const auto& l = r.first_local_maximum;
       local = !l ? "none within budget"
                  : Fmt(l->best_cm, 1) + " cm at " + std::to_string(l->simulations) + " sims";
     }
-    runs.push_back({r.id, r.algorithm, std::to_string(r.sines), std::to_string(r.seed), r.reason,
-                    std::to_string(r.generations), std::to_string(r.simulations), Fmt(r.best_cm, 2),
-                    local});
+    runs.push_back({r.id, optimise::kAlgorithmNames(r.algorithm), std::to_string(r.sines),
+                    std::to_string(r.seed), r.reason, std::to_string(r.generations),
+                    std::to_string(r.simulations), Fmt(r.best_cm, 2), local});
   }
   d.Heading(3, "Every run");
   d.Table({"run", "algorithm", "sines", "seed", "stopped", "generations / steps", "simulations",
@@ -94,7 +94,7 @@ void Optimisers(Document& d, const records::OptimisersResult& j) {
     for (const records::OptimiserRun& r : j.runs) {
       if (r.sines != n) continue;
       io::PlotSeries ser;
-      const bool ga = !r.budget;  // a hill climber is given its GA run's budget
+      const bool ga = r.algorithm == optimise::Algorithm::kGa;
       ser.label = (ga ? "GA seed " : "HC seed ") + std::to_string(r.seed);
       static const char* kGa[] = {"#1f77b4", "#2ca02c", "#9467bd"};
       static const char* kHc[] = {"#d62728", "#ff7f0e", "#8c564b"};
@@ -405,7 +405,8 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       "the claim does not hold here; not run — the experiment is not in this directory.");
 
   // one section per experiment, the kinds in the paper's order
-  for (const auto& [kind, kind_name] : experiment::kKindNames) {
+  for (size_t k = 0; k < experiment::kKindNames.size(); ++k) {
+    const auto kind = static_cast<experiment::Kind>(k);
     for (const auto& [name, j] : results) {
       if (j.kind != kind) continue;
       d.Heading(2, j.title + " — `" + name + "`");

@@ -48,6 +48,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tetrabot/common/names.h"
+
 namespace tetrabot::experiment {
 
 inline constexpr const char* kExperimentFormat = "tetrabot-experiment";
@@ -55,18 +57,10 @@ inline constexpr int kExperimentFormatVersion = 1;
 
 // What an experiment does: each kind is one file of src/experiment/.
 enum class Kind { kOptimisers, kBestGait, kPrototypeGait, kSurfaces, kRobot };
-// Every kind and its name in experiment and result files.
-inline constexpr std::pair<Kind, const char*> kKindNames[] = {
-    {Kind::kOptimisers, "optimisers"},
-    {Kind::kBestGait, "best-gait"},
-    {Kind::kPrototypeGait, "prototype-gait"},
-    {Kind::kSurfaces, "surfaces"},
-    {Kind::kRobot, "robot"}};
-const char* ToString(Kind k);
-// The kind of a name; std::nullopt for a name no kind has.
-std::optional<Kind> ParseKind(const std::string& name);
-// "optimisers, best-gait, ...", for messages.
-std::string KindNames();
+// Each kind's name in experiment and result files, in the enum's order.
+inline constexpr NameTable<Kind, 5> kKindNames{
+    {"optimisers", "best-gait", "prototype-gait", "surfaces", "robot"}};
+inline const char* ToString(Kind k) { return kKindNames(k); }
 
 // A controller an experiment uses.
 struct ControllerRef {

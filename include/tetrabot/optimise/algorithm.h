@@ -14,7 +14,7 @@
 
 #include "tetrabot/optimise/config.h"
 #include "tetrabot/optimise/evaluator.h"
-#include "tetrabot/optimise/names.h"
+#include "tetrabot/common/names.h"
 #include "tetrabot/optimise/rng.h"
 
 namespace tetrabot::optimise {

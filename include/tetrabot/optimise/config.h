@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "tetrabot/optimise/names.h"
+#include "tetrabot/common/names.h"
 
 namespace tetrabot::optimise {
 

@@ -14,6 +14,7 @@
 #include "tetrabot/analysis/resonance.h"
 #include "tetrabot/experiment/experiment.h"
 #include "tetrabot/io/record.h"
+#include "tetrabot/optimise/config.h"
 #include "tetrabot/records/analysis.h"
 #include "tetrabot/sim/episode.h"
 
@@ -52,7 +53,7 @@ struct BestCurve {  // best fitness against simulations, where it changes
 };
 struct OptimiserRun {
   std::string id;         // e.g. ga-n2-s1
-  std::string algorithm;  // the evolve config's name of the algorithm
+  optimise::Algorithm algorithm = optimise::Algorithm::kGa;
   int sines = 0;
   long long seed = 0;
   std::string reason;  // why the run stopped

@@ -1,5 +1,5 @@
-// One table of names per enum of the optimiser (algorithm, stop reason,
-// mutation kind, ...): the spellings that config files, checkpoints, result
+// One table of names per enum (algorithm, stop reason, experiment kind,
+// episode status, ...): the spellings that config files, checkpoints, result
 // files and the command line use, so that each is written once. An enum's
 // values are 0, 1, ..., N - 1, in the order of its table.
 #pragma once
@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-namespace tetrabot::optimise {
+namespace tetrabot {
 
 template <class E, std::size_t N>
 struct NameTable {
@@ -37,4 +37,4 @@ struct NameTable {
   static constexpr std::size_t size() { return N; }
 };
 
-}  // namespace tetrabot::optimise
+}  // namespace tetrabot
