@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <sstream>
 
 #include "report_parts.h"
@@ -139,7 +140,7 @@ Document RunReport(const std::string& dir) {
         const auto g = [&](int p) { return best.genome[control::GeneIndex(n, i, t, p)]; };
         terms.push_back({std::to_string(i), std::to_string(t), Fmt(g(control::kOffset), 3),
                          Fmt(g(control::kAmplitude), 3),
-                         Fmt(g(control::kFrequency) / (2 * 3.14159265358979323846), 3),
+                         Fmt(g(control::kFrequency) / (2 * std::numbers::pi), 3),
                          Fmt(g(control::kPhase), 3)});
       }
     }
