@@ -14,20 +14,13 @@
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/svg.h"
+#include "tetrabot/model/paper.h"
 #include "tetrabot/model/spec_io.h"
 
 namespace tetrabot::cli {
 namespace {
 
 using nlohmann::ordered_json;
-
-constexpr double kMaxDuration = 300.0;  // s; every step is recorded (about 0.4 kB each)
-
-struct Row {
-  std::string label;  // the controller argument, or "not moving"
-  int sines = 0;      // superimposed sines per motor; 0 for the robot at rest
-  analysis::PowerResult r;
-};
 
 ordered_json Number(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
 
@@ -50,47 +43,21 @@ std::string CsvNumber(double x) { return std::isfinite(x) ? std::to_string(x) : 
 int Power(const Common& c, const std::vector<std::string>& controllers, double duration) {
   // ---- every input checked before anything is simulated or written
   CheckOut(c.out);
-  if (!(duration > 0 && duration <= kMaxDuration)) {
-    char buf[120];
-    std::snprintf(buf, sizeof buf, "--duration: %g is out of range, allowed (0, %g] s", duration,
-                  kMaxDuration);
-    throw io::InputError(buf);
-  }
-  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
-  std::vector<std::pair<std::string, control::Controller>> inputs;
-  for (const std::string& arg : controllers) {
-    inputs.emplace_back(arg, control::ResolveController(arg));
-  }
-  inputs.emplace_back("not moving", control::ZeroController(1));
-
   analysis::PowerOptions o;
   o.duration = duration;
-  std::vector<Row> rows;
-  bool all_healthy = true;
-  for (size_t k = 0; k < inputs.size(); ++k) {
-    const bool rest = k + 1 == inputs.size();
-    Row row{inputs[k].first, rest ? 0 : inputs[k].second.sines_per_motor,
-            analysis::AnalyzePower(m, inputs[k].second, o)};
-    all_healthy = all_healthy && row.r.healthy;
-    rows.push_back(std::move(row));
+  analysis::CheckPowerOptions(o);
+  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
+  std::vector<analysis::PowerInput> inputs;
+  for (const std::string& arg : controllers) {
+    inputs.push_back({arg, control::ResolveController(arg)});
   }
+
+  const analysis::PowerComparison cmp = analysis::ComparePower(m, inputs, o);
+  const std::vector<analysis::PowerRow>& rows = cmp.rows;
   const model::PowerSpec& p = m.spec.power;
-  const double energy_wh = analysis::BatteryEnergyWh(p);
-  const double paper_life_h = analysis::BatteryLifeHours(energy_wh, analysis::kPaperAveragePowerW);
-  const double rest_life_h = analysis::BatteryLifeHours(energy_wh, p.standing_power);
-  double gait_sum = 0, gait_mean = 0;
-  int gaits = 0;
-  for (size_t k = 0; k + 1 < rows.size(); ++k) {
-    if (!rows[k].r.healthy) continue;
-    gait_sum += rows[k].r.mean_power_w;
-    ++gaits;
-  }
-  if (gaits > 0) gait_mean = gait_sum / gaits;
-  double paper_gaits = 0, paper_all = 0;
-  for (const auto& t : analysis::kPaperTableIII) {
-    paper_all += t.power_w / analysis::kPaperTableIII.size();
-    if (t.sines > 0) paper_gaits += t.power_w / (analysis::kPaperTableIII.size() - 1);
-  }
+  const double energy_wh = cmp.battery_energy_wh;
+  const int gaits = cmp.healthy_gaits;
+  const double gait_mean = cmp.gait_mean_power_w;
 
   if (c.json) {
     ordered_json j;
@@ -104,8 +71,8 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
                   {"gear_efficiency", p.gear_efficiency},
                   {"regeneration", false}};
     ordered_json a = ordered_json::array();
-    for (const Row& row : rows) {
-      const analysis::PowerResult& r = row.r;
+    for (const analysis::PowerRow& row : rows) {
+      const analysis::PowerResult& r = row.result;
       ordered_json x;
       x["controller"] = row.label;
       x["sines_per_motor"] = row.sines;
@@ -134,26 +101,25 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
                     {"pack_voltage_v", p.battery_voltage},
                     {"pack_capacity_mah", p.battery_capacity},
                     {"energy_wh", energy_wh},
-                    {"life_at_paper_average_h", Number(paper_life_h)},
-                    {"life_at_standing_power_h", Number(rest_life_h)},
+                    {"life_at_paper_average_h", Number(cmp.life_at_paper_average_h)},
+                    {"life_at_standing_power_h", Number(cmp.life_at_standing_power_h)},
                     {"life_at_simulated_gait_mean_h",
-                     gaits > 0 ? Number(analysis::BatteryLifeHours(energy_wh, gait_mean))
-                               : ordered_json(nullptr)}};
+                     gaits > 0 ? Number(cmp.life_at_gait_mean_h) : ordered_json(nullptr)}};
     ordered_json paper = ordered_json::array();
-    for (const auto& t : analysis::kPaperTableIII) {
+    for (const auto& t : paper::kTableIII) {
       paper.push_back({{"gait", t.gait}, {"sines", t.sines}, {"power_w", t.power_w}});
     }
     j["paper"] = {{"table_iii", paper},
-                  {"average_power_w", analysis::kPaperAveragePowerW},
-                  {"claimed_battery_life_h", analysis::kPaperClaimedBatteryLifeH},
-                  {"mean_of_gaits_w", paper_gaits},
-                  {"mean_of_all_rows_w", paper_all}};
+                  {"average_power_w", paper::kAveragePowerW},
+                  {"claimed_battery_life_h", paper::kBatteryLifeH},
+                  {"mean_of_gaits_w", cmp.paper.gaits_w},
+                  {"mean_of_all_rows_w", cmp.paper.all_rows_w}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf(
         "electrical power of servos and electronics (robot %s): %.1f s from rest, start-up "
         "included, sampled every step (%.0f Hz)\n",
-        m.spec.name.c_str(), duration, rows.front().r.sample_rate_hz);
+        m.spec.name.c_str(), duration, rows.front().result.sample_rate_hz);
     std::printf(
         "motor model: P = I^2 R + k_t I omega_m >= 0 per servo (no regeneration), "
         "k_t %g N*m/A, R %g ohm,\n  gear 1:%g at efficiency %g, supply %g V; standing "
@@ -165,8 +131,8 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
                 "battery");
     std::printf("  %-22s %5s %8s %31s %8s %9s %8s %8s %8s %8s\n", "", "(1)", "(W)", "(W)", "(W)",
                 "(m)", "(m/min)", "(1)", "(1)", "(h)");
-    for (const Row& row : rows) {
-      const analysis::PowerResult& r = row.r;
+    for (const analysis::PowerRow& row : rows) {
+      const analysis::PowerResult& r = row.result;
       std::string each;
       for (int i = 0; i < model::kMotors; ++i) {
         each += (i ? " / " : "") + Fixed(r.motor_mean_power_w[i], 3);
@@ -181,38 +147,38 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
         "  (CoT: cost of transport, energy / (distance * weight %.2f N), with and without "
         "the standing power;\n   inf: travels less than %.0f mm. For scale: Honda ASIMO "
         "about 3.2, human walking about 0.2, Collins et al., Science 2005)\n",
-        rows.front().r.weight_n, analysis::kMinTravel * 1e3);
-    for (const Row& row : rows) {
-      if (row.r.voltage_limited_fraction > 0) {
+        rows.front().result.weight_n, analysis::kMinTravel * 1e3);
+    for (const analysis::PowerRow& row : rows) {
+      if (row.result.voltage_limited_fraction > 0) {
         std::printf(
             "  %s: a motor needs more than the %g V supply in %.1f %% of the samples "
             "(the servo model does not limit it)\n",
-            row.label.c_str(), p.supply_voltage, 100 * row.r.voltage_limited_fraction);
+            row.label.c_str(), p.supply_voltage, 100 * row.result.voltage_limited_fraction);
       }
     }
     std::printf(
         "\nthe paper, Table III (prototype, measured current and voltage, 1 kHz, average "
         "over 20 s from rest):\n");
     std::printf("  %-12s %5s %8s\n", "gait", "sines", "(W)");
-    for (const auto& t : analysis::kPaperTableIII) {
+    for (const auto& t : paper::kTableIII) {
       std::printf("  %-12s %5d %8.2f\n", t.gait, t.sines, t.power_w);
     }
     std::printf(
         "  'average 3.00 W for all measurements': the three gaits average %.2f W, all "
         "four rows %.2f W\n",
-        paper_gaits, paper_all);
+        cmp.paper.gaits_w, cmp.paper.all_rows_w);
     std::printf("  simulated here: the gaits average %s W, at rest %.2f W\n",
-                gaits > 0 ? Fixed(gait_mean, 2).c_str() : "-", rows.back().r.mean_power_w);
+                gaits > 0 ? Fixed(gait_mean, 2).c_str() : "-", rows.back().result.mean_power_w);
     std::printf(
         "\nbattery: %d packs x %g V x %g mAh = %.1f W*h (in series or in parallel, the "
         "same energy)\n",
         p.battery_packs, p.battery_voltage, p.battery_capacity, energy_wh);
-    std::printf("  at the paper's 3.00 W average: %.1f h; the paper claims %.0f h\n", paper_life_h,
-                analysis::kPaperClaimedBatteryLifeH);
-    std::printf("  at rest (%.2f W): %.1f h\n", p.standing_power, rest_life_h);
+    std::printf("  at the paper's 3.00 W average: %.1f h; the paper claims %.0f h\n",
+                cmp.life_at_paper_average_h, paper::kBatteryLifeH);
+    std::printf("  at rest (%.2f W): %.1f h\n", p.standing_power, cmp.life_at_standing_power_h);
     if (gaits > 0) {
       std::printf("  at the simulated gaits' average (%.2f W): %.1f h\n", gait_mean,
-                  analysis::BatteryLifeHours(energy_wh, gait_mean));
+                  cmp.life_at_gait_mean_h);
     }
   }
 
@@ -221,8 +187,8 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
         "controller,sines_per_motor,healthy,mean_power_w,motor0_w,motor1_w,motor2_w,motor3_w,"
         "peak_power_w,mechanical_power_w,energy_j,distance_m,speed_m_per_min,cost_of_transport,"
         "motor_cost_of_transport,battery_life_h\n";
-    for (const Row& row : rows) {
-      const analysis::PowerResult& r = row.r;
+    for (const analysis::PowerRow& row : rows) {
+      const analysis::PowerResult& r = row.result;
       csv += CsvText(row.label) + "," + std::to_string(row.sines) + "," + (r.healthy ? "1" : "0") +
              "," + CsvNumber(r.mean_power_w);
       for (double w : r.motor_mean_power_w) csv += "," + CsvNumber(w);
@@ -231,37 +197,37 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
              CsvNumber(r.speed_m_min) + "," + CsvNumber(r.cost_of_transport) + "," +
              CsvNumber(r.motor_cost_of_transport) + "," + CsvNumber(r.battery_life_h) + "\n";
     }
-    for (const auto& t : analysis::kPaperTableIII) {
+    for (const auto& t : paper::kTableIII) {
       csv += std::string("paper gait ") + t.gait + "," + std::to_string(t.sines) + ",," +
              CsvNumber(t.power_w) + ",,,,,,,,,,,,\n";
     }
     WriteOut(c.out, "power.csv", csv);
 
     std::string series = "controller,t_s,power_w\n";
-    for (const Row& row : rows) {
-      for (size_t k = 0; k < row.r.window_t.size(); ++k) {
-        series += CsvText(row.label) + "," + std::to_string(row.r.window_t[k]) + "," +
-                  std::to_string(row.r.window_power_w[k]) + "\n";
+    for (const analysis::PowerRow& row : rows) {
+      for (size_t k = 0; k < row.result.window_t.size(); ++k) {
+        series += CsvText(row.label) + "," + std::to_string(row.result.window_t[k]) + "," +
+                  std::to_string(row.result.window_power_w[k]) + "\n";
       }
     }
     WriteOut(c.out, "power_series.csv", series);
 
     io::Plot plot;
-    plot.title = "Electrical power from rest (" + Fixed(rows.front().r.window_s, 2) +
+    plot.title = "Electrical power from rest (" + Fixed(rows.front().result.window_s, 2) +
                  " s means); paper, Table III: 2.86-3.11 W moving, 0.77 W at rest";
     plot.x_label = "time (s)";
     plot.y_label = "power (W)";
-    for (const Row& row : rows) {
-      plot.series.push_back({row.label + " (mean " + Fixed(row.r.mean_power_w, 2) + " W)",
-                             row.r.window_t, row.r.window_power_w});
+    for (const analysis::PowerRow& row : rows) {
+      plot.series.push_back({row.label + " (mean " + Fixed(row.result.mean_power_w, 2) + " W)",
+                             row.result.window_t, row.result.window_power_w});
     }
     plot.series.push_back({"paper: average 3.00 W",
                            {0.0, duration},
-                           {analysis::kPaperAveragePowerW, analysis::kPaperAveragePowerW},
+                           {paper::kAveragePowerW, paper::kAveragePowerW},
                            "#7f7f7f"});
     WriteOut(c.out, "power.svg", io::ToSvg(plot));
   }
-  return all_healthy ? kExitOk : kExitUnhealthy;
+  return cmp.all_healthy ? kExitOk : kExitUnhealthy;
 }
 
 }  // namespace
@@ -269,7 +235,7 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
 void AddAnalyzePower(CLI::App* analyze, Action& action) {
   auto pc = std::make_shared<Common>();
   auto pctrl = std::make_shared<std::vector<std::string>>();
-  auto pdur = std::make_shared<double>(20.0);
+  auto pdur = std::make_shared<double>(analysis::PowerOptions{}.duration);
   CLI::App* power = analyze->add_subcommand(
       "power", "electrical power, battery life and cost of transport (paper III.C, Table III)");
   AddCommon(power, *pc);

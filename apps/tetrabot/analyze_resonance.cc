@@ -28,7 +28,7 @@ constexpr int kMaxSweepPoints = 2000;
 struct ResonanceArgs {
   Common common;
   std::string controller;
-  double duration = 7.5;
+  double duration = analysis::DriveOptions{}.duration;
   double sweep_min = 0.5;
   double sweep_max = 8.0;
   double sweep_step = 0.1;

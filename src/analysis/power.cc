@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
+#include "tetrabot/io/error.h"
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::analysis {
@@ -27,6 +29,15 @@ double BatteryEnergyWh(const model::PowerSpec& spec) {
 
 double BatteryLifeHours(double energy_wh, double mean_power_w) {
   return mean_power_w > 0 ? energy_wh / mean_power_w : std::numeric_limits<double>::infinity();
+}
+
+void CheckPowerOptions(const PowerOptions& options) {
+  if (!(options.duration > 0 && options.duration <= kMaxPowerDuration)) {
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "--duration: %g is out of range, allowed (0, %g] s",
+                  options.duration, kMaxPowerDuration);
+    throw io::InputError(buf);
+  }
 }
 
 PowerResult AnalyzePower(const model::Model& model, const control::Controller& controller,
@@ -101,6 +112,44 @@ PowerResult AnalyzePower(const model::Model& model, const control::Controller& c
   r.battery_energy_wh = BatteryEnergyWh(spec);
   r.battery_life_h = BatteryLifeHours(r.battery_energy_wh, r.mean_power_w);
   return r;
+}
+
+// ---------------------------------------------------------------- against Table III
+
+PaperPowerMeans PaperTableIIIMeans() {
+  // summed term by term in the table's order, as the CLI always printed them
+  PaperPowerMeans m;
+  for (const paper::PowerRow& t : paper::kTableIII) {
+    m.all_rows_w += t.power_w / paper::kTableIII.size();
+    if (t.sines > 0) m.gaits_w += t.power_w / (paper::kTableIII.size() - 1);
+  }
+  return m;
+}
+
+PowerComparison ComparePower(const model::Model& model, const std::vector<PowerInput>& inputs,
+                             const PowerOptions& options) {
+  PowerComparison c;
+  for (const PowerInput& in : inputs) {
+    c.rows.push_back(
+        {in.label, in.controller.sines_per_motor, AnalyzePower(model, in.controller, options)});
+  }
+  c.rows.push_back({"not moving", 0, AnalyzePower(model, control::ZeroController(1), options)});
+  double gait_sum = 0;
+  for (size_t k = 0; k < c.rows.size(); ++k) {
+    const PowerResult& r = c.rows[k].result;
+    c.all_healthy = c.all_healthy && r.healthy;
+    if (k + 1 == c.rows.size() || !r.healthy) continue;  // the rest row is no gait
+    gait_sum += r.mean_power_w;
+    ++c.healthy_gaits;
+  }
+  if (c.healthy_gaits > 0) c.gait_mean_power_w = gait_sum / c.healthy_gaits;
+  const model::PowerSpec& p = model.spec.power;
+  c.battery_energy_wh = BatteryEnergyWh(p);
+  c.life_at_paper_average_h = BatteryLifeHours(c.battery_energy_wh, paper::kAveragePowerW);
+  c.life_at_standing_power_h = BatteryLifeHours(c.battery_energy_wh, p.standing_power);
+  c.life_at_gait_mean_h = BatteryLifeHours(c.battery_energy_wh, c.gait_mean_power_w);
+  c.paper = PaperTableIIIMeans();
+  return c;
 }
 
 }  // namespace tetrabot::analysis

@@ -5,8 +5,10 @@
 
 #include <cmath>
 
+#include "../input_error.h"
 #include "tetrabot/analysis/power.h"
 #include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/error.h"
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::analysis {
@@ -70,8 +72,8 @@ TEST(MotorPower, DiskAtRestDrawsNothingAndPowerIsNeverNegative) {
 TEST(Battery, ThePapersPacksAtThreeWattsLastTwentyTwoHours) {
   const model::PowerSpec s;  // two 15 V, 2200 mAh packs (II.E)
   EXPECT_DOUBLE_EQ(BatteryEnergyWh(s), 66.0);
-  EXPECT_NEAR(BatteryLifeHours(BatteryEnergyWh(s), kPaperAveragePowerW), 22.0, 1e-12);
-  EXPECT_NEAR(BatteryLifeHours(66.0, 3.00), kPaperClaimedBatteryLifeH, 1e-12);
+  EXPECT_NEAR(BatteryLifeHours(BatteryEnergyWh(s), paper::kAveragePowerW), 22.0, 1e-12);
+  EXPECT_NEAR(BatteryLifeHours(66.0, 3.00), paper::kBatteryLifeH, 1e-12);
   EXPECT_TRUE(std::isinf(BatteryLifeHours(66.0, 0.0)));
 }
 
@@ -148,6 +150,61 @@ TEST(AnalyzePower, DemoOverTwentySecondsCostsMoreThanStandingAndMoves) {
   EXPECT_NEAR(sum / 40, r.mean_power_w, 1e-9);
   EXPECT_NEAR(r.window_t.front(), 0.25, 1e-12);
   EXPECT_NEAR(r.window_t.back(), 19.75, 1e-9);
+}
+
+TEST(PaperTableIII, MeansOfTheGaitsAndOfAllRows) {
+  const PaperPowerMeans m = PaperTableIIIMeans();
+  EXPECT_NEAR(m.gaits_w, (3.06 + 2.86 + 3.11) / 3, 1e-12);            // 3.01
+  EXPECT_NEAR(m.all_rows_w, (3.06 + 2.86 + 3.11 + 0.77) / 4, 1e-12);  // 2.45
+  // neither is the paper's "3.00 W averaged for all measurements" exactly
+  EXPECT_GT(std::abs(m.gaits_w - paper::kAveragePowerW), 0.005);
+  EXPECT_GT(std::abs(m.all_rows_w - paper::kAveragePowerW), 0.5);
+}
+
+TEST(CheckPowerOptions, DurationOutOfRangeNamesTheOptionAndTheRange) {
+  PowerOptions o;
+  EXPECT_NO_THROW(CheckPowerOptions(o));
+  o.duration = kMaxPowerDuration;
+  EXPECT_NO_THROW(CheckPowerOptions(o));
+  for (double d : {0.0, -1.0, 300.5, std::nan("")}) {
+    o.duration = d;
+    EXPECT_THROW(CheckPowerOptions(o), io::InputError) << d;
+  }
+  o.duration = 0;
+  EXPECT_EQ(testing::ErrorOf([&] { CheckPowerOptions(o); }),
+            "--duration: 0 is out of range, allowed (0, 300] s");
+}
+
+TEST(ComparePower, RowsInOrderThenTheRobotAtRestAndTheGaitMean) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  PowerOptions o;
+  o.duration = 2.0;
+  const control::Controller demo = control::ResolveController("demo");
+  const PowerComparison c = ComparePower(m, {{"a", demo}, {"b", demo}}, o);
+  ASSERT_EQ(c.rows.size(), 3u);
+  EXPECT_EQ(c.rows[0].label, "a");
+  EXPECT_EQ(c.rows[1].label, "b");
+  EXPECT_EQ(c.rows[2].label, "not moving");
+  EXPECT_EQ(c.rows[0].sines, demo.sines_per_motor);
+  EXPECT_EQ(c.rows[2].sines, 0);
+  EXPECT_TRUE(c.all_healthy);
+  EXPECT_EQ(c.healthy_gaits, 2);
+  // the same controller twice: the same result, bit for bit, and so the mean
+  EXPECT_EQ(c.rows[0].result.mean_power_w, c.rows[1].result.mean_power_w);
+  EXPECT_NEAR(c.gait_mean_power_w, c.rows[0].result.mean_power_w, 1e-12);
+  EXPECT_GT(c.gait_mean_power_w, c.rows[2].result.mean_power_w);
+  // at rest only the electronics draw
+  EXPECT_DOUBLE_EQ(c.rows[2].result.mean_power_w, m.spec.power.standing_power);
+  EXPECT_DOUBLE_EQ(c.battery_energy_wh, 66.0);
+  EXPECT_NEAR(c.life_at_paper_average_h, paper::kBatteryLifeH, 1e-12);
+  EXPECT_NEAR(c.life_at_standing_power_h, 66.0 / 0.77, 1e-9);
+  EXPECT_NEAR(c.life_at_gait_mean_h, 66.0 / c.gait_mean_power_w, 1e-9);
+  EXPECT_EQ(c.paper.gaits_w, PaperTableIIIMeans().gaits_w);
+  // no controllers: only the rest row, and no gait mean
+  const PowerComparison rest = ComparePower(m, {}, o);
+  ASSERT_EQ(rest.rows.size(), 1u);
+  EXPECT_EQ(rest.healthy_gaits, 0);
+  EXPECT_EQ(rest.gait_mean_power_w, 0.0);
 }
 
 }  // namespace

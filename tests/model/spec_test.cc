@@ -4,6 +4,7 @@
 
 #include "../input_error.h"
 #include "tetrabot/io/error.h"
+#include "tetrabot/model/paper.h"
 #include "tetrabot/model/spec_io.h"
 
 namespace tetrabot::model {
@@ -29,6 +30,26 @@ TEST(RobotSpec, DefaultsAreThePapersTables) {
   EXPECT_DOUBLE_EQ(s.contact.mu, 5.0);           // Table I
   EXPECT_DOUBLE_EQ(s.contact.mu2, 5.0);          // Table I
   EXPECT_NO_THROW(Validate(s, "default"));
+}
+
+TEST(RobotSpec, ContactAndPowerDefaultsComeFromThePaper) {
+  const RobotSpec s;
+  // Table I's soft CFM 0.1 with ODE's default ERP 0.2, read at dt = 1 ms, as
+  // the engine-neutral stiffness and damping the spec takes:
+  // kp = ERP / (CFM dt), kd = (1 - ERP) / CFM
+  EXPECT_NEAR(s.contact.stiffness,
+              paper::kOdeDefaultErp / (paper::kContactSoftCfm * paper::kContactReferenceDtS), 1e-9);
+  EXPECT_NEAR(s.contact.damping, (1 - paper::kOdeDefaultErp) / paper::kContactSoftCfm, 1e-12);
+  EXPECT_DOUBLE_EQ(s.simulation.dt, paper::kContactReferenceDtS);
+  // Table III and II.E
+  EXPECT_DOUBLE_EQ(s.power.standing_power, 0.77);
+  EXPECT_EQ(s.power.battery_packs, 2);
+  EXPECT_DOUBLE_EQ(s.power.battery_voltage, 15.0);
+  EXPECT_DOUBLE_EQ(s.power.battery_capacity, 2200.0);
+  // the packs at the paper's 3.00 W average last its 22 h
+  EXPECT_NEAR(s.power.battery_packs * s.power.battery_voltage * s.power.battery_capacity * 1e-3 /
+                  paper::kAveragePowerW,
+              paper::kBatteryLifeH, 1e-12);
 }
 
 TEST(RobotSpec, YamlRoundTripIsExact) {
@@ -60,7 +81,8 @@ TEST(RobotSpec, EveryFieldLineCarriesUnitAndSource) {
 
 TEST(RobotSpec, ExtendsDefaultChangesOnlyGivenFields) {
   const RobotSpec s = ParseRobotSpec(
-      "format: tetrabot-robot\nversion: 1\nextends: default\nspring:\n  stiffness: 400\n", "x.yaml");
+      "format: tetrabot-robot\nversion: 1\nextends: default\nspring:\n  stiffness: 400\n",
+      "x.yaml");
   EXPECT_EQ(s.spring.stiffness, 400.0);
   EXPECT_EQ(s.frame.mass, RobotSpec{}.frame.mass);
 }
@@ -139,11 +161,13 @@ TEST(RobotSpec, UnknownFieldIsAnError) {
 }
 
 TEST(RobotSpec, FormatAndVersionAreChecked) {
-  EXPECT_NE(ErrorOf([&] { ParseRobotSpec("format: other\nversion: 1\n", "f.yaml"); })
-                .find("field 'format'"),
+  EXPECT_NE(ErrorOf([&] {
+              ParseRobotSpec("format: other\nversion: 1\n", "f.yaml");
+            }).find("field 'format'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ParseRobotSpec("format: tetrabot-robot\nversion: 2\n", "f.yaml"); })
-                .find("field 'version'"),
+  EXPECT_NE(ErrorOf([&] {
+              ParseRobotSpec("format: tetrabot-robot\nversion: 2\n", "f.yaml");
+            }).find("field 'version'"),
             std::string::npos);
 }
 

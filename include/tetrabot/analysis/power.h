@@ -26,6 +26,7 @@
 
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/model/paper.h"
 
 namespace tetrabot::analysis {
 
@@ -85,24 +86,66 @@ struct PowerResult {
 };
 
 struct PowerOptions {
-  double duration = 20.0;  // s, the paper's averaging period (III.C)
-  double window = 0.5;     // s, averaging window of the figure's series (over a few gait cycles)
+  double duration = paper::kPowerAveragingS;  // s, the paper's averaging period (III.C)
+  double window = 0.5;  // s, averaging window of the figure's series (over a few gait cycles)
 };
 
+// The longest episode the power analysis takes (s): every step is recorded
+// (about 0.4 kB each).
+inline constexpr double kMaxPowerDuration = 300.0;
+
+// Throws io::InputError ("--duration: 0 is out of range, allowed (0, 300] s",
+// the option named as the CLI spells it) unless 0 < duration <=
+// kMaxPowerDuration. Call it before anything is simulated.
+void CheckPowerOptions(const PowerOptions& options);
+
 // Runs the controller from rest (after the usual settling, motors at 0) and
-// integrates the electrical power over every time step.
+// integrates the electrical power over every time step. Throws what
+// sim::RunEpisode throws (std::invalid_argument for a genome that does not
+// match its sines_per_motor); an episode that diverges is data (healthy
+// false, reason), never an exception.
 PowerResult AnalyzePower(const model::Model& model, const control::Controller& controller,
                          const PowerOptions& options = {});
 
-// The paper's Table III (W, average over 20 s).
-struct PaperPowerRow {
-  const char* gait;
-  int sines;
-  double power_w;
+// ---------------------------------------------------------------- against Table III
+
+// The paper's Table III averaged two ways (W): the three gaits, and all four
+// rows with the robot at rest. The paper's "average 3.00 W for all
+// measurements" is neither exactly (3.01 and 2.45).
+struct PaperPowerMeans {
+  double gaits_w = 0;     // W, mean of the rows with sines > 0
+  double all_rows_w = 0;  // W, mean of every row
 };
-inline constexpr std::array<PaperPowerRow, 4> kPaperTableIII{
-    {{"1", 10, 3.06}, {"2", 1, 2.86}, {"3", 25, 3.11}, {"not moving", 0, 0.77}}};
-inline constexpr double kPaperAveragePowerW = 3.00;      // III.C, "averaged for all measurements"
-inline constexpr double kPaperClaimedBatteryLifeH = 22;  // III.C
+PaperPowerMeans PaperTableIIIMeans();
+
+// One controller to compare.
+struct PowerInput {
+  std::string label;               // how the output names it (the CLI: the argument)
+  control::Controller controller;  // run from rest
+};
+
+struct PowerRow {
+  std::string label;  // the input's label, or "not moving" for the robot at rest
+  int sines = 0;      // 1, superimposed sines per motor; 0 for the robot at rest
+  PowerResult result;
+};
+
+// Controllers beside the robot at rest and the paper's Table III.
+struct PowerComparison {
+  std::vector<PowerRow> rows;          // the inputs in order, then "not moving" (a zero controller)
+  bool all_healthy = true;             // every row's episode healthy
+  double battery_energy_wh = 0;        // W*h, BatteryEnergyWh of the spec
+  double life_at_paper_average_h = 0;  // h, at paper::kAveragePowerW
+  double life_at_standing_power_h = 0;  // h, at the spec's standing power (inf at 0 W)
+  int healthy_gaits = 0;                // 1, healthy rows other than the rest row
+  double gait_mean_power_w = 0;         // W, their mean; 0 when there are none
+  double life_at_gait_mean_h = 0;       // h, at gait_mean_power_w; meaningless without gaits
+  PaperPowerMeans paper;                // Table III's means
+};
+
+// AnalyzePower of each input, then of the robot at rest (ZeroController(1)).
+// Throws what AnalyzePower throws; does not call CheckPowerOptions.
+PowerComparison ComparePower(const model::Model& model, const std::vector<PowerInput>& inputs,
+                             const PowerOptions& options = {});
 
 }  // namespace tetrabot::analysis

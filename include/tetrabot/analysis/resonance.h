@@ -31,6 +31,7 @@
 #include "tetrabot/analysis/spectrum.h"
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/model/paper.h"
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::analysis {
@@ -104,10 +105,10 @@ struct MotorResonance {
 };
 
 struct DriveOptions {
-  double duration = 7.5;     // s, the controller's episode (the paper's, II.C)
-  double transient = 2.0;    // s, left out of every spectrum and amplitude
-  double fmin = 0.2;         // Hz, where peaks are searched
-  double fmax = 40.0;        // Hz
+  double duration = paper::kEpisodeDurationS;  // s, the controller's episode (the paper's, II.C)
+  double transient = 2.0;                      // s, left out of every spectrum and amplitude
+  double fmin = 0.2;                           // Hz, where peaks are searched
+  double fmax = 40.0;                          // Hz
   bool frame_fixed = false;  // hold the frame (for tests); the robot stands on the ground otherwise
 };
 
@@ -143,9 +144,9 @@ struct SweepOptions {
   double step_hz = 0.1;
   double amplitude = 1.0;  // rad, B
   double offset = 0.8;     // rad, A: far from 0, so the spring drive is first order
-  double duration = 7.5;   // s, each episode (the paper's)
-  double transient = 2.0;  // s, left out of the amplitudes and spectra
-  int threads = 0;         // 0: every core. The results do not depend on it.
+  double duration = paper::kEpisodeDurationS;  // s, each episode (the paper's, II.C)
+  double transient = 2.0;                      // s, left out of the amplitudes and spectra
+  int threads = 0;                             // 0: every core. The results do not depend on it.
 };
 
 // min, min + step, ... up to max (inclusive, with a tolerance of 1e-9 step).

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "tetrabot/model/model.h"
+#include "tetrabot/model/paper.h"
 
 namespace tetrabot::analysis {
 
@@ -47,19 +48,19 @@ class RollingModel {
   // sphere carried rigidly with it) from rest to the tipping angle
   double LiftToTip(bool with_sphere) const;
 
-  double tip_angle() const { return tip_angle_; }   // rad: the centroid above the edge
-  double beta() const { return beta_; }             // rad: the centroid's angle above the ground
-  double pivot_to_centroid() const { return r_; }   // m
-  double inertia() const { return inertia_; }       // kg m^2, frame + sphere rotation about the edge
+  double tip_angle() const { return tip_angle_; }  // rad: the centroid above the edge
+  double beta() const { return beta_; }            // rad: the centroid's angle above the ground
+  double pivot_to_centroid() const { return r_; }  // m
+  double inertia() const { return inertia_; }      // kg m^2, frame + sphere rotation about the edge
 
  private:
   Eigen::Vector3d Forces(const RollingState& s) const;  // generalised forces Q
   const model::Model& m_;
   bool ground_;
-  Eigen::Vector3d pivot_;                  // a point of the edge
-  std::vector<Eigen::Vector3d> vertex_;    // vertices relative to the pivot, at rest
-  std::vector<Eigen::Vector3d> mount_;     // mount points relative to the sphere centre, at rest
-  Eigen::Vector3d centroid_;               // relative to the pivot, at rest
+  Eigen::Vector3d pivot_;                // a point of the edge
+  std::vector<Eigen::Vector3d> vertex_;  // vertices relative to the pivot, at rest
+  std::vector<Eigen::Vector3d> mount_;   // mount points relative to the sphere centre, at rest
+  Eigen::Vector3d centroid_;             // relative to the pivot, at rest
   double r_ = 0, beta_ = 0, tip_angle_ = 0, inertia_ = 0;
 };
 
@@ -85,10 +86,10 @@ class ConstrainedRollingModel {
 
  private:
   const model::Model& m_;
-  Eigen::Vector3d pivot_, centroid_;       // world, at rest
-  std::vector<Eigen::Vector3d> vertex_;    // relative to the centroid, at rest
-  std::vector<Eigen::Vector3d> mount_;     // relative to the sphere centre, at rest
-  double inertia_ = 0;                     // frame + sphere rotation about the centroid axis
+  Eigen::Vector3d pivot_, centroid_;     // world, at rest
+  std::vector<Eigen::Vector3d> vertex_;  // relative to the centroid, at rest
+  std::vector<Eigen::Vector3d> mount_;   // relative to the sphere centre, at rest
+  double inertia_ = 0;                   // frame + sphere rotation about the centroid axis
 };
 
 // What the fixed edge must supply while the sphere launched at `speed` in
@@ -97,19 +98,19 @@ class ConstrainedRollingModel {
 // the robot lifts off) and the largest friction coefficient |tangential| /
 // normal while the normal reaction carries at least 10 % of the robot's weight.
 struct EdgeDemand {
-  double min_normal = 0;        // N
-  double max_friction = 0;      // 1
+  double min_normal = 0;    // N
+  double max_friction = 0;  // 1
 };
 struct RollingOptions;
 EdgeDemand EdgeReaction(const model::Model& m, double speed, double psi_rad,
                         const RollingOptions& o);
 
 struct RollingOptions {
-  double dt = 2e-4;            // s, RK4 step
-  double horizon = 1.0;        // s simulated per trial
-  int directions = 36;         // directions of the sphere's initial velocity over the full circle
-  double max_speed = 10.0;     // m/s, the largest speed tried
-  double tolerance = 1e-3;     // m/s, of the bisection
+  double dt = 2e-4;         // s, RK4 step
+  double horizon = 1.0;     // s simulated per trial
+  int directions = 36;      // directions of the sphere's initial velocity over the full circle
+  double max_speed = 10.0;  // m/s, the largest speed tried
+  double tolerance = 1e-3;  // m/s, of the bisection
 };
 
 struct RollingResult {
@@ -117,17 +118,17 @@ struct RollingResult {
   // direction over the edge, positive upward); infinity where even max_speed
   // does not tip
   std::vector<double> psi_deg;
-  std::vector<double> threshold;           // m/s
-  double min_threshold = 0;                // m/s, the most favourable direction
+  std::vector<double> threshold;  // m/s
+  double min_threshold = 0;       // m/s, the most favourable direction
   double min_psi_deg = 0;
-  double min_threshold_half_dt = 0;        // the same, integrated with dt / 2 (error control)
+  double min_threshold_half_dt = 0;  // the same, integrated with dt / 2 (error control)
   // energy bounds: the sphere's kinetic energy equal to the lift of the frame's
   // centroid over the edge, and of both bodies' centres
-  double energy_bound_frame = 0;           // m/s
-  double energy_bound_both = 0;            // m/s
+  double energy_bound_frame = 0;  // m/s
+  double energy_bound_both = 0;   // m/s
   double tip_angle_deg = 0;
-  double paper_threshold = 1.4;            // m/s, III.D
-  EdgeDemand edge;                          // at the most favourable threshold
+  double paper_threshold = paper::kTippingSpeedMPerS;  // m/s, III.D (1.4)
+  EdgeDemand edge;                                     // at the most favourable threshold
 };
 
 // Whether the sphere launched from rest with velocity `speed` in direction psi
@@ -140,12 +141,12 @@ RollingResult AnalyzeRolling(const model::Model& m, const RollingOptions& o = {}
 // friction mu for both directions; what the frame did.
 struct RollingCheck {
   double mu = 0;
-  double speed = 0;            // m/s
-  std::string outcome;         // "rolls" (tipped over the edge), else "hops" (the whole
-                               // robot left the ground), else "slides" (> 1 cm), else "neither"
-  double max_tilt_deg = 0;     // largest rotation of the frame
-  double airborne_s = 0;       // s with no frame contact
-  double edge_slip = 0;        // m, travel of the edge along the ground while touching it
+  double speed = 0;         // m/s
+  std::string outcome;      // "rolls" (tipped over the edge), else "hops" (the whole
+                            // robot left the ground), else "slides" (> 1 cm), else "neither"
+  double max_tilt_deg = 0;  // largest rotation of the frame
+  double airborne_s = 0;    // s with no frame contact
+  double edge_slip = 0;     // m, travel of the edge along the ground while touching it
   bool healthy = true;
 };
 RollingCheck CheckRollingInOde(const model::Model& m, double speed, double psi_rad, double mu);

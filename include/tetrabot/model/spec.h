@@ -9,32 +9,35 @@
 
 #include <string>
 
+#include "tetrabot/model/paper.h"
+
 namespace tetrabot::model {
 
 // ---------------------------------------------------------------- frame
 // The rigid tetrahedral frame: one rigid body, 4 vertex spheres and 6 edge
 // tubes as collision geoms.
 struct FrameSpec {
-  double mass = 0.776;              // kg, total frame mass (Table II)
-  double side_length = 0.480;       // m, tetrahedron edge, vertex centre to vertex centre (Table II)
-  double vertex_radius = 0.020;     // m, radius of each vertex sphere (assumption)
-  double tube_radius = 0.008;       // m, outer radius of each edge tube (assumption)
-  double vertex_mass_share = 0.5;   // 1, share of the frame mass in the 4 vertices (assumption)
+  double mass = paper::kFrameMassKg;         // kg, total frame mass (Table II: 0.776)
+  double side_length = paper::kSideLengthM;  // m, tetrahedron edge, vertex centre to vertex
+                                             // centre (Table II: 0.480)
+  double vertex_radius = 0.020;              // m, radius of each vertex sphere (assumption)
+  double tube_radius = 0.008;                // m, outer radius of each edge tube (assumption)
+  double vertex_mass_share = 0.5;  // 1, share of the frame mass in the 4 vertices (assumption)
 };
 
 // ---------------------------------------------------------------- sphere
 // The central sphere carrying the four servos; a second rigid body.
 struct SphereSpec {
-  double mass = 1.392;    // kg (Table II)
-  double radius = 0.070;  // m (Table II)
+  double mass = paper::kSphereMassKg;     // kg (Table II: 1.392)
+  double radius = paper::kSphereRadiusM;  // m (Table II: 0.070)
 };
 
 // ---------------------------------------------------------------- springs
 // Four identical extension springs, vertex to mount point. Pull only.
 struct SpringSpec {
-  double stiffness = 360.0;   // N/m (Table II)
-  double rest_length = 0.150; // m, unstretched length (assumption)
-  double damping = 0.2;       // N*s/m, along the spring (assumption)
+  double stiffness = paper::kSpringStiffnessNPerM;  // N/m (Table II: 360)
+  double rest_length = 0.150;                       // m, unstretched length (assumption)
+  double damping = 0.2;                             // N*s/m, along the spring (assumption)
 };
 
 // ---------------------------------------------------------------- servos
@@ -42,12 +45,12 @@ struct SpringSpec {
 // point. The disk plane contains the direction to its vertex (a pulley), so
 // turning the disk lengthens or shortens the spring.
 struct ActuatorSpec {
-  double disk_radius = 0.030;        // m, mount point distance from the disk axis (assumption)
-  double disk_offset = 0.075;        // m, sphere centre to disk centre, toward the vertex (assumption)
-  double max_speed = 6.5;            // rad/s, servo speed bound (assumption; see README)
-  double max_acceleration = 200.0;   // rad/s^2, servo acceleration bound (assumption)
-  double angle_min = -2.6;           // rad, lower end of the servo range (assumption)
-  double angle_max = 2.6;            // rad, upper end of the servo range (assumption)
+  double disk_radius = 0.030;  // m, mount point distance from the disk axis (assumption)
+  double disk_offset = 0.075;  // m, sphere centre to disk centre, toward the vertex (assumption)
+  double max_speed = 6.5;      // rad/s, servo speed bound (assumption; see README)
+  double max_acceleration = 200.0;  // rad/s^2, servo acceleration bound (assumption)
+  double angle_min = -2.6;          // rad, lower end of the servo range (assumption)
+  double angle_max = 2.6;           // rad, upper end of the servo range (assumption)
 };
 
 // ---------------------------------------------------------------- contact
@@ -57,39 +60,39 @@ struct ActuatorSpec {
 // derived from them for the actual time step so that the physics do not
 // change with dt.
 struct ContactSpec {
-  double mu = 5.0;           // 1, Coulomb friction, first direction (Table I)
-  double mu2 = 5.0;          // 1, Coulomb friction, second direction (Table I)
-  double stiffness = 2000.0; // N/m, per contact point (Table I at dt = 1 ms)
-  double damping = 8.0;      // N*s/m, per contact point (Table I at dt = 1 ms)
-  int max_contacts = 4;      // 1, contact points per geom pair (assumption)
+  double mu = paper::kContactMu;    // 1, Coulomb friction, first direction (Table I: 5.0)
+  double mu2 = paper::kContactMu2;  // 1, Coulomb friction, second direction (Table I: 5.0)
+  double stiffness = 2000.0;        // N/m, per contact point (Table I at dt = 1 ms)
+  double damping = 8.0;             // N*s/m, per contact point (Table I at dt = 1 ms)
+  int max_contacts = 4;             // 1, contact points per geom pair (assumption)
 };
 
 // ---------------------------------------------------------------- simulation
 struct SimulationSpec {
-  double dt = 0.001;          // s, fixed time step (assumption), allowed (0, 0.02]
-  double gravity = 9.81;      // m/s^2, downward
-  double settle_time = 1.0;   // s, settling before t = 0 with motors at 0
+  double dt = 0.001;         // s, fixed time step (assumption), allowed (0, 0.02]
+  double gravity = 9.81;     // m/s^2, downward
+  double settle_time = 1.0;  // s, settling before t = 0 with motors at 0
 };
 
 // ---------------------------------------------------------------- health
 // Bounds beyond which an episode is declared numerically unhealthy.
 struct HealthSpec {
-  double max_speed = 30.0;          // m/s, any body
-  double max_angular_speed = 300.0; // rad/s, any body
-  double max_penetration = 0.03;    // m, depth of any ground contact
+  double max_speed = 30.0;           // m/s, any body
+  double max_angular_speed = 300.0;  // rad/s, any body
+  double max_penetration = 0.03;     // m, depth of any ground contact
 };
 
 // ---------------------------------------------------------------- controller layout
 // Search space of the sine-sum controller (equation 5): bounds of each gene.
 struct GenomeSpec {
-  int sines_per_motor = 2;          // n of equation (5)
-  double offset_min = -1.3;         // rad, A (two terms span the servo range)
-  double offset_max = 1.3;          // rad
-  double amplitude_min = 0.0;       // rad, B
-  double amplitude_max = 1.3;       // rad
-  double frequency_min = 0.0;       // rad/s, C
-  double frequency_max = 40.0;      // rad/s
-  double phase_min = 0.0;           // rad, D
+  int sines_per_motor = 2;               // n of equation (5)
+  double offset_min = -1.3;              // rad, A (two terms span the servo range)
+  double offset_max = 1.3;               // rad
+  double amplitude_min = 0.0;            // rad, B
+  double amplitude_max = 1.3;            // rad
+  double frequency_min = 0.0;            // rad/s, C
+  double frequency_max = 40.0;           // rad/s
+  double phase_min = 0.0;                // rad, D
   double phase_max = 6.283185307179586;  // rad
 };
 
@@ -101,15 +104,18 @@ struct GenomeSpec {
 // are assumptions for the Dynamixel DX-117 (a 12 V class servo, gear
 // reduction about 1/192, stall torque about 3.7 N*m), see README.
 struct PowerSpec {
-  double standing_power = 0.77;      // W, electronics and idle servos, robot at rest (Table III)
-  double supply_voltage = 15.0;      // V, servo supply (II.E: 15 V packs)
-  double torque_constant = 0.009;    // N*m/A, = back-EMF constant V*s/rad (assumption)
-  double winding_resistance = 5.0;   // ohm, motor terminal resistance (assumption)
-  double gear_ratio = 192.6;         // 1, motor turns per disk turn (assumption: DX-117 1/192.6)
-  double gear_efficiency = 0.7;      // 1, gear train, both directions of power flow (assumption)
-  int battery_packs = 2;             // 1, number of packs (II.E)
-  double battery_voltage = 15.0;     // V, nominal voltage of each pack (II.E)
-  double battery_capacity = 2200.0;  // mA*h, charge of each pack (II.E)
+  double standing_power = paper::kStandingPowerW;   // W, electronics and idle servos, robot at
+                                                    // rest (Table III: 0.77)
+  double supply_voltage = paper::kBatteryVoltageV;  // V, servo supply (II.E: 15 V packs)
+  double torque_constant = 0.009;   // N*m/A, = back-EMF constant V*s/rad (assumption)
+  double winding_resistance = 5.0;  // ohm, motor terminal resistance (assumption)
+  double gear_ratio = 192.6;        // 1, motor turns per disk turn (assumption: DX-117 1/192.6)
+  double gear_efficiency = 0.7;     // 1, gear train, both directions of power flow (assumption)
+  int battery_packs = paper::kBatteryPacks;              // 1, number of packs (II.E: 2)
+  double battery_voltage = paper::kBatteryVoltageV;      // V, nominal voltage of each pack
+                                                         // (II.E: 15)
+  double battery_capacity = paper::kBatteryCapacityMah;  // mA*h, charge of each pack
+                                                         // (II.E: 2200)
 };
 
 // The whole editable robot.

@@ -9,20 +9,21 @@
 
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/model/paper.h"
 #include "tetrabot/sim/backend.h"
 
 namespace tetrabot::sim {
 
 struct EpisodeSettings {
-  double duration = 7.5;             // s, the paper's episode (II.C)
-  std::optional<double> dt;          // s, overrides the spec's time step
-  bool settle = true;                // settle for the spec's settle_time before t = 0
+  double duration = paper::kEpisodeDurationS;  // s, the paper's episode (II.C: 7.5)
+  std::optional<double> dt;                    // s, overrides the spec's time step
+  bool settle = true;                          // settle for the spec's settle_time before t = 0
   // scene variations for tests and analyses
   bool gravity = true;
   bool ground = true;
   bool frame_fixed = false;
-  Vec3 sphere_offset = Vec3::Zero();    // m, added to the sphere's position at t = 0
-  Vec3 sphere_velocity = Vec3::Zero();  // m/s, given to the sphere at t = 0
+  Vec3 sphere_offset = Vec3::Zero();            // m, added to the sphere's position at t = 0
+  Vec3 sphere_velocity = Vec3::Zero();          // m/s, given to the sphere at t = 0
   Vec3 sphere_angular_velocity = Vec3::Zero();  // rad/s, world, given to the sphere at t = 0
   // trajectory recording: every `record_stride`-th step; 0 records nothing
   int record_stride = 0;
@@ -34,7 +35,7 @@ const char* ToString(Status s);
 
 // One recorded instant.
 struct Sample {
-  double t;                                   // s, 0 at the start of the episode
+  double t;  // s, 0 at the start of the episode
   BodyState frame;
   BodyState sphere;
   std::array<double, model::kMotors> motor_angle;     // rad
@@ -43,31 +44,31 @@ struct Sample {
   std::array<double, model::kMotors> spring_force;    // N, tension
   std::array<double, model::kMotors> motor_torque;    // N*m the servo must exert on its disk
   std::array<double, model::kMotors> motor_speed;     // rad/s, of the disk
-  int frame_contacts;                         // contact points frame - ground
-  int sphere_contacts;                        // contact points sphere - ground
+  int frame_contacts;                                 // contact points frame - ground
+  int sphere_contacts;                                // contact points sphere - ground
 };
 
 struct EpisodeResult {
   Status status = Status::kOk;
-  std::string reason;          // empty when healthy
-  double failed_at = 0.0;      // s, time of the failure
-  int steps = 0;               // steps taken after t = 0
-  double dt = 0.0;             // s, the step used
-  double duration = 0.0;       // s, simulated time after t = 0
-  long solver_warnings = 0;    // recoverable warnings of the physics engine, settling included
+  std::string reason;        // empty when healthy
+  double failed_at = 0.0;    // s, time of the failure
+  int steps = 0;             // steps taken after t = 0
+  double dt = 0.0;           // s, the step used
+  double duration = 0.0;     // s, simulated time after t = 0
+  long solver_warnings = 0;  // recoverable warnings of the physics engine, settling included
 
   // locomotion (zero when unhealthy: a blown-up run never scores)
-  double distance = 0.0;           // m, horizontal, frame centre, start to end
-  double speed = 0.0;              // m/min
-  double heading = 0.0;            // deg, direction of travel, world, from +x
-  double yaw = 0.0;                // deg, change of the frame's heading
-  double max_hop = 0.0;            // m, highest rise of the lowest vertex above the ground
+  double distance = 0.0;                // m, horizontal, frame centre, start to end
+  double speed = 0.0;                   // m/min
+  double heading = 0.0;                 // deg, direction of travel, world, from +x
+  double yaw = 0.0;                     // deg, change of the frame's heading
+  double max_hop = 0.0;                 // m, highest rise of the lowest vertex above the ground
   double frame_contact_fraction = 0.0;  // share of steps with the frame touching the ground
   double airborne_fraction = 0.0;       // share of steps with no vertex on the ground
   double sphere_ground_fraction = 0.0;  // share of steps with the sphere on the ground
   double sphere_frame_fraction = 0.0;   // share of steps with the sphere touching the frame
 
-  Vec3 start_position = Vec3::Zero();   // m, frame centre at t = 0
+  Vec3 start_position = Vec3::Zero();  // m, frame centre at t = 0
   BodyState frame_final;
   BodyState sphere_final;
 
