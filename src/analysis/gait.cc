@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace tetrabot::analysis {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+namespace {}
 
 const char* ToString(GaitPhase p) {
   switch (p) {
@@ -26,7 +25,7 @@ const char* ToString(GaitPhase p) {
 GaitPhase PhaseOf(const model::Model& model, const sim::Sample& s) {
   const Eigen::Matrix3d r = s.frame.orientation.toRotationMatrix();
   const double up = std::clamp(r(2, 2), -1.0, 1.0);  // body z against world z
-  if (std::acos(up) * 180.0 / kPi >= kTipTiltDeg) return GaitPhase::kRolling;
+  if (std::acos(up) * 180.0 / std::numbers::pi >= kTipTiltDeg) return GaitPhase::kRolling;
   if (s.frame_contacts == 0) return GaitPhase::kAirborne;
   const double radius = model.spec.frame.vertex_radius;
   for (const model::Vec3& v : model.vertices) {
@@ -81,7 +80,8 @@ PathShape AnalyzePath(const std::vector<sim::Sample>& samples, double window_s) 
   }
   const auto& first = samples.front().frame.position;
   const auto& last = samples.back().frame.position;
-  p.net_heading_deg = std::atan2(last.y() - first.y(), last.x() - first.x()) * 180.0 / kPi;
+  p.net_heading_deg =
+      std::atan2(last.y() - first.y(), last.x() - first.x()) * 180.0 / std::numbers::pi;
   double prev = 0.0;
   double unwrapped = 0.0;
   double sum = 0.0;
@@ -90,7 +90,7 @@ PathShape AnalyzePath(const std::vector<sim::Sample>& samples, double window_s) 
     const double dx = marks[i]->frame.position.x() - marks[i - 1]->frame.position.x();
     const double dy = marks[i]->frame.position.y() - marks[i - 1]->frame.position.y();
     p.length_m += std::hypot(dx, dy);
-    const double h = std::atan2(dy, dx) * 180.0 / kPi;
+    const double h = std::atan2(dy, dx) * 180.0 / std::numbers::pi;
     if (i == 1) {
       unwrapped = h;
     } else {
@@ -118,7 +118,7 @@ PathShape AnalyzePath(const std::vector<sim::Sample>& samples, double window_s) 
         std::hypot(marks[n]->frame.position.x() - marks[n - 1]->frame.position.x(),
                    marks[n]->frame.position.y() - marks[n - 1]->frame.position.y());
     const double span = p.length_m - 0.5 * (first_len + last_len);
-    if (span > 0) p.curvature_per_m = p.turn_deg * kPi / 180.0 / span;
+    if (span > 0) p.curvature_per_m = p.turn_deg * std::numbers::pi / 180.0 / span;
   }
   return p;
 }

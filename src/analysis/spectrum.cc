@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <complex>
+#include <numbers>
 
 namespace tetrabot::analysis {
 
@@ -20,7 +21,8 @@ Spectrum AmplitudeSpectrum(const std::vector<double>& x, double dt) {
   std::vector<double> w(padded, 0.0);
   double window_sum = 0;
   for (size_t i = 0; i < n; ++i) {
-    const double hann = 0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(i) / static_cast<double>(n - 1));
+    const double hann = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(i) /
+                                             static_cast<double>(n - 1));
     w[i] = (x[i] - mean) * hann;
     window_sum += hann;
   }

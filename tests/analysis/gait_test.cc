@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "tetrabot/analysis/gait.h"
 #include "tetrabot/control/controller_io.h"
@@ -10,8 +11,6 @@
 
 namespace tetrabot::analysis {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // the frame centre moving along a circle of radius r (m) at speed v (m/s),
 // counter-clockwise when ccw, for `seconds`
@@ -31,11 +30,11 @@ TEST(GaitPath, CircleCurvatureIsOneOverTheRadiusWithTheTurningSign) {
   // a quarter circle of radius 0.5 m in 60 s, 5 s windows: the window headings
   // are the chords', whose turn over their span is 1/r up to (dtheta^2 / 24)
   const double r = 0.5;
-  const double v = r * (kPi / 2) / 60.0;
+  const double v = r * (std::numbers::pi / 2) / 60.0;
   const PathShape left = AnalyzePath(CirclePath(r, v, 60, true), 5.0);
   EXPECT_NEAR(left.curvature_per_m, 1.0 / r, 0.01 / r);
   EXPECT_NEAR(left.turn_deg, 90.0 * 11.0 / 12.0, 0.5);  // first to last of 12 windows
-  EXPECT_NEAR(left.length_m, r * kPi / 2, 0.002);
+  EXPECT_NEAR(left.length_m, r * std::numbers::pi / 2, 0.002);
   const PathShape right = AnalyzePath(CirclePath(r, v, 60, false), 5.0);
   EXPECT_NEAR(right.curvature_per_m, -1.0 / r, 0.01 / r);
   EXPECT_NEAR(right.net_heading_deg, -45.0, 0.5);  // the chord of a quarter turn
@@ -52,7 +51,7 @@ TEST(GaitPath, StraightLineHasNoCurvatureAndNoSpread) {
   const PathShape p = AnalyzePath(s, 2.0);
   EXPECT_NEAR(p.curvature_per_m, 0.0, 1e-9);
   EXPECT_NEAR(p.heading_spread_deg, 0.0, 1e-6);
-  EXPECT_NEAR(p.net_heading_deg, std::atan2(-2.0, 1.0) * 180 / kPi, 1e-9);
+  EXPECT_NEAR(p.net_heading_deg, std::atan2(-2.0, 1.0) * 180 / std::numbers::pi, 1e-9);
   EXPECT_EQ(p.window_heading_deg.size(), 15u);
 }
 
@@ -105,9 +104,11 @@ TEST_F(GaitPhaseTest, NoContactIsAirborneAndATiltPastTheEdgeIsRolling) {
   s.frame.position.z() += 0.05;
   EXPECT_EQ(PhaseOf(model_, s), GaitPhase::kAirborne);
   s = rest_;
-  s.frame.orientation = Eigen::AngleAxisd((kTipTiltDeg + 1) * kPi / 180, Eigen::Vector3d::UnitX());
+  s.frame.orientation =
+      Eigen::AngleAxisd((kTipTiltDeg + 1) * std::numbers::pi / 180, Eigen::Vector3d::UnitX());
   EXPECT_EQ(PhaseOf(model_, s), GaitPhase::kRolling);
-  s.frame.orientation = Eigen::AngleAxisd((kTipTiltDeg - 1) * kPi / 180, Eigen::Vector3d::UnitX());
+  s.frame.orientation =
+      Eigen::AngleAxisd((kTipTiltDeg - 1) * std::numbers::pi / 180, Eigen::Vector3d::UnitX());
   EXPECT_NE(PhaseOf(model_, s), GaitPhase::kRolling);
 }
 
