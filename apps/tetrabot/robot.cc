@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/spec_io.h"
+#include "tetrabot/sim/backend.h"
 
 namespace tetrabot::cli {
 namespace {
@@ -20,7 +21,7 @@ int Show(const std::string& robot, bool json) {
   const model::RobotSpec spec = model::ResolveRobotSpec(robot);
   const model::Model m = model::Compile(spec, robot);
   const model::Equilibrium& eq = m.equilibrium;
-  const model::ErpCfm ec = model::ContactErpCfm(spec.contact, spec.simulation.dt);
+  const sim::OdeSoftContact ec = sim::OdeContactSoftness(spec.contact, spec.simulation.dt);
   if (json) {
     nlohmann::ordered_json j;
     j["name"] = spec.name;
@@ -66,14 +67,16 @@ int Show(const std::string& robot, bool json) {
               m.spring_rest_length, m.spring_damping);
   std::printf("          length with sphere centred %.4f m (pre-stretch %.4f m)\n",
               m.spring_length_centred, m.spring_length_centred - m.spring_rest_length);
-  std::printf("servos    disk radius %.3f m at %.3f m from the sphere centre; %.3g rad/s, %.3g "
-              "rad/s^2, range [%.3g, %.3g] rad\n",
-              spec.actuator.disk_radius, spec.actuator.disk_offset, spec.actuator.max_speed,
-              spec.actuator.max_acceleration, spec.actuator.angle_min, spec.actuator.angle_max);
-  std::printf("contact   mu %.3g / %.3g, kp %.4g N/m, kd %.4g N s/m -> ERP %.4f, CFM %.4g at dt "
-              "%.3g ms\n\n",
-              spec.contact.mu, spec.contact.mu2, spec.contact.stiffness, spec.contact.damping,
-              ec.erp, ec.cfm, spec.simulation.dt * 1e3);
+  std::printf(
+      "servos    disk radius %.3f m at %.3f m from the sphere centre; %.3g rad/s, %.3g "
+      "rad/s^2, range [%.3g, %.3g] rad\n",
+      spec.actuator.disk_radius, spec.actuator.disk_offset, spec.actuator.max_speed,
+      spec.actuator.max_acceleration, spec.actuator.angle_min, spec.actuator.angle_max);
+  std::printf(
+      "contact   mu %.3g / %.3g, kp %.4g N/m, kd %.4g N s/m -> ERP %.4f, CFM %.4g at dt "
+      "%.3g ms\n\n",
+      spec.contact.mu, spec.contact.mu2, spec.contact.stiffness, spec.contact.damping, ec.erp,
+      ec.cfm, spec.simulation.dt * 1e3);
   std::printf("static equilibrium (frame at rest on three vertices, motors at 0)\n");
   std::printf("  sphere sag            %.2f mm below the centroid\n", eq.sag * 1e3);
   std::printf("  spring tensions       top %.3f N, base %.3f %.3f %.3f N\n", eq.spring_tension[0],

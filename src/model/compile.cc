@@ -1,13 +1,12 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
+#include <numbers>
 
 #include "tetrabot/model/model.h"
 
 namespace tetrabot::model {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // inertia of a point-like body of mass m at offset c, about the origin
 Mat3 ParallelAxis(double m, const Vec3& c) {
@@ -20,11 +19,6 @@ Vec3 SpringVector(const Model& model, int i, const Vec3& sphere_offset) {
 }
 
 }  // namespace
-
-ErpCfm ContactErpCfm(const ContactSpec& c, double dt) {
-  const double denom = dt * c.stiffness + c.damping;
-  return {dt * c.stiffness / denom, 1.0 / denom};
-}
 
 Vec3 SpringForceOnSphere(const Model& model, const Vec3& sphere_offset) {
   Vec3 f = Vec3::Zero();
@@ -41,8 +35,7 @@ Mat3 SpringStiffness(const Model& model, const Vec3& sphere_offset) {
   for (int i = 0; i < kMotors; ++i) {
     const Vec3 d = SpringVector(model, i, sphere_offset);
     const double len = d.norm();
-    const double t =
-        SpringTension(len, 0.0, model.spring_stiffness, model.spring_rest_length, 0.0);
+    const double t = SpringTension(len, 0.0, model.spring_stiffness, model.spring_rest_length, 0.0);
     if (t <= 0.0) continue;  // a slack spring adds no stiffness
     const Vec3 n = d / len;
     const Mat3 nn = n * n.transpose();
@@ -63,7 +56,7 @@ Model Compile(const RobotSpec& spec, const std::string& source) {
   m.centroid_to_vertex = d;
   m.vertices[0] = Vec3(0, 0, d);
   for (int j = 0; j < 3; ++j) {
-    const double phi = 2.0 * kPi * j / 3.0;
+    const double phi = 2.0 * std::numbers::pi * j / 3.0;
     m.vertices[j + 1] = Vec3(rho * std::cos(phi), rho * std::sin(phi), -d / 3.0);
   }
   m.edges = {{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {2, 3}, {3, 1}}};
@@ -116,9 +109,9 @@ Model Compile(const RobotSpec& spec, const std::string& source) {
     const double len = m.spring_length_centred;
     const double k = m.spring_stiffness;
     m.free_stiffness = k * (4.0 / 3.0 + 8.0 / 3.0 * (1.0 - m.spring_rest_length / len));
-    m.free_frequency_hz = std::sqrt(m.free_stiffness / m.sphere_mass) / (2 * kPi);
-    m.eq4_sphere_hz = std::sqrt(4 * k / m.sphere_mass) / (2 * kPi);
-    m.eq4_frame_hz = std::sqrt(4 * k / m.frame_mass) / (2 * kPi);
+    m.free_frequency_hz = std::sqrt(m.free_stiffness / m.sphere_mass) / (2 * std::numbers::pi);
+    m.eq4_sphere_hz = std::sqrt(4 * k / m.sphere_mass) / (2 * std::numbers::pi);
+    m.eq4_frame_hz = std::sqrt(4 * k / m.frame_mass) / (2 * std::numbers::pi);
   }
 
   // ---- static equilibrium with gravity, frame held at rest: Newton on the springs
@@ -137,14 +130,15 @@ Model Compile(const RobotSpec& spec, const std::string& source) {
   for (int i = 0; i < kMotors; ++i) {
     const Vec3 dv = SpringVector(m, i, x);
     eq.spring_length[i] = dv.norm();
-    eq.spring_tension[i] = SpringTension(eq.spring_length[i], 0.0, m.spring_stiffness,
-                                         m.spring_rest_length, 0.0);
-    eq.residual_torque += MountPoint(m.mounts[i], 0.0).cross(eq.spring_tension[i] * dv.normalized());
+    eq.spring_tension[i] =
+        SpringTension(eq.spring_length[i], 0.0, m.spring_stiffness, m.spring_rest_length, 0.0);
+    eq.residual_torque +=
+        MountPoint(m.mounts[i], 0.0).cross(eq.spring_tension[i] * dv.normalized());
   }
   eq.stiffness = SpringStiffness(m, x);
   Eigen::SelfAdjointEigenSolver<Mat3> eig(eq.stiffness / m.sphere_mass);
   for (int j = 0; j < 3; ++j) {
-    eq.frequencies_hz[j] = std::sqrt(std::max(0.0, eig.eigenvalues()[j])) / (2 * kPi);
+    eq.frequencies_hz[j] = std::sqrt(std::max(0.0, eig.eigenvalues()[j])) / (2 * std::numbers::pi);
   }
   // the frame rests on three vertices, each compressing its soft contact
   const double total_weight = (m.frame_mass + m.sphere_mass) * spec.simulation.gravity;

@@ -30,8 +30,7 @@ void VisitSpecFields(V& v, Spec& s) {
   v.Field("sphere.radius", s.sphere.radius, Range{0, 10, true}, "m", "Table II (70 mm)");
 
   v.Section("spring", "four extension springs, vertex to mount point; they pull only");
-  v.Field("spring.stiffness", s.spring.stiffness, Range{0, 1e7, true}, "N/m",
-          "Table II (360 N/m)");
+  v.Field("spring.stiffness", s.spring.stiffness, Range{0, 1e7, true}, "N/m", "Table II (360 N/m)");
   v.Field("spring.rest_length", s.spring.rest_length, Range{0, 100, true}, "m",
           "assumption: pre-stretched about 4 cm at rest, sphere sags about 2 cm");
   v.Field("spring.damping", s.spring.damping, Range{0, 1e4}, "N*s/m",
@@ -47,8 +46,8 @@ void VisitSpecFields(V& v, Spec& s) {
   v.Field("actuator.max_speed", s.actuator.max_speed, Range{0, 1e4, true}, "rad/s",
           "assumption: a typical servo; the paper's literal 1.130 rad/s cannot move the robot "
           "(preset paper-literal-servo)");
-  v.Field("actuator.max_acceleration", s.actuator.max_acceleration, Range{0, 1e6, true},
-          "rad/s^2", "assumption: the paper says only that the acceleration was smoothed");
+  v.Field("actuator.max_acceleration", s.actuator.max_acceleration, Range{0, 1e6, true}, "rad/s^2",
+          "assumption: the paper says only that the acceleration was smoothed");
   v.Field("actuator.angle_min", s.actuator.angle_min, Range{-6.3, 6.3}, "rad",
           "assumption: about 300 degrees of Dynamixel DX-117 travel");
   v.Field("actuator.angle_max", s.actuator.angle_max, Range{-6.3, 6.3}, "rad",
@@ -67,7 +66,7 @@ void VisitSpecFields(V& v, Spec& s) {
           "assumption: contact points per geom pair");
 
   v.Section("simulation", "time stepping (ODE dWorldStep, fixed step)");
-  v.Field("simulation.dt", s.simulation.dt, Range{0, 0.02, true}, "s",
+  v.Field("simulation.dt", s.simulation.dt, Range{0, kMaxTimeStep, true}, "s",
           "assumption: 1 ms, the step Table I's contact values refer to");
   v.Field("simulation.gravity", s.simulation.gravity, Range{0, 100}, "m/s^2", "standard gravity");
   v.Field("simulation.settle_time", s.simulation.settle_time, Range{0, 60}, "s",

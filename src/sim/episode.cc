@@ -53,9 +53,9 @@ class Stepper {
       const Vec3 n = d / len;
       const Vec3 v_vertex =
           frame_.linear_velocity + frame_.angular_velocity.cross(vertex - frame_.position);
-      const Vec3 v_mount = sphere_.linear_velocity + sphere_.angular_velocity.cross(mount_arm) +
-                           sphere_.rotation * model::MountPointRate(m_.mounts[i], servo_[i].angle) *
-                               servo_[i].speed;
+      const Vec3 v_mount =
+          sphere_.linear_velocity + sphere_.angular_velocity.cross(mount_arm) +
+          sphere_.rotation * model::MountPointRate(m_.mounts[i], servo_[i].angle) * servo_[i].speed;
       const double tension = model::SpringTension(len, n.dot(v_vertex - v_mount), k, l0, c);
       length_[i] = len;
       tension_[i] = tension;
@@ -107,8 +107,8 @@ class Stepper {
     char what[160];
     for (int b = 0; b < 2; ++b) {
       const Kinematics& k = *bodies[b];
-      const double sum = k.position.sum() + k.rotation.sum() + k.linear_velocity.sum() +
-                         k.angular_velocity.sum();
+      const double sum =
+          k.position.sum() + k.rotation.sum() + k.linear_velocity.sum() + k.angular_velocity.sum();
       if (!std::isfinite(sum)) {
         std::snprintf(what, sizeof what, "state of the %s is not finite", names[b]);
         return Fail(Status::kNonFinite, t, what);
@@ -193,11 +193,16 @@ double Yaw(const Mat3& r) { return std::atan2(r(1, 0), r(0, 0)); }
 
 const char* ToString(Status s) {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kNonFinite: return "non-finite";
-    case Status::kSpeed: return "speed";
-    case Status::kAngularSpeed: return "angular-speed";
-    case Status::kPenetration: return "penetration";
+    case Status::kOk:
+      return "ok";
+    case Status::kNonFinite:
+      return "non-finite";
+    case Status::kSpeed:
+      return "speed";
+    case Status::kAngularSpeed:
+      return "angular-speed";
+    case Status::kPenetration:
+      return "penetration";
   }
   return "unknown";
 }
@@ -209,8 +214,11 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
     throw std::invalid_argument("RunEpisode: genome length does not match sines_per_motor");
   }
   const double dt = settings.dt.value_or(model.spec.simulation.dt);
-  if (!(dt > 0.0 && dt <= 0.02) || !(settings.duration >= 0.0)) {
-    throw std::invalid_argument("RunEpisode: dt must be in (0, 0.02] s and duration >= 0");
+  if (!(dt > 0.0 && dt <= model::kMaxTimeStep) || !(settings.duration >= 0.0)) {
+    char why[96];
+    std::snprintf(why, sizeof why, "RunEpisode: dt must be in (0, %g] s and duration >= 0",
+                  model::kMaxTimeStep);
+    throw std::invalid_argument(why);
   }
   EpisodeResult r;
   r.dt = dt;

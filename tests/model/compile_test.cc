@@ -2,13 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "tetrabot/model/model.h"
 
 namespace tetrabot::model {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(Compile, TetrahedronGeometry) {
   const Model m = Compile(RobotSpec{});
@@ -31,14 +30,16 @@ TEST(Compile, FrameInertiaMatchesClosedForm) {
   const Model m = Compile(s);
   // vertices: 4 m_v (2/5 r^2 + 2/3 D^2); rods of length a, radius r with their midpoints at
   // distance a/(2 sqrt 2): a rod's moment about an axis through the centroid, summed over the
-  // 6 rods of a regular tetrahedron, is isotropic: 6 m_t ((r^2/2 + (3r^2+a^2)/12 * 2)/3 + (2/3) c^2)
+  // 6 rods of a regular tetrahedron, is isotropic: 6 m_t ((r^2/2 + (3r^2+a^2)/12 * 2)/3 + (2/3)
+  // c^2)
   const double a = s.frame.side_length, r = s.frame.tube_radius, rv = s.frame.vertex_radius;
   const double mv = s.frame.mass * s.frame.vertex_mass_share / 4;
   const double mt = s.frame.mass * (1 - s.frame.vertex_mass_share) / 6;
   const double d2 = 3.0 * a * a / 8.0;
   const double c2 = a * a / 8.0;
   const double vertices = 4 * mv * (0.4 * rv * rv + 2.0 / 3.0 * d2);
-  const double rods = 6 * mt * ((0.5 * r * r + 2 * (3 * r * r + a * a) / 12.0) / 3.0 + 2.0 / 3.0 * c2);
+  const double rods =
+      6 * mt * ((0.5 * r * r + 2 * (3 * r * r + a * a) / 12.0) / 3.0 + 2.0 / 3.0 * c2);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(m.frame_inertia(i, i), vertices + rods, 1e-12);
     for (int j = 0; j < 3; ++j) {
@@ -46,19 +47,6 @@ TEST(Compile, FrameInertiaMatchesClosedForm) {
         EXPECT_NEAR(m.frame_inertia(i, j), 0.0, 1e-12);
       }
     }
-  }
-}
-
-TEST(Compile, ContactErpCfmGiveTableOneAtOneMillisecond) {
-  const ContactSpec c;
-  const ErpCfm at1ms = ContactErpCfm(c, 0.001);
-  EXPECT_NEAR(at1ms.cfm, 0.1, 1e-12);  // Table I
-  EXPECT_NEAR(at1ms.erp, 0.2, 1e-12);  // ODE's default ERP
-  // at any dt the same stiffness and damping: kp = ERP/(CFM dt), kd = (1-ERP)/CFM
-  for (double dt : {0.0005, 0.002, 0.01}) {
-    const ErpCfm ec = ContactErpCfm(c, dt);
-    EXPECT_NEAR(ec.erp / (ec.cfm * dt), c.stiffness, 1e-6);
-    EXPECT_NEAR((1 - ec.erp) / ec.cfm, c.damping, 1e-9);
   }
 }
 
@@ -71,8 +59,8 @@ TEST(Compile, GravityFreeStiffnessOfFourTetrahedralSprings) {
   EXPECT_NEAR(m.free_stiffness, expected, 1e-9);
   const Mat3 kk = SpringStiffness(m, Vec3::Zero());
   EXPECT_LT((kk - expected * Mat3::Identity()).norm(), 1e-9);
-  EXPECT_NEAR(m.eq4_sphere_hz, std::sqrt(4 * 360.0 / 1.392) / (2 * kPi), 1e-12);
-  EXPECT_NEAR(m.eq4_frame_hz, std::sqrt(4 * 360.0 / 0.776) / (2 * kPi), 1e-12);
+  EXPECT_NEAR(m.eq4_sphere_hz, std::sqrt(4 * 360.0 / 1.392) / (2 * std::numbers::pi), 1e-12);
+  EXPECT_NEAR(m.eq4_frame_hz, std::sqrt(4 * 360.0 / 0.776) / (2 * std::numbers::pi), 1e-12);
 }
 
 TEST(Compile, EquilibriumBalancesGravityAndIsSymmetric) {
@@ -105,7 +93,8 @@ TEST(Compile, SlackSpringAddsNoStiffness) {
     const double len = d.norm();
     const Vec3 n = d / len;
     const double t = m.spring_stiffness * (len - m.spring_rest_length);
-    expected += m.spring_stiffness * n * n.transpose() + t / len * (Mat3::Identity() - n * n.transpose());
+    expected +=
+        m.spring_stiffness * n * n.transpose() + t / len * (Mat3::Identity() - n * n.transpose());
   }
   const Vec3 d0 = m.vertices[0] - (x + MountPoint(m.mounts[0], 0.0));
   ASSERT_LT(d0.norm(), m.spring_rest_length);

@@ -4,14 +4,15 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
+#include <stdexcept>
 
 #include "tetrabot/control/controller_io.h"
+#include "tetrabot/model/paper.h"
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Frequency (Hz) of a sampled oscillation from its upward zero crossings,
 // linearly interpolated, about the signal's mean.
@@ -99,8 +100,9 @@ TEST(Episode, FreeVibrationMatchesLinearisedFourSpringModel) {
   const double k = spec.spring.stiffness, l0 = spec.spring.rest_length;
   const double len = m.centroid_to_vertex - spec.actuator.disk_offset - spec.actuator.disk_radius;
   const double stiffness = k * (4.0 / 3.0 + 8.0 / 3.0 * (1.0 - l0 / len));
-  const double expected_hz = std::sqrt(stiffness / spec.sphere.mass) / (2 * kPi);
-  for (const model::Vec3& dir : {model::Vec3(1, 0, 0), model::Vec3(0, 0, 1), model::Vec3(0, 1, 0)}) {
+  const double expected_hz = std::sqrt(stiffness / spec.sphere.mass) / (2 * std::numbers::pi);
+  for (const model::Vec3& dir :
+       {model::Vec3(1, 0, 0), model::Vec3(0, 0, 1), model::Vec3(0, 1, 0)}) {
     EpisodeSettings s;
     s.gravity = false;
     s.ground = false;
@@ -121,6 +123,37 @@ TEST(Episode, FreeVibrationMatchesLinearisedFourSpringModel) {
   }
   // and the paper's equation (4) assumes 4k: a different, higher number
   EXPECT_GT(m.eq4_sphere_hz, 1.2 * expected_hz);
+}
+
+TEST(OdeContact, SoftnessGivesTableOneAtOneMillisecondAndTheSameContactAtAnyStep) {
+  const model::ContactSpec c;
+  const OdeSoftContact at1ms = OdeContactSoftness(c, 0.001);
+  EXPECT_NEAR(at1ms.cfm, paper::kContactSoftCfm, 1e-12);  // Table I: 0.1
+  EXPECT_NEAR(at1ms.erp, paper::kOdeDefaultErp, 1e-12);   // ODE's default ERP 0.2
+  // at any dt the same stiffness and damping: kp = ERP/(CFM dt), kd = (1-ERP)/CFM
+  for (double dt : {0.0005, 0.002, 0.01}) {
+    const OdeSoftContact ec = OdeContactSoftness(c, dt);
+    EXPECT_NEAR(ec.erp / (ec.cfm * dt), c.stiffness, 1e-6);
+    EXPECT_NEAR((1 - ec.erp) / ec.cfm, c.damping, 1e-9);
+  }
+}
+
+TEST(Episode, TimeStepBoundIsTheModelsOne) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  EpisodeSettings s;
+  s.duration = 0.01;
+  s.settle = false;
+  s.dt = model::kMaxTimeStep;
+  EXPECT_NO_THROW(RunEpisode(m, control::ZeroController(1), s));
+  for (double dt : {0.0, -0.001, model::kMaxTimeStep * (1 + 1e-12), 0.05}) {
+    s.dt = dt;
+    try {
+      RunEpisode(m, control::ZeroController(1), s);
+      ADD_FAILURE() << "no exception at dt " << dt;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_STREQ(e.what(), "RunEpisode: dt must be in (0, 0.02] s and duration >= 0");
+    }
+  }
 }
 
 TEST(Episode, ContactStiffnessDoesNotChangeWithTimeStep) {
@@ -189,7 +222,8 @@ TEST(Episode, PermutingBaseMotorsRotatesTheGait) {
   ASSERT_TRUE(RunEpisode(m, c, s, &a).healthy());
   ASSERT_TRUE(RunEpisode(m, p, s, &b).healthy());
   ASSERT_EQ(a.size(), b.size());
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(-2.0 * kPi / 3.0, model::Vec3::UnitZ()).matrix();
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(-2.0 * std::numbers::pi / 3.0, model::Vec3::UnitZ()).matrix();
   double worst = 0, moved = 0;
   for (size_t k = 0; k < a.size(); ++k) {
     worst = std::max(worst, (b[k].sphere.position - turn * a[k].sphere.position).norm());

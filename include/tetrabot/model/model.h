@@ -8,15 +8,15 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <string>
-#include <array>
 
 #include "tetrabot/model/spec.h"
 
 namespace tetrabot::model {
 
-inline constexpr int kMotors = 4;   // m of equation (6): one servo per vertex
+inline constexpr int kMotors = 4;  // m of equation (6): one servo per vertex
 inline constexpr int kEdges = 6;
 
 using Vec3 = Eigen::Vector3d;
@@ -27,13 +27,13 @@ using Mat3 = Eigen::Matrix3d;
 // theta the mount point is centre + radius * (cos(theta) u + sin(theta) w), in
 // the sphere's body frame: angle 0 is the rim point nearest the vertex.
 struct Mount {
-  Vec3 centre;     // m, disk centre, sphere body frame
-  Vec3 u;          // 1, unit, toward the vertex at rest
-  Vec3 w;          // 1, unit, perpendicular to u in the disk plane
-  double radius;   // m
+  Vec3 centre;    // m, disk centre, sphere body frame
+  Vec3 u;         // 1, unit, toward the vertex at rest
+  Vec3 w;         // 1, unit, perpendicular to u in the disk plane
+  double radius;  // m
 };
 
-// Mount point at motor angle theta, sphere body frame (m).
+// Mount point at motor angle theta (rad), sphere body frame (m).
 inline Vec3 MountPoint(const Mount& m, double theta) {
   return m.centre + m.radius * (std::cos(theta) * m.u + std::sin(theta) * m.w);
 }
@@ -56,16 +56,16 @@ inline double SpringTension(double length, double rate, double stiffness, double
 // Static equilibrium of the sphere in the frame at rest with all motors at 0
 // (frame held in its rest pose, gravity on).
 struct Equilibrium {
-  Vec3 sphere_offset;                       // m, sphere centre minus frame centroid
-  double sag;                               // m, downward displacement from the centroid
+  Vec3 sphere_offset;                          // m, sphere centre minus frame centroid
+  double sag;                                  // m, downward displacement from the centroid
   std::array<double, kMotors> spring_length;   // m
   std::array<double, kMotors> spring_tension;  // N
-  Vec3 residual_torque;                     // N*m on the sphere (0 by symmetry)
-  Mat3 stiffness;                           // N/m, translational stiffness of the springs
-  Vec3 frequencies_hz;                      // Hz, translational modes, frame fixed, ascending
-  double floor_clearance;                   // m, gap between sphere and ground at rest
-  double frame_height;                      // m, frame centroid above the ground at rest
-  double contact_compression;               // m, ground compression of each base vertex
+  Vec3 residual_torque;                        // N*m on the sphere (0 by symmetry)
+  Mat3 stiffness;                              // N/m, translational stiffness of the springs
+  Vec3 frequencies_hz;                         // Hz, translational modes, frame fixed, ascending
+  double floor_clearance;                      // m, gap between sphere and ground at rest
+  double frame_height;                         // m, frame centroid above the ground at rest
+  double contact_compression;                  // m, ground compression of each base vertex
 };
 
 // The compiled, immutable robot.
@@ -73,34 +73,34 @@ struct Model {
   RobotSpec spec;  // the validated spec it was compiled from
 
   // frame
-  double frame_mass;                         // kg
-  Mat3 frame_inertia;                        // kg*m^2, about the centroid, body frame
-  std::array<Vec3, kMotors> vertices;        // m, vertex centres, frame body frame
+  double frame_mass;                             // kg
+  Mat3 frame_inertia;                            // kg*m^2, about the centroid, body frame
+  std::array<Vec3, kMotors> vertices;            // m, vertex centres, frame body frame
   std::array<std::array<int, 2>, kEdges> edges;  // vertex indices of each tube
-  double centroid_to_vertex;                 // m, a sqrt(6)/4
-  double vertex_mass;                        // kg, each vertex sphere
-  double tube_mass;                          // kg, each tube
+  double centroid_to_vertex;                     // m, a sqrt(6)/4
+  double vertex_mass;                            // kg, each vertex sphere
+  double tube_mass;                              // kg, each tube
 
   // sphere
-  double sphere_mass;                        // kg
-  Mat3 sphere_inertia;                       // kg*m^2, solid sphere (assumption)
+  double sphere_mass;   // kg
+  Mat3 sphere_inertia;  // kg*m^2, solid sphere (assumption)
   std::array<Mount, kMotors> mounts;
 
   // spring
-  double spring_stiffness;                   // N/m
-  double spring_rest_length;                 // m
-  double spring_damping;                     // N*s/m
-  double spring_length_centred;              // m, length with the sphere centred, motors at 0
+  double spring_stiffness;       // N/m
+  double spring_rest_length;     // m
+  double spring_damping;         // N*s/m
+  double spring_length_centred;  // m, length with the sphere centred, motors at 0
 
   Equilibrium equilibrium;
 
   // frequency of the sphere's translation with the frame fixed and no gravity
   // (isotropic by symmetry): k (4/3 + 8/3 (1 - L0/L)), see README
-  double free_stiffness;                     // N/m
-  double free_frequency_hz;                  // Hz
+  double free_stiffness;     // N/m
+  double free_frequency_hz;  // Hz
   // the paper's equation (4): sqrt(4k/m_s) and sqrt(4k/m_f)
-  double eq4_sphere_hz;                      // Hz
-  double eq4_frame_hz;                       // Hz
+  double eq4_sphere_hz;  // Hz
+  double eq4_frame_hz;   // Hz
 };
 
 // The two ends of spring i in world coordinates, for the frame and sphere at
@@ -123,23 +123,20 @@ inline SpringEnds SpringEndsAt(const Model& m, int i, const Vec3& frame_position
   return e;
 }
 
-// ODE's ERP and CFM that give the contact's stiffness kp and damping kd at
-// time step dt: ERP = dt kp / (dt kp + kd), CFM = 1 / (dt kp + kd).
-struct ErpCfm {
-  double erp;
-  double cfm;
-};
-ErpCfm ContactErpCfm(const ContactSpec& contact, double dt);
-
-// Validates (throws io::InputError naming `source`) and compiles.
+// Validates the spec (throws io::InputError naming `source`, the field and its
+// allowed range, as Validate does) and compiles it: geometry, masses and
+// inertias, mounts, the static equilibrium by Newton's method (100
+// iterations at most, to a residual force of 1e-12 N) and the linearised
+// frequencies. Nothing else throws; the result never changes afterwards.
 Model Compile(const RobotSpec& spec, const std::string& source = "robot spec");
 
-// Spring tensions' translational stiffness at a sphere position (frame at
-// rest, motors at 0): K = sum k n n^T + (T/L)(I - n n^T) over taut springs.
+// Spring tensions' translational stiffness (N/m) at a sphere offset (m, from
+// the frame's centroid; frame at rest, motors at 0): K = sum k n n^T + (T/L)
+// (I - n n^T) over taut springs. Throws nothing.
 Mat3 SpringStiffness(const Model& model, const Vec3& sphere_offset);
 
-// Net spring force on the sphere (N) at a sphere offset (frame at rest,
-// sphere unrotated, motors at 0, no damping).
+// Net spring force on the sphere (N) at a sphere offset (m; frame at rest,
+// sphere unrotated, motors at 0, no damping). Throws nothing.
 Vec3 SpringForceOnSphere(const Model& model, const Vec3& sphere_offset);
 
 }  // namespace tetrabot::model

@@ -23,7 +23,7 @@ namespace tetrabot::paper {
 // values give at kContactReferenceDtS with ODE's default ERP.
 inline constexpr double kContactMu = 5.0;   // 1, Coulomb friction coefficient (Table I)
 inline constexpr double kContactMu2 = 5.0;  // 1, the same, 2nd direction (Table I)
-// ODE's soft CFM, in ODE's units (Table I, "constraint mixing force parameter")
+// ODE's soft CFM, s/kg as ODE reads it (Table I, "constraint mixing force parameter")
 inline constexpr double kContactSoftCfm = 0.1;
 // Not the paper's: ODE's documented default ERP (the paper gives none) and
 // the time step at which Table I's CFM is read (the paper gives none either).

@@ -7,6 +7,7 @@
 // (scenarios/default-robot.yaml) carries the source of every value.
 #pragma once
 
+#include <numbers>
 #include <string>
 
 #include "tetrabot/model/paper.h"
@@ -54,22 +55,34 @@ struct ActuatorSpec {
 };
 
 // ---------------------------------------------------------------- contact
-// Ground contact: Table I's friction pyramid (dContactApprox1) and soft
-// contact. The softness is given as a stiffness and damping, which Table I's
-// CFM 0.1 with ODE's default ERP 0.2 give at dt = 1 ms; ERP and CFM are
-// derived from them for the actual time step so that the physics do not
-// change with dt.
+// Contact of the robot's geoms with the ground and with each other: Coulomb
+// friction in two directions along the ground, and a soft contact, a spring
+// and damper along the contact normal at every contact point, at most
+// max_contacts points per pair of touching geoms. Stated in physical terms so
+// that it means the same at any time step and for any engine; each engine
+// maps it to its own terms (sim/ode/ for ODE's).
+//
+// Table I gives the paper's contact in ODE's terms (a friction pyramid and a
+// soft constraint, CFM 0.1); its values are converted: the stiffness and
+// damping below are what CFM 0.1 with ODE's default ERP 0.2 amount to at a
+// 1 ms step (paper.h; a test checks the conversion).
 struct ContactSpec {
   double mu = paper::kContactMu;    // 1, Coulomb friction, first direction (Table I: 5.0)
   double mu2 = paper::kContactMu2;  // 1, Coulomb friction, second direction (Table I: 5.0)
-  double stiffness = 2000.0;        // N/m, per contact point (Table I at dt = 1 ms)
-  double damping = 8.0;             // N*s/m, per contact point (Table I at dt = 1 ms)
-  int max_contacts = 4;             // 1, contact points per geom pair (assumption)
+  double stiffness = 2000.0;        // N/m, normal, per contact point (Table I, converted)
+  double damping = 8.0;             // N*s/m, normal, per contact point (Table I, converted)
+  int max_contacts = 4;             // 1, contact points per pair of geoms (assumption)
 };
 
 // ---------------------------------------------------------------- simulation
+
+// The largest time step anything accepts (s): the spec's simulation.dt, the
+// CLI's --dt and sim::RunEpisode all check (0, kMaxTimeStep]. An input bound
+// against nonsense, not an accuracy promise: 20 times the default step.
+inline constexpr double kMaxTimeStep = 0.02;
+
 struct SimulationSpec {
-  double dt = 0.001;         // s, fixed time step (assumption), allowed (0, 0.02]
+  double dt = 0.001;         // s, fixed time step (assumption), allowed (0, kMaxTimeStep]
   double gravity = 9.81;     // m/s^2, downward
   double settle_time = 1.0;  // s, settling before t = 0 with motors at 0
 };
@@ -85,15 +98,15 @@ struct HealthSpec {
 // ---------------------------------------------------------------- controller layout
 // Search space of the sine-sum controller (equation 5): bounds of each gene.
 struct GenomeSpec {
-  int sines_per_motor = 2;               // n of equation (5)
-  double offset_min = -1.3;              // rad, A (two terms span the servo range)
-  double offset_max = 1.3;               // rad
-  double amplitude_min = 0.0;            // rad, B
-  double amplitude_max = 1.3;            // rad
-  double frequency_min = 0.0;            // rad/s, C
-  double frequency_max = 40.0;           // rad/s
-  double phase_min = 0.0;                // rad, D
-  double phase_max = 6.283185307179586;  // rad
+  int sines_per_motor = 2;                  // n of equation (5)
+  double offset_min = -1.3;                 // rad, A (two terms span the servo range)
+  double offset_max = 1.3;                  // rad
+  double amplitude_min = 0.0;               // rad, B
+  double amplitude_max = 1.3;               // rad
+  double frequency_min = 0.0;               // rad/s, C
+  double frequency_max = 40.0;              // rad/s
+  double phase_min = 0.0;                   // rad, D
+  double phase_max = 2 * std::numbers::pi;  // rad
 };
 
 // ---------------------------------------------------------------- power
@@ -132,8 +145,9 @@ struct RobotSpec {
   PowerSpec power;
 };
 
-// Throws InputError naming `source`, the field and its allowed range for the
-// first field out of range.
+// Throws io::InputError naming `source`, the field and its allowed range for
+// the first field out of range (in the order of the spec's field table), or
+// for bounds that contradict each other. Returns normally for a valid spec.
 void Validate(const RobotSpec& spec, const std::string& source);
 
 }  // namespace tetrabot::model

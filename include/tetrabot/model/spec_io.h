@@ -18,19 +18,25 @@ inline constexpr const char* kRobotFormat = "tetrabot-robot";
 inline constexpr int kRobotFormatVersion = 1;
 
 // Parses YAML text; `source` names the file in error messages. Validates.
+// Throws io::InputError naming `source` (and the field, where there is one)
+// for malformed YAML, a wrong format or version, an unknown, duplicate or
+// missing field, a value that is not a number, an unknown or too deeply
+// nested `extends`, and anything Validate refuses.
 RobotSpec ParseRobotSpec(const std::string& yaml_text, const std::string& source);
 
-// Reads and parses a spec file. Throws io::InputError.
+// Reads and parses a spec file. Throws io::InputError for a file that cannot
+// be read, and as ParseRobotSpec.
 RobotSpec LoadRobotSpec(const std::string& path);
 
 // A built-in robot by name ("default", "paper-literal-servo"), or a file path
-// when `name_or_path` is not a built-in name.
+// when `name_or_path` is not a built-in name. Throws as LoadRobotSpec.
 RobotSpec ResolveRobotSpec(const std::string& name_or_path);
 
-// Names of the built-in robots.
+// Names of the built-in robots, "default" first. Throws nothing.
 std::vector<std::string> BuiltinRobotNames();
 
-// The spec as complete YAML with a comment on every field (unit and source).
+// The spec as complete YAML with a comment on every field (unit and source);
+// ParseRobotSpec gives the same spec back, bit for bit. Throws nothing.
 std::string ToYaml(const RobotSpec& spec);
 
 }  // namespace tetrabot::model

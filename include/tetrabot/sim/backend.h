@@ -18,10 +18,10 @@ using model::Vec3;
 enum class Body : int { kFrame = 0, kSphere = 1 };
 
 struct BodyState {
-  Vec3 position = Vec3::Zero();                          // m, centre of mass, world
+  Vec3 position = Vec3::Zero();                                     // m, centre of mass, world
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
-  Vec3 linear_velocity = Vec3::Zero();                   // m/s
-  Vec3 angular_velocity = Vec3::Zero();                  // rad/s, world
+  Vec3 linear_velocity = Vec3::Zero();                              // m/s
+  Vec3 angular_velocity = Vec3::Zero();                             // rad/s, world
 };
 
 struct Kinematics {
@@ -33,18 +33,18 @@ struct Kinematics {
 
 // What the scene contains beyond the robot (tests and analyses vary it).
 struct Scene {
-  bool gravity = true;      // gravity of the spec, or none
-  bool ground = true;       // the ground plane z = 0, or none
-  bool frame_fixed = false; // the frame held in place by a fixed joint
-  double dt = 0.001;        // s
+  bool gravity = true;       // gravity of the spec, or none
+  bool ground = true;        // the ground plane z = 0, or none
+  bool frame_fixed = false;  // the frame held in place by a fixed joint
+  double dt = 0.001;         // s
 };
 
 // Contacts made in the last step.
 struct ContactStats {
-  int frame_ground = 0;     // contact points frame - ground
-  int sphere_ground = 0;    // contact points sphere - ground
-  int sphere_frame = 0;     // contact points sphere - frame tubes or vertices
-  double max_depth = 0.0;   // m, deepest contact
+  int frame_ground = 0;    // contact points frame - ground
+  int sphere_ground = 0;   // contact points sphere - ground
+  int sphere_frame = 0;    // contact points sphere - frame tubes or vertices
+  double max_depth = 0.0;  // m, deepest contact
 };
 
 class Backend {
@@ -65,7 +65,32 @@ class Backend {
 };
 
 // An ODE world for `model` and `scene`. Safe to call from any thread; each
-// backend has its own world and threading implementation.
+// backend has its own world and threading implementation. Throws nothing;
+// the model is assumed valid (Compile checked it).
 std::unique_ptr<Backend> MakeOdeBackend(const model::Model& model, const Scene& scene);
 
+// The model's soft contact (stiffness kp, N/m, and damping kd, N*s/m, per
+// contact point) in ODE's terms at time step dt (s): the error reduction
+// parameter ERP = dt kp / (dt kp + kd) (1) and the constraint force mixing
+// CFM = 1 / (dt kp + kd) (s/kg, as ODE reads it for a contact). The ODE
+// engine uses them (sim/ode/ode_backend.cc, which says how the rest of the
+// contact maps); `robot show` prints them. dt > 0 and kp, kd not both 0, as
+// a valid spec has; throws nothing.
+struct OdeSoftContact {
+  double erp = 0;  // 1
+  double cfm = 0;  // s/kg
+};
+OdeSoftContact OdeContactSoftness(const model::ContactSpec& contact, double dt);
+
 }  // namespace tetrabot::sim
+
+namespace tetrabot::model {
+// Transitional, for src/experiment/surfaces.cc only (another part's file):
+// the old names of sim::OdeSoftContact and sim::OdeContactSoftness, which
+// moved out of model/ (the model speaks of stiffness and damping, not of
+// ODE's terms). Delete both when surfaces.cc calls sim::OdeContactSoftness.
+using ErpCfm = sim::OdeSoftContact;
+inline ErpCfm ContactErpCfm(const ContactSpec& contact, double dt) {
+  return sim::OdeContactSoftness(contact, dt);
+}
+}  // namespace tetrabot::model

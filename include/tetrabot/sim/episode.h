@@ -29,8 +29,19 @@ struct EpisodeSettings {
   int record_stride = 0;
 };
 
-// Why an episode stopped early; kOk when it ran to the end.
-enum class Status { kOk, kNonFinite, kSpeed, kAngularSpeed, kPenetration };
+// Why an episode stopped early; kOk when it ran to the end. Checked after
+// every step, settling included, in this order for the frame, then the
+// sphere, then the deepest contact; the first that fails stops the episode
+// (EpisodeResult::reason says which body and the values). A diverging simulation is data, never an
+// exception.
+enum class Status {
+  kOk,            // ran to the end: healthy
+  kNonFinite,     // a body's position, rotation or velocity is not finite (NaN or inf)
+  kSpeed,         // a body is faster than health.max_speed (m/s)
+  kAngularSpeed,  // a body turns faster than health.max_angular_speed (rad/s)
+  kPenetration,   // a contact is deeper than health.max_penetration (m): the solver failed
+};
+// "ok", "non-finite", "speed", "angular-speed", "penetration".
 const char* ToString(Status s);
 
 // One recorded instant.
@@ -75,7 +86,16 @@ struct EpisodeResult {
   bool healthy() const { return status == Status::kOk; }
 };
 
-// Runs one episode. `trajectory`, if given, receives the recorded samples.
+// Runs one episode: settle (settings.settle: the spec's settle_time with the
+// motors at 0), then drive for settings.duration. `trajectory`, if given, is
+// cleared and receives the recorded samples: every record_stride-th step
+// from t = 0, and the final instant when it falls on the stride; up to the
+// failure when unhealthy.
+// Throws std::invalid_argument, before simulating anything, if the
+// controller's genome length does not match its sines_per_motor, if the time
+// step (settings.dt, else the spec's) is not in (0, model::kMaxTimeStep] or
+// if the duration is negative. Anything the physics does is in the result's
+// status; a pure function of its inputs (bit-identical on any thread).
 EpisodeResult RunEpisode(const model::Model& model, const control::Controller& controller,
                          const EpisodeSettings& settings,
                          std::vector<Sample>* trajectory = nullptr);

@@ -37,13 +37,45 @@ constexpr unsigned long kSphere = 1u << 2;
 
 constexpr int kMaxContactsPerPair = 16;
 
+// ---- the model's contact in ODE's terms
+// The spec (model::ContactSpec) describes contact physically; ODE's contact
+// joint takes it as:
+//  - friction mu, mu2 -> dContact.surface.mu, mu2 with dContactApprox1, the
+//    friction pyramid of Table I (the friction force in each direction at
+//    most mu times the normal force; without it ODE reads mu as a force
+//    limit); dContactMu2 only when mu2 != mu;
+//  - stiffness kp and damping kd along the normal -> a soft constraint:
+//    dContactSoftERP and dContactSoftCFM with ERP and CFM from
+//    OdeContactSoftness for the step in use, so that the same kp and kd give
+//    the same contact at any dt (ODE manual, "Soft constraint and constraint
+//    force mixing": ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd));
+//  - max_contacts -> the most contact points dCollide may return per pair of
+//    geoms, capped at kMaxContactsPerPair (the size of the buffer).
+// Table I's CFM 0.1 (with ODE's default ERP 0.2) is what the default kp and
+// kd give back at dt = 1 ms (a test checks it).
+
 // ---- RAII handles
-struct WorldDeleter { void operator()(dxWorld* w) const { dWorldDestroy(w); } };
-struct SpaceDeleter { void operator()(dxSpace* s) const { dSpaceDestroy(s); } };
-struct GroupDeleter { void operator()(dxJointGroup* g) const { dJointGroupDestroy(g); } };
+struct WorldDeleter {
+  void operator()(dxWorld* w) const { dWorldDestroy(w); }
+};
+struct SpaceDeleter {
+  void operator()(dxSpace* s) const { dSpaceDestroy(s); }
+};
+struct GroupDeleter {
+  void operator()(dxJointGroup* g) const { dJointGroupDestroy(g); }
+};
 struct ThreadingDeleter {
   void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
 };
+
+}  // namespace
+
+OdeSoftContact OdeContactSoftness(const model::ContactSpec& c, double dt) {
+  const double denom = dt * c.stiffness + c.damping;
+  return {dt * c.stiffness / denom, 1.0 / denom};
+}
+
+namespace {
 
 class OdeBackend final : public Backend {
  public:
@@ -62,8 +94,9 @@ class OdeBackend final : public Backend {
     dSpaceSetCleanup(space_.get(), 1);
     contacts_.reset(dJointGroupCreate(0));
 
-    // surface of every contact: Table I, softness from stiffness and damping
-    const model::ErpCfm ec = model::ContactErpCfm(spec.contact, scene.dt);
+    // surface of every contact (see "the model's contact in ODE's terms" above):
+    // Table I's mode, the spec's friction, softness from its stiffness and damping
+    const OdeSoftContact ec = OdeContactSoftness(spec.contact, scene.dt);
     surface_ = {};
     surface_.mode = dContactApprox1 | dContactSoftCFM | dContactSoftERP;
     surface_.mu = spec.contact.mu;
