@@ -14,6 +14,7 @@
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/svg.h"
+#include "tetrabot/model/paper.h"
 #include "tetrabot/model/spec_io.h"
 
 namespace tetrabot::cli {
@@ -33,13 +34,10 @@ std::string Pct(double measured, double predicted) {
 
 int Modes(const Common& c, double duration) {
   CheckOut(c.out);
-  if (!(duration >= 2 && duration <= 600)) {
-    throw io::InputError("--duration: " + std::to_string(duration) +
-                         " is out of range, allowed [2, 600] s");
-  }
-  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   analysis::ModesOptions o;
   o.duration = duration;
+  analysis::CheckModesOptions(o);
+  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   const analysis::ModesResult r = analysis::AnalyzeModes(m, o);
 
   if (c.json) {
@@ -49,9 +47,10 @@ int Modes(const Common& c, double duration) {
     auto modes = [](const std::vector<analysis::Mode>& v) {
       ordered_json a = ordered_json::array();
       for (const auto& x : v) {
-        a.push_back({{"frequency_hz", x.frequency_hz},
-                     {"description", x.description},
-                     {"shape", std::vector<double>(x.shape.data(), x.shape.data() + x.shape.size())}});
+        a.push_back(
+            {{"frequency_hz", x.frequency_hz},
+             {"description", x.description},
+             {"shape", std::vector<double>(x.shape.data(), x.shape.data() + x.shape.size())}});
       }
       return a;
     };
@@ -60,8 +59,10 @@ int Modes(const Common& c, double duration) {
                        {"reduced_mass_kg", r.reduced_mass_kg}};
     ordered_json meas = ordered_json::array();
     for (const auto& x : r.measured) {
-      meas.push_back({{"scene", x.scene}, {"excitation", x.excitation},
-                      {"frequency_hz", x.frequency_hz}, {"linearised_hz", x.predicted_hz}});
+      meas.push_back({{"scene", x.scene},
+                      {"excitation", x.excitation},
+                      {"frequency_hz", x.frequency_hz},
+                      {"linearised_hz", x.predicted_hz}});
     }
     j["measured"] = meas;
     std::cout << j.dump(2) << "\n";
@@ -70,22 +71,25 @@ int Modes(const Common& c, double duration) {
                 m.spec.name.c_str());
     std::printf("(1) the paper, equation (4): sqrt(4k/m_s) = %.3f Hz, sqrt(4k/m_f) = %.3f Hz\n\n",
                 r.eq4_sphere_hz, r.eq4_frame_hz);
-    std::printf("(2) linearised about the static equilibrium (tetrahedral springs, pre-tension, "
-                "sag)\n");
+    std::printf(
+        "(2) linearised about the static equilibrium (tetrahedral springs, pre-tension, "
+        "sag)\n");
     std::printf("    frame held fixed, gravity on, sphere sagging %.2f mm:\n",
                 m.equilibrium.sag * 1e3);
     for (const auto& x : r.fixed_frame) {
       std::printf("      %7.3f Hz  %s\n", x.frequency_hz, x.description.c_str());
     }
-    std::printf("    both bodies free (floating, no gravity; relative translation has the "
-                "reduced mass %.3f kg):\n",
-                r.reduced_mass_kg);
+    std::printf(
+        "    both bodies free (floating, no gravity; relative translation has the "
+        "reduced mass %.3f kg):\n",
+        r.reduced_mass_kg);
     for (const auto& x : r.free_bodies) {
       std::printf("      %7.3f Hz  %s\n", x.frequency_hz, x.description.c_str());
     }
-    std::printf("\n(3) measured in the ODE simulation: %.0f s free vibration, peak of the "
-                "spectrum\n",
-                duration);
+    std::printf(
+        "\n(3) measured in the ODE simulation: %.0f s free vibration, peak of the "
+        "spectrum\n",
+        duration);
     for (const auto& x : r.measured) {
       std::printf("      %-14s %-52s %7.3f Hz", x.scene.c_str(), x.excitation.c_str(),
                   x.frequency_hz);
@@ -95,8 +99,9 @@ int Modes(const Common& c, double duration) {
       }
       std::printf("\n");
     }
-    std::printf("\nWhy (1) and (2) differ: see the README, 'Natural frequencies: equation (4) "
-                "against the model'.\n");
+    std::printf(
+        "\nWhy (1) and (2) differ: see the README, 'Natural frequencies: equation (4) "
+        "against the model'.\n");
   }
 
   if (!c.out.empty()) {
@@ -104,13 +109,16 @@ int Modes(const Common& c, double duration) {
     csv += "paper eq4,sphere sqrt(4k/m_s)," + std::to_string(r.eq4_sphere_hz) + ",\n";
     csv += "paper eq4,frame sqrt(4k/m_f)," + std::to_string(r.eq4_frame_hz) + ",\n";
     for (const auto& x : r.fixed_frame) {
-      csv += "linearised,frame fixed," + std::to_string(x.frequency_hz) + "," + x.description + "\n";
+      csv +=
+          "linearised,frame fixed," + std::to_string(x.frequency_hz) + "," + x.description + "\n";
     }
     for (const auto& x : r.free_bodies) {
-      csv += "linearised,free bodies," + std::to_string(x.frequency_hz) + "," + x.description + "\n";
+      csv +=
+          "linearised,free bodies," + std::to_string(x.frequency_hz) + "," + x.description + "\n";
     }
     for (const auto& x : r.measured) {
-      csv += "measured," + x.scene + "," + std::to_string(x.frequency_hz) + "," + x.excitation + "\n";
+      csv +=
+          "measured," + x.scene + "," + std::to_string(x.frequency_hz) + "," + x.excitation + "\n";
     }
     WriteOut(c.out, "modes.csv", csv);
     io::Plot p;
@@ -149,9 +157,7 @@ std::string PermText(const control::Permutation& p) {
 
 int Directions(const Common& c, const std::string& controller_arg, double duration, bool all) {
   CheckOut(c.out);
-  if (!(duration > 0 && duration <= 3600)) {
-    throw io::InputError("--duration: out of range, allowed (0, 3600] s");
-  }
+  analysis::CheckDirectionsDuration(duration);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   const control::Controller ctrl = control::ResolveController(controller_arg);
   const analysis::DirectionsResult r = analysis::AnalyzeDirections(m, ctrl, duration, all);
@@ -161,8 +167,10 @@ int Directions(const Common& c, const std::string& controller_arg, double durati
     j["duration_s"] = duration;
     ordered_json runs = ordered_json::array();
     for (const auto& x : r.runs) {
-      runs.push_back({{"permutation", x.permutation}, {"healthy", x.healthy},
-                      {"distance_cm", x.distance_m * 100}, {"heading_deg", x.heading_deg},
+      runs.push_back({{"permutation", x.permutation},
+                      {"healthy", x.healthy},
+                      {"distance_cm", x.distance_m * 100},
+                      {"heading_deg", x.heading_deg},
                       {"yaw_deg", x.yaw_deg}});
     }
     j["runs"] = runs;
@@ -172,8 +180,9 @@ int Directions(const Common& c, const std::string& controller_arg, double durati
   } else {
     std::printf("directions by motor permutation: %s, %.1f s episodes\n", controller_arg.c_str(),
                 duration);
-    std::printf("(motor i driven by channel P[i]; the first three rotate the base motors, the "
-                "top motor 0 stays)\n\n");
+    std::printf(
+        "(motor i driven by channel P[i]; the first three rotate the base motors, the "
+        "top motor 0 stays)\n\n");
     std::printf("  permutation   distance    heading   frame yaw\n");
     for (const auto& x : r.runs) {
       if (!x.healthy) {
@@ -186,8 +195,9 @@ int Directions(const Common& c, const std::string& controller_arg, double durati
     std::printf("\n  angle between the rotations: %+.1f, %+.1f, %+.1f deg\n", r.gaps_deg[0],
                 r.gaps_deg[1], r.gaps_deg[2]);
     std::printf("  the paper: three directions 120 degrees apart (+120 or -120 each)\n");
-    std::printf("  (the top motor's disk swings in one vertical plane, which breaks the 3-fold\n"
-                "   symmetry the claim needs unless the top motor is idle; see the README)\n");
+    std::printf(
+        "  (the top motor's disk swings in one vertical plane, which breaks the 3-fold\n"
+        "   symmetry the claim needs unless the top motor is idle; see the README)\n");
   }
   if (!c.out.empty()) {
     std::string csv = "permutation,healthy,distance_cm,heading_deg,yaw_deg\n";
@@ -215,16 +225,17 @@ void AddAnalyze(CLI::App& app, Action& action) {
   analyze->require_subcommand(1);
 
   auto mc = std::make_shared<Common>();
-  auto mdur = std::make_shared<double>(20.0);
+  auto mdur = std::make_shared<double>(analysis::ModesOptions{}.duration);
   CLI::App* modes = analyze->add_subcommand(
       "modes", "vibration frequencies: eq. (4), the linearised model, and the simulation");
   AddCommon(modes, *mc);
-  modes->add_option("--duration", *mdur, "s of each simulated free vibration")->capture_default_str();
+  modes->add_option("--duration", *mdur, "s of each simulated free vibration")
+      ->capture_default_str();
   modes->callback([mc, mdur, &action] { action = [mc, mdur] { return Modes(*mc, *mdur); }; });
 
   auto dc = std::make_shared<Common>();
   auto dctrl = std::make_shared<std::string>();
-  auto ddur = std::make_shared<double>(7.5);
+  auto ddur = std::make_shared<double>(paper::kEpisodeDurationS);
   auto dall = std::make_shared<bool>(false);
   CLI::App* dirs = analyze->add_subcommand(
       "directions", "headings of a controller under motor permutations (paper III.B)");

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
 
 #include "analyze_common.h"
 #include "tetrabot/analysis/resonance.h"
@@ -18,12 +20,10 @@ namespace {
 
 using nlohmann::ordered_json;
 
-constexpr double kRadToDeg = 57.29577951308232;
+constexpr double kRadToDeg = 180 / std::numbers::pi;
 constexpr const char* kPaper =
     "the fittest controller evolved actuates the motors close to a natural frequency of the "
     "structure with shifted phases (III.A)";
-constexpr double kMaxSweepHz = 50.0;  // the analysed samples are 200 Hz
-constexpr int kMaxSweepPoints = 2000;
 
 struct ResonanceArgs {
   Common common;
@@ -89,52 +89,6 @@ ordered_json PeakJson(const analysis::Peak& p, const char* unit, double scale,
   return j;
 }
 
-void CheckArgs(const ResonanceArgs& a) {
-  if (!(a.duration >= 3 && a.duration <= 600)) {
-    throw io::InputError("--duration: " + Num(a.duration) + " is out of range, allowed [3, 600] s");
-  }
-  if (a.threads < 0 || a.threads > 1024) {
-    throw io::InputError("--threads: " + std::to_string(a.threads) +
-                         " is out of range, allowed [0, 1024] (0: every core)");
-  }
-  if (a.no_sweep) return;
-  if (!(a.sweep_min > 0 && a.sweep_min <= kMaxSweepHz)) {
-    throw io::InputError("--sweep-min: " + Num(a.sweep_min) + " is out of range, allowed (0, " +
-                         Num(kMaxSweepHz) + "] Hz");
-  }
-  if (!(a.sweep_max > 0 && a.sweep_max <= kMaxSweepHz)) {
-    throw io::InputError("--sweep-max: " + Num(a.sweep_max) + " is out of range, allowed (0, " +
-                         Num(kMaxSweepHz) + "] Hz");
-  }
-  if (!(a.sweep_min < a.sweep_max)) {
-    throw io::InputError("--sweep-min: " + Num(a.sweep_min) + " Hz must be below --sweep-max " +
-                         Num(a.sweep_max) + " Hz");
-  }
-  if (!(a.sweep_step > 0)) {
-    throw io::InputError("--sweep-step: " + Num(a.sweep_step) + " must be > 0 Hz");
-  }
-  const double points = std::floor((a.sweep_max - a.sweep_min) / a.sweep_step + 1e-9) + 1;
-  if (points > kMaxSweepPoints) {
-    throw io::InputError("--sweep-step: " + Num(a.sweep_step) + " Hz gives " + Num(points, "%.0f") +
-                         " frequencies, at most " + std::to_string(kMaxSweepPoints));
-  }
-}
-
-void CheckSweepDrive(const ResonanceArgs& a, const model::Model& m) {
-  if (a.no_sweep) return;
-  const model::ActuatorSpec& s = m.spec.actuator;
-  const double span = s.angle_max - s.angle_min;
-  if (!(a.sweep_amplitude >= 0 && a.sweep_amplitude <= span)) {
-    throw io::InputError("--sweep-amplitude: " + Num(a.sweep_amplitude) +
-                         " is out of range, allowed [0, " + Num(span) +
-                         "] rad (the servo's travel)");
-  }
-  if (!(a.sweep_offset >= s.angle_min && a.sweep_offset <= s.angle_max)) {
-    throw io::InputError("--sweep-offset: " + Num(a.sweep_offset) + " is out of range, allowed [" +
-                         Num(s.angle_min) + ", " + Num(s.angle_max) + "] rad (the servo's range)");
-  }
-}
-
 // the spectrum summed over motors (or axes), up to fmax, normalised to its peak
 io::PlotSeries SpectrumSeries(const std::string& label,
                               const std::vector<const analysis::Spectrum*>& s, double fmax) {
@@ -156,11 +110,6 @@ io::PlotSeries SpectrumSeries(const std::string& label,
 int Resonance(const ResonanceArgs& a) {
   const Common& c = a.common;
   CheckOut(c.out);
-  CheckArgs(a);
-  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
-  const control::Controller ctrl = control::ResolveController(a.controller);
-  CheckSweepDrive(a, m);
-
   analysis::ResonanceOptions o;
   o.drive.duration = a.duration;
   o.run_sweep = !a.no_sweep;
@@ -170,24 +119,16 @@ int Resonance(const ResonanceArgs& a) {
   o.sweep.amplitude = a.sweep_amplitude;
   o.sweep.offset = a.sweep_offset;
   o.sweep.threads = a.threads;
+  analysis::CheckResonanceOptions(o);
+  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
+  const control::Controller ctrl = control::ResolveController(a.controller);
+  analysis::CheckSweepDrive(m, o);
+
   const analysis::ResonanceResult r = analysis::AnalyzeResonance(m, ctrl, o);
   const std::vector<analysis::NaturalFrequency>& nat = r.natural;
   const analysis::DriveResult& d = r.drive;
   const sim::EpisodeResult& e = d.episode;
-
-  // the motors' simulated drive frequencies, and where the drive terms' phases share one frequency
-  double fmin_drive = INFINITY, fmax_drive = 0;
-  for (const auto& mr : d.motors) {
-    fmin_drive = std::min(fmin_drive, mr.angle.frequency_hz);
-    fmax_drive = std::max(fmax_drive, mr.angle.frequency_hz);
-  }
-  auto same_frequency = [&](int i) {
-    const double f0 = d.motors[0].term.frequency_hz, fi = d.motors[i].term.frequency_hz;
-    return f0 > 0 && std::abs(fi - f0) <= 1e-9 * f0;
-  };
-  auto relative_phase_deg = [&](int i) {
-    return std::remainder(d.motors[i].term.phase - d.motors[0].term.phase, 2 * M_PI) * kRadToDeg;
-  };
+  const double fmin_drive = d.drive_min_hz, fmax_drive = d.drive_max_hz;
 
   if (c.json) {
     ordered_json j;
@@ -214,8 +155,8 @@ int Resonance(const ResonanceArgs& a) {
       ordered_json term = PeakJson({mr.term.frequency_hz, mr.term.amplitude}, "rad", 1.0, nat);
       term["phase_rad"] = mr.term.phase;
       term["terms"] = mr.term.terms;
-      term["phase_relative_to_motor0_deg"] =
-          same_frequency(i) ? Finite(relative_phase_deg(i)) : nullptr;
+      const std::optional<double> phase = analysis::PhaseRelativeToMotor0Deg(d, i);
+      term["phase_relative_to_motor0_deg"] = phase ? Finite(*phase) : nullptr;
       motors.push_back({{"motor", i},
                         {"term", term},
                         {"angle", PeakJson(mr.angle, "rad", 1.0, nat)},
@@ -316,14 +257,13 @@ int Resonance(const ResonanceArgs& a) {
     row("sphere - frame, all axes", d.sphere, Num(d.sphere.amplitude * 1e3, "%.2f mm"));
     std::printf("  phases of the largest terms relative to motor 0:");
     for (int i = 1; i < model::kMotors; ++i) {
-      if (same_frequency(i)) {
-        std::printf("  motor %d %+.0f deg", i, relative_phase_deg(i));
+      if (const std::optional<double> phase = analysis::PhaseRelativeToMotor0Deg(d, i)) {
+        std::printf("  motor %d %+.0f deg", i, *phase);
       } else {
         std::printf("  motor %d (other frequency)", i);
       }
     }
-    double tilt = 0;  // of the base springs, by the sag
-    for (int i = 1; i < model::kMotors; ++i) tilt = std::max(tilt, analysis::SpringTilt(m, i));
+    const analysis::SagTilt tilt = analysis::BaseSpringTilt(m);
     std::printf(
         "\n\n  (spring drive: the length the motor alone gives its spring, bodies held in their\n"
         "   rest pose: about L - r cos(angle), so a drive about offset 0 changes it at twice\n"
@@ -332,9 +272,7 @@ int Resonance(const ResonanceArgs& a) {
         "   by r sin(tilt) angle, the larger term below %.2f rad of amplitude about offset 0.\n"
         "   The mount point also moves sideways, r sin(angle), at the drive frequency; that\n"
         "   shakes the sphere, and the simulated spring lengths follow the sphere.)\n",
-        tilt * kRadToDeg,
-        4 * std::sin(tilt) /
-            (1 + m.spec.actuator.disk_radius / analysis::SpringDriveLength(m, 1, 0)));
+        tilt.tilt_rad * kRadToDeg, tilt.first_order_below_rad);
 
     if (o.run_sweep) {
       std::printf(
@@ -488,16 +426,9 @@ int Resonance(const ResonanceArgs& a) {
       }
       q.series.push_back(std::move(dist));
       q.series.push_back(std::move(amp));
-      for (size_t i = 0; i < nat.size(); ++i) {
-        const std::string n = "N" + std::to_string(i + 1);
-        for (double mult : {1.0, 0.5}) {
-          const double f = mult * nat[i].frequency_hz;
-          if (f < o.sweep.min_hz || f > o.sweep.max_hz) continue;
-          // halves of the sphere's translations only (what the sweep's second harmonic drives)
-          const bool rotation = nat[i].label == "twist" || nat[i].label == "rocking";
-          if (mult == 0.5 && rotation) continue;
-          q.markers.push_back({f, mult == 1.0 ? n : n + "/2", "#888888"});
-        }
+      for (const analysis::SweepMarker& k : analysis::SweepMarkers(nat, o.sweep)) {
+        const std::string n = "N" + std::to_string(k.index + 1);
+        q.markers.push_back({k.frequency_hz, k.multiple == 1.0 ? n : n + "/2", "#888888"});
       }
       WriteOut(c.out, "resonance_sweep.svg", io::ToSvg(q));
     }

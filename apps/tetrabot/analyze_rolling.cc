@@ -14,8 +14,6 @@
 namespace tetrabot::cli {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-
 struct RollingArgs {
   Common common;
   int directions = 72;
@@ -29,34 +27,13 @@ nlohmann::ordered_json Finite(double x) {
 int Rolling(const RollingArgs& a) {
   const Common& c = a.common;
   CheckOut(c.out);
-  if (a.directions < 4 || a.directions > 3600) {
-    throw io::InputError("--directions: " + std::to_string(a.directions) +
-                         " is out of range, allowed [4, 3600]");
-  }
-  if (!(a.dt > 0 && a.dt <= 0.002)) {
-    throw io::InputError("--dt: out of range, allowed (0, 0.002] s");
-  }
-  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   analysis::RollingOptions o;
   o.directions = a.directions;
   o.dt = a.dt;
+  analysis::CheckRollingOptions(o);
+  const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   const analysis::RollingResult r = analysis::AnalyzeRolling(m, o);
-  // the full simulation at the simplified model's thresholds: the most
-  // favourable direction and the horizontal push
-  size_t horizontal = 0;
-  for (size_t i = 0; i < r.psi_deg.size(); ++i) {
-    if (std::abs(r.psi_deg[i]) < std::abs(r.psi_deg[horizontal])) horizontal = i;
-  }
-  std::vector<analysis::RollingCheck> checks;
-  std::vector<double> check_psi;
-  for (const auto& [psi, v] : {std::pair{r.min_psi_deg, r.min_threshold},
-                                std::pair{r.psi_deg[horizontal], r.threshold[horizontal]}}) {
-    if (!std::isfinite(v)) continue;
-    for (double mu : {m.spec.contact.mu, 1000.0}) {
-      checks.push_back(analysis::CheckRollingInOde(m, v, psi * kDegToRad, mu));
-      check_psi.push_back(psi);
-    }
-  }
+  const std::vector<analysis::RollingCheckAt> ode = analysis::CheckThresholdsInOde(m, r);
 
   if (c.json) {
     nlohmann::ordered_json j;
@@ -72,45 +49,59 @@ int Rolling(const RollingArgs& a) {
     j["edge_friction_needed"] = r.edge.max_friction;
     nlohmann::ordered_json curve = nlohmann::ordered_json::array();
     for (size_t i = 0; i < r.psi_deg.size(); ++i) {
-      curve.push_back({{"direction_deg", r.psi_deg[i]}, {"threshold_m_per_s", Finite(r.threshold[i])}});
+      curve.push_back(
+          {{"direction_deg", r.psi_deg[i]}, {"threshold_m_per_s", Finite(r.threshold[i])}});
     }
     j["curve"] = curve;
-    nlohmann::ordered_json ode = nlohmann::ordered_json::array();
-    for (size_t i = 0; i < checks.size(); ++i) {
-      ode.push_back({{"direction_deg", check_psi[i]}, {"speed_m_per_s", checks[i].speed},
-                     {"mu", checks[i].mu}, {"outcome", checks[i].outcome},
-                     {"max_tilt_deg", checks[i].max_tilt_deg}, {"airborne_s", checks[i].airborne_s},
-                     {"edge_slide_m", checks[i].edge_slip}, {"healthy", checks[i].healthy}});
+    nlohmann::ordered_json jode = nlohmann::ordered_json::array();
+    for (const analysis::RollingCheckAt& x : ode) {
+      const analysis::RollingCheck& k = x.check;
+      jode.push_back({{"direction_deg", x.psi_deg},
+                      {"speed_m_per_s", k.speed},
+                      {"mu", k.mu},
+                      {"outcome", k.outcome},
+                      {"max_tilt_deg", k.max_tilt_deg},
+                      {"airborne_s", k.airborne_s},
+                      {"edge_slide_m", k.edge_slip},
+                      {"healthy", k.healthy}});
     }
-    j["ode_check"] = ode;
+    j["ode_check"] = jode;
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("rolling over an edge: the simplified model of section III.D (robot %s)\n\n",
                 m.spec.name.c_str());
-    std::printf("  the frame tips about a base edge (eta), the sphere moves in the plane normal "
-                "to it; RK4, dt = %.3g ms\n", o.dt * 1e3);
+    std::printf(
+        "  the frame tips about a base edge (eta), the sphere moves in the plane normal "
+        "to it; RK4, dt = %.3g ms\n",
+        o.dt * 1e3);
     std::printf("  tipping angle (centroid above the edge)   %.2f deg\n", r.tip_angle_deg);
-    std::printf("  minimum initial sphere speed that tips    %.3f m/s, at %.0f deg above the "
-                "outward horizontal\n", r.min_threshold, r.min_psi_deg);
+    std::printf(
+        "  minimum initial sphere speed that tips    %.3f m/s, at %.0f deg above the "
+        "outward horizontal\n",
+        r.min_threshold, r.min_psi_deg);
     std::printf("  the same with dt / 2 (error control)      %.3f m/s\n", r.min_threshold_half_dt);
     std::printf("  the paper (Matlab, Lagrange multipliers)  %.1f m/s\n", r.paper_threshold);
     std::printf("  energy bound, the frame's centroid lifted %.3f m/s\n", r.energy_bound_frame);
     std::printf("  energy bound, both bodies lifted rigidly  %.3f m/s\n", r.energy_bound_both);
     std::printf("  what the fixed edge must supply at that threshold (Lagrange multipliers):\n");
     std::printf("    smallest normal reaction                %+.1f N%s\n", r.edge.min_normal,
-                r.edge.min_normal < 0 ? "  (negative: it must pull the frame down; the robot lifts off)" : "");
-    std::printf("    friction coefficient needed             %.1f (the paper's contact: mu = %.1f)\n\n",
-                r.edge.max_friction, m.spec.contact.mu);
+                r.edge.min_normal < 0
+                    ? "  (negative: it must pull the frame down; the robot lifts off)"
+                    : "");
+    std::printf(
+        "    friction coefficient needed             %.1f (the paper's contact: mu = %.1f)\n\n",
+        r.edge.max_friction, m.spec.contact.mu);
     std::printf("  the full ODE simulation, the sphere launched at that speed from rest:\n");
     std::printf("    direction    speed      mu    outcome   max tilt   airborne   edge slides\n");
-    for (size_t i = 0; i < checks.size(); ++i) {
-      const auto& k = checks[i];
+    for (const analysis::RollingCheckAt& x : ode) {
+      const analysis::RollingCheck& k = x.check;
       std::printf("    %+6.0f deg  %5.2f m/s  %6.0f  %-8s  %6.1f deg   %5.3f s   %6.3f m\n",
-                  check_psi[i], k.speed, k.mu, k.outcome.c_str(), k.max_tilt_deg, k.airborne_s,
+                  x.psi_deg, k.speed, k.mu, k.outcome.c_str(), k.max_tilt_deg, k.airborne_s,
                   k.edge_slip);
     }
-    std::printf("  the paper: the robot slides before it rolls (the friction the edge needs is "
-                "not there)\n");
+    std::printf(
+        "  the paper: the robot slides before it rolls (the friction the edge needs is "
+        "not there)\n");
   }
   if (!c.out.empty()) {
     std::string csv = "direction_deg,threshold_m_per_s\n";
@@ -129,10 +120,14 @@ int Rolling(const RollingArgs& a) {
       if (!std::isfinite(y)) y = std::numeric_limits<double>::quiet_NaN();  // a gap
     }
     p.series.push_back(s);
-    p.series.push_back({"paper: 1.4 m/s", {r.psi_deg.front(), r.psi_deg.back()},
-                        {r.paper_threshold, r.paper_threshold}, "#d62728"});
-    p.series.push_back({"energy bound (both bodies)", {r.psi_deg.front(), r.psi_deg.back()},
-                        {r.energy_bound_both, r.energy_bound_both}, "#888888"});
+    p.series.push_back({"paper: 1.4 m/s",
+                        {r.psi_deg.front(), r.psi_deg.back()},
+                        {r.paper_threshold, r.paper_threshold},
+                        "#d62728"});
+    p.series.push_back({"energy bound (both bodies)",
+                        {r.psi_deg.front(), r.psi_deg.back()},
+                        {r.energy_bound_both, r.energy_bound_both},
+                        "#888888"});
     WriteOut(c.out, "rolling.svg", io::ToSvg(p));
   }
   return kExitOk;

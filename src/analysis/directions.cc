@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tetrabot/io/error.h"
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::analysis {
@@ -12,6 +13,12 @@ double AngleDifference(double a, double b) {
   if (d <= -180.0) d += 360.0;
   if (d > 180.0) d -= 360.0;
   return d;
+}
+
+void CheckDirectionsDuration(double duration) {
+  if (!(duration > 0 && duration <= kMaxDirectionsDuration)) {
+    throw io::InputError("--duration: out of range, allowed (0, 3600] s");
+  }
 }
 
 DirectionsResult AnalyzeDirections(const model::Model& model, const control::Controller& c,

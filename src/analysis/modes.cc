@@ -1,12 +1,15 @@
 #include "tetrabot/analysis/modes.h"
 
 #include <Eigen/Eigenvalues>
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <string>
 
 #include "tetrabot/control/controller.h"
+#include "tetrabot/io/error.h"
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::analysis {
@@ -14,8 +17,6 @@ namespace {
 
 using model::Mat3;
 using model::Vec3;
-
-constexpr double kTwoPi = 6.283185307179586;
 
 Mat3 Rotation(const Vec3& phi) {
   const double a = phi.norm();
@@ -36,7 +37,8 @@ double Potential(const model::Model& m, const Vec3& sphere_offset, const Eigen::
   }
   double v = 0;
   for (int i = 0; i < model::kMotors; ++i) {
-    const double len = (xf + rf * m.vertices[i] - (xs + rs * model::MountPoint(m.mounts[i], 0.0))).norm();
+    const double len =
+        (xf + rf * m.vertices[i] - (xs + rs * model::MountPoint(m.mounts[i], 0.0))).norm();
     const double stretch = len - m.spring_rest_length;
     if (stretch > 0) v += 0.5 * m.spring_stiffness * stretch * stretch;
   }
@@ -47,16 +49,11 @@ double Potential(const model::Model& m, const Vec3& sphere_offset, const Eigen::
   return v;
 }
 
-// "sphere translation z 97% + frame translation z 3%": kinetic energy shares
-std::string Describe(const Eigen::VectorXd& v, const Eigen::MatrixXd& mass) {
-  const char* groups[4] = {"sphere translation", "sphere rotation", "frame translation",
-                           "frame rotation"};
+// the kinetic energy shares of a mode shape v, by body and motion (the
+// coordinate groups of ModesResult: 3 per group, in the order of Motion)
+std::vector<ModePart> Parts(const Eigen::VectorXd& v, const Eigen::MatrixXd& mass) {
   const char* axes = "xyz";
-  struct Part {
-    double share;
-    std::string text;
-  };
-  std::vector<Part> parts;
+  std::vector<ModePart> parts;
   const double total = v.dot(mass * v);
   for (int g = 0; g < v.size() / 3; ++g) {
     const Eigen::Vector3d c = v.segment<3>(3 * g);
@@ -67,14 +64,23 @@ std::string Describe(const Eigen::VectorXd& v, const Eigen::MatrixXd& mass) {
     for (int a = 0; a < 3; ++a) {
       if (std::abs(c[a]) > 0.3 * c.cwiseAbs().maxCoeff()) axis += axes[a];
     }
-    parts.push_back({e, std::string(groups[g]) + " " + axis});
+    parts.push_back({static_cast<Motion>(g), axis, e});
   }
-  std::sort(parts.begin(), parts.end(), [](const Part& a, const Part& b) { return a.share > b.share; });
+  std::sort(parts.begin(), parts.end(),
+            [](const ModePart& a, const ModePart& b) { return a.share > b.share; });
+  return parts;
+}
+
+// "sphere translation z 97% + frame translation z 3%"
+std::string Describe(const std::vector<ModePart>& parts) {
+  const char* motions[4] = {"sphere translation", "sphere rotation", "frame translation",
+                            "frame rotation"};
   std::string out;
-  for (const Part& p : parts) {
+  for (const ModePart& p : parts) {
     char pct[16];
     std::snprintf(pct, sizeof pct, " %.0f%%", 100 * p.share);
-    out += (out.empty() ? "" : " + ") + p.text + pct;
+    out += (out.empty() ? "" : " + ") + std::string(motions[static_cast<int>(p.motion)]) + " " +
+           p.axes + pct;
   }
   return out;
 }
@@ -87,9 +93,10 @@ std::vector<Mode> Solve(const Eigen::MatrixXd& k, const Eigen::MatrixXd& mass, d
     const double lambda = eig.eigenvalues()[i];
     if (lambda < zero_tol * top) continue;  // rigid-body motion of the free pair
     Mode m;
-    m.frequency_hz = std::sqrt(lambda) / kTwoPi;
+    m.frequency_hz = std::sqrt(lambda) / (2 * std::numbers::pi);
     m.shape = eig.eigenvectors().col(i);
-    m.description = Describe(m.shape, mass);
+    m.parts = Parts(m.shape, mass);
+    m.description = Describe(m.parts);
     modes.push_back(m);
   }
   return modes;
@@ -118,6 +125,7 @@ MeasuredMode Measure(const model::Model& m, const ModesOptions& o, bool frame_fi
   std::vector<sim::Sample> traj;
   const sim::EpisodeResult r = sim::RunEpisode(m, control::ZeroController(1), s, &traj);
   MeasuredMode mm;
+  mm.on_ground = !frame_fixed;
   mm.scene = frame_fixed ? "frame fixed" : "on the ground";
   mm.excitation = excitation;
   if (!r.healthy()) {
@@ -156,11 +164,19 @@ Eigen::MatrixXd PotentialHessian(const model::Model& m, const Vec3& sphere_offse
   };
   for (int i = 0; i < n; ++i) {
     for (int j = i; j < n; ++j) {
-      const double d = (v(i, h, j, h) - v(i, h, j, -h) - v(i, -h, j, h) + v(i, -h, j, -h)) / (4 * h * h);
+      const double d =
+          (v(i, h, j, h) - v(i, h, j, -h) - v(i, -h, j, h) + v(i, -h, j, -h)) / (4 * h * h);
       hess(i, j) = hess(j, i) = d;
     }
   }
   return hess;
+}
+
+void CheckModesOptions(const ModesOptions& o) {
+  if (!(o.duration >= kMinModesDuration && o.duration <= kMaxModesDuration)) {
+    throw io::InputError("--duration: " + std::to_string(o.duration) +
+                         " is out of range, allowed [2, 600] s");
+  }
 }
 
 ModesResult AnalyzeModes(const model::Model& m, const ModesOptions& o) {
@@ -190,15 +206,18 @@ ModesResult AnalyzeModes(const model::Model& m, const ModesOptions& o) {
     fixed.sphere_offset = Vec3::Zero();
     // a twist about z of the same order as the displacements: amplitude / radius
     fixed.sphere_angular_velocity =
-        Vec3(0, 0, o.amplitude / m.spec.sphere.radius * kTwoPi * r.fixed_frame.back().frequency_hz);
+        Vec3(0, 0,
+             o.amplitude / m.spec.sphere.radius * (2 * std::numbers::pi) *
+                 r.fixed_frame.back().frequency_hz);
     r.measured.push_back(Measure(m, o, true, fixed, "sphere twisted about z; its angle", twist));
-    for (MeasuredMode& mm : r.measured) mm.predicted_hz = NearestMode(r.fixed_frame, mm.frequency_hz);
+    for (MeasuredMode& mm : r.measured)
+      mm.predicted_hz = NearestMode(r.fixed_frame, mm.frequency_hz);
 
     sim::EpisodeSettings ground;
     ground.settle = true;
     ground.sphere_offset = Vec3(0, 0, o.amplitude);
-    r.measured.push_back(Measure(m, o, false, ground,
-                                 "sphere displaced along z; sphere z minus frame z", z_rel));
+    r.measured.push_back(
+        Measure(m, o, false, ground, "sphere displaced along z; sphere z minus frame z", z_rel));
   }
   return r;
 }

@@ -8,14 +8,17 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
+#include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "tetrabot/analysis/modes.h"
+#include "tetrabot/io/error.h"
 
 namespace tetrabot::analysis {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586;
 constexpr double kSampleInterval = 0.005;  // s, ~200 Hz: far above any drive or mode
 
 // steps between recorded samples for the model's time step
@@ -23,15 +26,10 @@ int RecordStride(double dt) {
   return std::max(1, static_cast<int>(std::lround(kSampleInterval / dt)));
 }
 
-// a short name for a frame-fixed mode from its description ("sphere translation z 100%")
-std::string ModeLabel(const std::string& d, int k) {
-  if (d.find('+') == std::string::npos) {
-    if (d.rfind("sphere translation z ", 0) == 0) return "vertical";
-    if (d.rfind("sphere translation ", 0) == 0) return "horizontal";
-    if (d.rfind("sphere rotation z ", 0) == 0) return "twist";
-    if (d.rfind("sphere rotation ", 0) == 0) return "rocking";
-  }
-  return "mode " + std::to_string(k + 1);
+std::string Num(double x) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
 }
 
 double PeakToPeak(const std::vector<double>& x) {
@@ -112,6 +110,41 @@ Peak DominantPeak(const Spectrum& s, double fmin, double fmax) {
 
 // ---------------------------------------------------------------- natural frequencies
 
+const char* ToString(NaturalKind kind) {
+  switch (kind) {
+    case NaturalKind::kVertical:
+      return "vertical";
+    case NaturalKind::kHorizontal:
+      return "horizontal";
+    case NaturalKind::kTwist:
+      return "twist";
+    case NaturalKind::kRocking:
+      return "rocking";
+    case NaturalKind::kOther:
+      return "mode";
+    case NaturalKind::kVerticalOnGround:
+      return "vertical on the ground";
+  }
+  return "mode";
+}
+
+bool IsRotation(NaturalKind kind) {
+  return kind == NaturalKind::kTwist || kind == NaturalKind::kRocking;
+}
+
+NaturalKind KindOf(const Mode& mode) {
+  // one part only: a mode that mixes bodies or motions has no short name
+  if (mode.parts.size() != 1) return NaturalKind::kOther;
+  const ModePart& p = mode.parts[0];
+  if (p.motion == Motion::kSphereTranslation) {
+    return p.axes == "z" ? NaturalKind::kVertical : NaturalKind::kHorizontal;
+  }
+  if (p.motion == Motion::kSphereRotation) {
+    return p.axes == "z" ? NaturalKind::kTwist : NaturalKind::kRocking;
+  }
+  return NaturalKind::kOther;
+}
+
 std::vector<NaturalFrequency> NaturalFrequencies(const model::Model& m, bool simulate) {
   ModesOptions o;
   o.simulate = simulate;
@@ -124,12 +157,14 @@ std::vector<NaturalFrequency> NaturalFrequencies(const model::Model& m, bool sim
         std::abs(mode.frequency_hz - out.back().frequency_hz) < 1e-3 * out.back().frequency_hz) {
       continue;
     }
-    out.push_back({ModeLabel(mode.description, static_cast<int>(out.size())),
-                   "linearised, frame fixed: " + mode.description, mode.frequency_hz});
+    const NaturalKind kind = KindOf(mode);
+    const std::string label = kind == NaturalKind::kOther ? "mode " + std::to_string(out.size() + 1)
+                                                          : std::string(ToString(kind));
+    out.push_back({kind, label, "linearised, frame fixed: " + mode.description, mode.frequency_hz});
   }
   for (const MeasuredMode& mm : r.measured) {
-    if (mm.scene != "on the ground" || !(mm.frequency_hz > 0)) continue;
-    out.push_back({"vertical on the ground",
+    if (!mm.on_ground || !(mm.frequency_hz > 0)) continue;
+    out.push_back({NaturalKind::kVerticalOnGround, ToString(NaturalKind::kVerticalOnGround),
                    "measured, free vibration on the ground: " + mm.excitation, mm.frequency_hz});
   }
   return out;
@@ -148,10 +183,14 @@ NaturalMatch MatchNatural(double f, const std::vector<NaturalFrequency>& natural
     }
   };
   consider(1.0);
-  if (best.index >= 0 && std::abs(best.ratio - 1) <= 0.1) return best;
+  if (IsNear(best)) return best;
   consider(0.5);
   consider(2.0);
   return best;
+}
+
+bool IsNear(const NaturalMatch& match) {
+  return match.index >= 0 && std::abs(match.ratio - 1) <= kNearNaturalTolerance;
 }
 
 // ---------------------------------------------------------------- the controller's drive
@@ -178,8 +217,8 @@ TermDrive LargestTerm(const control::Controller& c, int motor) {
     const double amplitude = std::abs(sum);
     if (best.terms == 0 || amplitude > best.amplitude) {
       double phase = std::arg(sum);
-      if (phase < 0) phase += kTwoPi;
-      best = {ci / kTwoPi, amplitude, phase, terms};
+      if (phase < 0) phase += 2 * std::numbers::pi;
+      best = {ci / (2 * std::numbers::pi), amplitude, phase, terms};
     }
   }
   return best;
@@ -194,6 +233,14 @@ double SpringTilt(const model::Model& m, int motor) {
   const model::Vec3 mount = m.equilibrium.sphere_offset + model::MountPoint(m.mounts[motor], 0.0);
   const model::Vec3 n = (m.vertices[motor] - mount).normalized();
   return std::atan2(n.cross(m.mounts[motor].u).norm(), n.dot(m.mounts[motor].u));
+}
+
+SagTilt BaseSpringTilt(const model::Model& m) {
+  SagTilt t;
+  for (int i = 1; i < model::kMotors; ++i) t.tilt_rad = std::max(t.tilt_rad, SpringTilt(m, i));
+  t.first_order_below_rad =
+      4 * std::sin(t.tilt_rad) / (1 + m.spec.actuator.disk_radius / SpringDriveLength(m, 1, 0));
+  return t;
 }
 
 model::Vec3 SphereInFrame(const sim::Sample& s) {
@@ -239,7 +286,21 @@ DriveResult AnalyzeDrive(const model::Model& m, const control::Controller& c,
   }
   r.sphere_spectrum = PowerSum(r.sphere_axis_spectrum);
   r.sphere = DominantPeak(r.sphere_spectrum, o.fmin, o.fmax);
+  r.drive_min_hz = INFINITY;
+  for (const MotorResonance& mr : r.motors) {
+    r.drive_min_hz = std::min(r.drive_min_hz, mr.angle.frequency_hz);
+    r.drive_max_hz = std::max(r.drive_max_hz, mr.angle.frequency_hz);
+  }
   return r;
+}
+
+std::optional<double> PhaseRelativeToMotor0Deg(const DriveResult& d, int motor) {
+  const double f0 = d.motors[0].term.frequency_hz, fi = d.motors[motor].term.frequency_hz;
+  if (!(f0 > 0 && std::abs(fi - f0) <= 1e-9 * f0)) return std::nullopt;
+  // in [-180, 180]; 180 / pi is the double 57.29577951308232
+  constexpr double kRadToDeg = 180 / std::numbers::pi;
+  return std::remainder(d.motors[motor].term.phase - d.motors[0].term.phase, 2 * std::numbers::pi) *
+         kRadToDeg;
 }
 
 // ---------------------------------------------------------------- the sweep
@@ -251,8 +312,9 @@ control::Controller SweepController(double f, double amplitude, double offset) {
   for (int i = 0; i < model::kMotors; ++i) {
     c.genome[control::GeneIndex(1, i, 0, control::kOffset)] = offset;
     c.genome[control::GeneIndex(1, i, 0, control::kAmplitude)] = amplitude;
-    c.genome[control::GeneIndex(1, i, 0, control::kFrequency)] = kTwoPi * f;
-    c.genome[control::GeneIndex(1, i, 0, control::kPhase)] = i == 0 ? 0.0 : kTwoPi * (i - 1) / 3.0;
+    c.genome[control::GeneIndex(1, i, 0, control::kFrequency)] = 2 * std::numbers::pi * f;
+    c.genome[control::GeneIndex(1, i, 0, control::kPhase)] =
+        i == 0 ? 0.0 : 2 * std::numbers::pi * (i - 1) / 3.0;
   }
   return c;
 }
@@ -329,7 +391,77 @@ SweepResult SweepFrequency(const model::Model& m, const SweepOptions& o) {
   return r;
 }
 
+std::vector<SweepMarker> SweepMarkers(const std::vector<NaturalFrequency>& natural,
+                                      const SweepOptions& o) {
+  std::vector<SweepMarker> out;
+  for (size_t i = 0; i < natural.size(); ++i) {
+    for (double multiple : {1.0, 0.5}) {
+      const double f = multiple * natural[i].frequency_hz;
+      if (f < o.min_hz || f > o.max_hz) continue;
+      // halves of the sphere's translations only (what the sweep's second harmonic drives)
+      if (multiple == 0.5 && IsRotation(natural[i].kind)) continue;
+      out.push_back({f, static_cast<int>(i), multiple});
+    }
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------- all of it
+
+void CheckResonanceOptions(const ResonanceOptions& o) {
+  const double duration = o.drive.duration;
+  if (!(duration >= kMinDriveDuration && duration <= kMaxDriveDuration)) {
+    throw io::InputError("--duration: " + Num(duration) + " is out of range, allowed [" +
+                         Num(kMinDriveDuration) + ", " + Num(kMaxDriveDuration) + "] s");
+  }
+  const int threads = o.sweep.threads;
+  if (threads < 0 || threads > kMaxSweepThreads) {
+    throw io::InputError("--threads: " + std::to_string(threads) +
+                         " is out of range, allowed [0, " + std::to_string(kMaxSweepThreads) +
+                         "] (0: every core)");
+  }
+  if (!o.run_sweep) return;
+  const SweepOptions& w = o.sweep;
+  if (!(w.min_hz > 0 && w.min_hz <= kMaxSweepHz)) {
+    throw io::InputError("--sweep-min: " + Num(w.min_hz) + " is out of range, allowed (0, " +
+                         Num(kMaxSweepHz) + "] Hz");
+  }
+  if (!(w.max_hz > 0 && w.max_hz <= kMaxSweepHz)) {
+    throw io::InputError("--sweep-max: " + Num(w.max_hz) + " is out of range, allowed (0, " +
+                         Num(kMaxSweepHz) + "] Hz");
+  }
+  if (!(w.min_hz < w.max_hz)) {
+    throw io::InputError("--sweep-min: " + Num(w.min_hz) + " Hz must be below --sweep-max " +
+                         Num(w.max_hz) + " Hz");
+  }
+  if (!(w.step_hz > 0)) {
+    throw io::InputError("--sweep-step: " + Num(w.step_hz) + " must be > 0 Hz");
+  }
+  // as SweepFrequencies counts them
+  const double points = std::floor((w.max_hz - w.min_hz) / w.step_hz + 1e-9) + 1;
+  if (points > kMaxSweepPoints) {
+    char n[32];
+    std::snprintf(n, sizeof n, "%.0f", points);
+    throw io::InputError("--sweep-step: " + Num(w.step_hz) + " Hz gives " + n +
+                         " frequencies, at most " + std::to_string(kMaxSweepPoints));
+  }
+}
+
+void CheckSweepDrive(const model::Model& m, const ResonanceOptions& o) {
+  if (!o.run_sweep) return;
+  const model::ActuatorSpec& s = m.spec.actuator;
+  const double span = s.angle_max - s.angle_min;
+  const SweepOptions& w = o.sweep;
+  if (!(w.amplitude >= 0 && w.amplitude <= span)) {
+    throw io::InputError("--sweep-amplitude: " + Num(w.amplitude) +
+                         " is out of range, allowed [0, " + Num(span) +
+                         "] rad (the servo's travel)");
+  }
+  if (!(w.offset >= s.angle_min && w.offset <= s.angle_max)) {
+    throw io::InputError("--sweep-offset: " + Num(w.offset) + " is out of range, allowed [" +
+                         Num(s.angle_min) + ", " + Num(s.angle_max) + "] rad (the servo's range)");
+  }
+}
 
 ResonanceResult AnalyzeResonance(const model::Model& m, const control::Controller& c,
                                  const ResonanceOptions& o) {

@@ -3,16 +3,19 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <string>
+#include <utility>
 
 #include "tetrabot/analysis/gait.h"
 #include "tetrabot/control/controller.h"
+#include "tetrabot/io/error.h"
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::analysis {
 namespace {
 
 using Eigen::Vector3d;
-constexpr double kPi = 3.14159265358979323846;
 const Vector3d kAxis(0, -1, 0);  // the edge; a positive rotation tips the frame toward -x
 
 Eigen::Matrix3d Rotation(double eta) { return Eigen::AngleAxisd(eta, kAxis).toRotationMatrix(); }
@@ -51,7 +54,7 @@ RollingModel::RollingModel(const model::Model& m, bool ground) : m_(m), ground_(
   centroid_ = centre - pivot_;
   r_ = centroid_.norm();
   beta_ = std::atan2(centroid_.z(), std::abs(centroid_.x()));
-  tip_angle_ = kPi / 2 - beta_;
+  tip_angle_ = std::numbers::pi / 2 - beta_;
   inertia_ = m.frame_inertia(1, 1) + m.frame_mass * r_ * r_ + m.sphere_inertia(1, 1);
 }
 
@@ -125,8 +128,8 @@ double RollingModel::Energy(const RollingState& s) const {
              0.5 * m_.sphere_mass * (s.qd[1] * s.qd[1] + s.qd[2] * s.qd[2]);
   e += m_.frame_mass * g * (pivot_ + rot * centroid_).z() + m_.sphere_mass * g * s.q[2];
   for (int i = 0; i < model::kMotors; ++i) {
-    const double stretch = (pivot_ + rot * (vertex_[i] - mount_[i]) - sphere).norm() -
-                           m_.spring_rest_length;
+    const double stretch =
+        (pivot_ + rot * (vertex_[i] - mount_[i]) - sphere).norm() - m_.spring_rest_length;
     if (stretch > 0) e += 0.5 * m_.spring_stiffness * stretch * stretch;
   }
   return e;
@@ -159,27 +162,38 @@ double Threshold(const RollingModel& model, double psi, const RollingOptions& o)
 
 }  // namespace
 
+void CheckRollingOptions(const RollingOptions& o) {
+  if (o.directions < kMinRollingDirections || o.directions > kMaxRollingDirections) {
+    throw io::InputError("--directions: " + std::to_string(o.directions) +
+                         " is out of range, allowed [" + std::to_string(kMinRollingDirections) +
+                         ", " + std::to_string(kMaxRollingDirections) + "]");
+  }
+  if (!(o.dt > 0 && o.dt <= kMaxRollingDt)) {
+    throw io::InputError("--dt: out of range, allowed (0, 0.002] s");
+  }
+}
+
 RollingResult AnalyzeRolling(const model::Model& m, const RollingOptions& o) {
   const RollingModel model(m);
   RollingResult r;
-  r.tip_angle_deg = model.tip_angle() * 180 / kPi;
+  r.tip_angle_deg = model.tip_angle() * 180 / std::numbers::pi;
   r.min_threshold = std::numeric_limits<double>::infinity();
   for (int k = 0; k < o.directions; ++k) {
-    const double psi = -kPi + 2 * kPi * k / o.directions;
+    const double psi = -std::numbers::pi + 2 * std::numbers::pi * k / o.directions;
     const double t = Threshold(model, psi, o);
-    r.psi_deg.push_back(psi * 180 / kPi);
+    r.psi_deg.push_back(psi * 180 / std::numbers::pi);
     r.threshold.push_back(t);
     if (t < r.min_threshold) {
       r.min_threshold = t;
-      r.min_psi_deg = psi * 180 / kPi;
+      r.min_psi_deg = psi * 180 / std::numbers::pi;
     }
   }
   // error control: the most favourable threshold again with half the step
   RollingOptions half = o;
   half.dt = o.dt / 2;
-  r.min_threshold_half_dt = Threshold(model, r.min_psi_deg * kPi / 180, half);
+  r.min_threshold_half_dt = Threshold(model, r.min_psi_deg * std::numbers::pi / 180, half);
   if (std::isfinite(r.min_threshold)) {
-    r.edge = EdgeReaction(m, r.min_threshold, r.min_psi_deg * kPi / 180, o);
+    r.edge = EdgeReaction(m, r.min_threshold, r.min_psi_deg * std::numbers::pi / 180, o);
   }
   // energy bounds: the sphere's kinetic energy equal to the lift to the tipping angle
   r.energy_bound_frame = std::sqrt(2 * model.LiftToTip(false) / m.sphere_mass);
@@ -211,7 +225,8 @@ RollingCheck CheckRollingInOde(const model::Model& base, double speed, double ps
   for (size_t k = 0; k < traj.size(); ++k) {
     const sim::Sample& x = traj[k];
     const double up = (x.frame.orientation * model::Vec3::UnitZ()).z();
-    c.max_tilt_deg = std::max(c.max_tilt_deg, std::acos(std::clamp(up, -1.0, 1.0)) * 180 / kPi);
+    c.max_tilt_deg =
+        std::max(c.max_tilt_deg, std::acos(std::clamp(up, -1.0, 1.0)) * 180 / std::numbers::pi);
     if (x.frame_contacts == 0) c.airborne_s += dt;
     // sliding: the edge moving along the ground while the frame touches it
     if (k > 0 && x.frame_contacts > 0 && traj[k - 1].frame_contacts > 0) {
@@ -231,6 +246,24 @@ RollingCheck CheckRollingInOde(const model::Model& base, double speed, double ps
   return c;
 }
 
+std::vector<RollingCheckAt> CheckThresholdsInOde(const model::Model& m, const RollingResult& r) {
+  // the direction nearest the horizontal push (psi 0)
+  size_t horizontal = 0;
+  for (size_t i = 0; i < r.psi_deg.size(); ++i) {
+    if (std::abs(r.psi_deg[i]) < std::abs(r.psi_deg[horizontal])) horizontal = i;
+  }
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  std::vector<RollingCheckAt> out;
+  for (const auto& [psi, v] : {std::pair{r.min_psi_deg, r.min_threshold},
+                               std::pair{r.psi_deg[horizontal], r.threshold[horizontal]}}) {
+    if (!std::isfinite(v)) continue;
+    for (double mu : {m.spec.contact.mu, kHoldingMu}) {
+      out.push_back({psi, CheckRollingInOde(m, v, psi * kDegToRad, mu)});
+    }
+  }
+  return out;
+}
+
 }  // namespace tetrabot::analysis
 
 namespace tetrabot::analysis {
@@ -247,7 +280,8 @@ ConstrainedRollingModel::ConstrainedRollingModel(const model::Model& m) : m_(m) 
 }
 
 ConstrainedRollingModel::State ConstrainedRollingModel::From(const RollingState& r) const {
-  const Eigen::Matrix3d rot = Eigen::AngleAxisd(r.q[0], Eigen::Vector3d(0, -1, 0)).toRotationMatrix();
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(r.q[0], Eigen::Vector3d(0, -1, 0)).toRotationMatrix();
   const Eigen::Vector3d c = pivot_ + rot * (centroid_ - pivot_);
   const Eigen::Vector3d cd = Eigen::Vector3d(0, -1, 0).cross(rot * (centroid_ - pivot_)) * r.qd[0];
   State s;
@@ -291,8 +325,8 @@ void ConstrainedRollingModel::Solve(const State& s, Vec5& qdd, Eigen::Vector2d& 
   }
   // the edge point of the frame, b relative to the centroid: Phi = c + R b - pivot = 0
   const Eigen::Vector3d b = rot * (pivot_ - centroid_);
-  const Eigen::Vector3d db = axis.cross(b);         // d(R b)/d eta
-  const Eigen::Vector3d ddb = axis.cross(db);       // d2(R b)/d eta2
+  const Eigen::Vector3d db = axis.cross(b);    // d(R b)/d eta
+  const Eigen::Vector3d ddb = axis.cross(db);  // d2(R b)/d eta2
   Eigen::Matrix<double, 2, 5> jac = Eigen::Matrix<double, 2, 5>::Zero();
   jac(0, 0) = 1;
   jac(1, 1) = 1;
@@ -341,7 +375,8 @@ EdgeDemand EdgeReaction(const model::Model& m, double speed, double psi, const R
     Eigen::Vector2d lambda;
     constrained.Solve(s, qdd, lambda);
     d.min_normal = std::min(d.min_normal, lambda.y());
-    if (lambda.y() > min_load) d.max_friction = std::max(d.max_friction, std::abs(lambda.x()) / lambda.y());
+    if (lambda.y() > min_load)
+      d.max_friction = std::max(d.max_friction, std::abs(lambda.x()) / lambda.y());
     if (s.q[2] >= reduced.tip_angle()) break;
     constrained.Step(s, o.dt);
   }

@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "../input_error.h"
 #include "tetrabot/analysis/directions.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/sim/episode.h"
@@ -37,6 +38,16 @@ TEST(Directions, RunsEachPermutationOnceAndMeasuresItsHeading) {
   EXPECT_DOUBLE_EQ(r.gaps_deg[0], AngleDifference(r.runs[1].heading_deg, r.runs[0].heading_deg));
   const double end = std::hypot(r.runs[0].path_x.back(), r.runs[0].path_y.back());
   EXPECT_NEAR(end, r.runs[0].distance_m, 1e-9);
+}
+
+TEST(Directions, CheckDurationNamesTheOptionAndItsRange) {
+  EXPECT_EQ(testing::ErrorOf([] { CheckDirectionsDuration(7.5); }), "");
+  EXPECT_EQ(testing::ErrorOf([] { CheckDirectionsDuration(kMaxDirectionsDuration); }), "");
+  for (double d : {0.0, -1.0, 3600.5}) {
+    EXPECT_EQ(testing::ErrorOf([&] { CheckDirectionsDuration(d); }),
+              "--duration: out of range, allowed (0, 3600] s")
+        << d;
+  }
 }
 
 }  // namespace

@@ -3,26 +3,27 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
+#include "../input_error.h"
 #include "tetrabot/analysis/modes.h"
 #include "tetrabot/analysis/spectrum.h"
 
 namespace tetrabot::analysis {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586;
-
 TEST(Spectrum, PeakOfASineIsItsFrequencyAndAmplitude) {
   const double dt = 0.001, f = 3.3, a = 0.002;
   std::vector<double> x;
-  for (int k = 0; k < 20000; ++k) x.push_back(0.5 + a * std::sin(kTwoPi * f * k * dt + 0.3));
+  for (int k = 0; k < 20000; ++k)
+    x.push_back(0.5 + a * std::sin(2 * std::numbers::pi * f * k * dt + 0.3));
   const Spectrum s = AmplitudeSpectrum(x, dt);
   EXPECT_NEAR(PeakFrequency(s, 0.5, 20), f, 1e-3);
   double peak = 0;
   for (double v : s.amplitude) peak = std::max(peak, v);
   EXPECT_NEAR(peak, a, 0.02 * a);  // the mean is removed, the window normalised
   // two sines: the larger one wins, a band picks the other
-  for (int k = 0; k < 20000; ++k) x[k] += 0.5 * a * std::sin(kTwoPi * 7.1 * k * dt);
+  for (int k = 0; k < 20000; ++k) x[k] += 0.5 * a * std::sin(2 * std::numbers::pi * 7.1 * k * dt);
   const Spectrum two = AmplitudeSpectrum(x, dt);
   EXPECT_NEAR(PeakFrequency(two, 0.5, 20), f, 1e-3);
   EXPECT_NEAR(PeakFrequency(two, 5, 20), 7.1, 1e-3);
@@ -33,8 +34,8 @@ TEST(Modes, EquationFourAsPrinted) {
   ModesOptions o;
   o.simulate = false;
   const ModesResult r = AnalyzeModes(m, o);
-  EXPECT_NEAR(r.eq4_sphere_hz, std::sqrt(4 * 360.0 / 1.392) / kTwoPi, 1e-12);
-  EXPECT_NEAR(r.eq4_frame_hz, std::sqrt(4 * 360.0 / 0.776) / kTwoPi, 1e-12);
+  EXPECT_NEAR(r.eq4_sphere_hz, std::sqrt(4 * 360.0 / 1.392) / (2 * std::numbers::pi), 1e-12);
+  EXPECT_NEAR(r.eq4_frame_hz, std::sqrt(4 * 360.0 / 0.776) / (2 * std::numbers::pi), 1e-12);
 }
 
 TEST(Modes, HessianMatchesTheSpringStiffness) {
@@ -63,7 +64,7 @@ TEST(Modes, LinearisedAgreesWithClosedForms) {
                 1e-3 * m.equilibrium.frequencies_hz[i]);
   }
   // free bodies, no gravity: relative translation sqrt(K / mu), mu the reduced mass
-  const double expected = std::sqrt(m.free_stiffness / r.reduced_mass_kg) / kTwoPi;
+  const double expected = std::sqrt(m.free_stiffness / r.reduced_mass_kg) / (2 * std::numbers::pi);
   int found = 0;
   for (const Mode& mode : r.free_bodies) found += std::abs(mode.frequency_hz - expected) < 1e-4;
   EXPECT_EQ(found, 3);
@@ -86,6 +87,39 @@ TEST(Modes, SimulationMeasuresTheLinearisedFrequencies) {
   EXPECT_EQ(ground.scene, "on the ground");
   EXPECT_GT(ground.frequency_hz, 0.8 * r.fixed_frame[0].frequency_hz);
   EXPECT_LT(ground.frequency_hz, 1.2 * r.fixed_frame[0].frequency_hz);
+}
+
+TEST(Modes, PartsSayWhatMovesAndTheDescriptionIsTheirText) {
+  ModesOptions o;
+  o.simulate = false;
+  const ModesResult r = AnalyzeModes(model::Compile(model::RobotSpec{}), o);
+  ASSERT_EQ(r.fixed_frame.size(), 6u);
+  // the lowest: the sphere bouncing vertically on its springs, alone
+  const Mode& v = r.fixed_frame[0];
+  ASSERT_EQ(v.parts.size(), 1u);
+  EXPECT_EQ(v.parts[0].motion, Motion::kSphereTranslation);
+  EXPECT_EQ(v.parts[0].axes, "z");
+  EXPECT_NEAR(v.parts[0].share, 1.0, 1e-6);
+  EXPECT_EQ(v.description, "sphere translation z 100%");
+  for (const Mode& m : r.fixed_frame) {
+    ASSERT_FALSE(m.parts.empty());
+    for (size_t k = 1; k < m.parts.size(); ++k) EXPECT_GE(m.parts[k - 1].share, m.parts[k].share);
+    for (const ModePart& p : m.parts) {
+      EXPECT_NE(m.description.find(p.axes), std::string::npos) << m.description;
+      // frame fixed: only the sphere moves
+      EXPECT_TRUE(p.motion == Motion::kSphereTranslation || p.motion == Motion::kSphereRotation);
+    }
+  }
+}
+
+TEST(Modes, CheckOptionsNamesTheDurationAndItsRange) {
+  ModesOptions o;
+  EXPECT_EQ(testing::ErrorOf([&] { CheckModesOptions(o); }), "");
+  o.duration = 1;
+  EXPECT_EQ(testing::ErrorOf([&] { CheckModesOptions(o); }),
+            "--duration: 1.000000 is out of range, allowed [2, 600] s");
+  o.duration = kMaxModesDuration + 1;
+  EXPECT_NE(testing::ErrorOf([&] { CheckModesOptions(o); }), "");
 }
 
 }  // namespace

@@ -4,14 +4,14 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
+#include "../input_error.h"
 #include "tetrabot/analysis/resonance.h"
 #include "tetrabot/control/controller_io.h"
 
 namespace tetrabot::analysis {
 namespace {
-
-constexpr double kTwoPi = 6.283185307179586;
 
 const model::Model& DefaultModel() {
   static const model::Model m = model::Compile(model::RobotSpec{});
@@ -38,28 +38,29 @@ TEST(Resonance, LargestTermSumsEqualFrequenciesAndFollowsThePermutation) {
   // a constant term (C = 0) of amplitude 5 is no drive
   set(0, 0, 0.1, 0.6, 20.0, 0.0);
   set(0, 1, 0.0, 0.9, 10.0, 1.0);
-  set(0, 2, 0.0, 0.8, 20.0, kTwoPi / 4);
+  set(0, 2, 0.0, 0.8, 20.0, std::numbers::pi / 2);
   set(1, 0, 0.0, 5.0, 0.0, 1.0);
   set(1, 1, 0.0, 0.3, 7.0, -1.0);
   TermDrive t = LargestTerm(c, 0);
-  EXPECT_NEAR(t.frequency_hz, 20.0 / kTwoPi, 1e-12);
+  EXPECT_NEAR(t.frequency_hz, 20.0 / (2 * std::numbers::pi), 1e-12);
   EXPECT_NEAR(t.amplitude, 1.0, 1e-12);
   EXPECT_NEAR(t.phase, std::atan2(0.8, 0.6), 1e-12);
   EXPECT_EQ(t.terms, 2);
   t = LargestTerm(c, 1);
-  EXPECT_NEAR(t.frequency_hz, 7.0 / kTwoPi, 1e-12);
-  EXPECT_NEAR(t.phase, kTwoPi - 1.0, 1e-12);  // folded into [0, 2 pi)
+  EXPECT_NEAR(t.frequency_hz, 7.0 / (2 * std::numbers::pi), 1e-12);
+  EXPECT_NEAR(t.phase, 2 * std::numbers::pi - 1.0, 1e-12);  // folded into [0, 2 pi)
   EXPECT_EQ(t.terms, 1);
   EXPECT_EQ(LargestTerm(c, 2).terms, 0);  // all zero: no drive
   EXPECT_EQ(LargestTerm(c, 2).frequency_hz, 0.0);
   // motor 3 driven by channel 0
   c.permutation = {1, 2, 3, 0};
-  EXPECT_NEAR(LargestTerm(c, 3).frequency_hz, 20.0 / kTwoPi, 1e-12);
-  EXPECT_NEAR(LargestTerm(c, 0).frequency_hz, 7.0 / kTwoPi, 1e-12);
+  EXPECT_NEAR(LargestTerm(c, 3).frequency_hz, 20.0 / (2 * std::numbers::pi), 1e-12);
+  EXPECT_NEAR(LargestTerm(c, 0).frequency_hz, 7.0 / (2 * std::numbers::pi), 1e-12);
 }
 
 TEST(Resonance, MatchNaturalPrefersTheFundamentalThenHalvesAndDoubles) {
-  const std::vector<NaturalFrequency> n{{"vertical", "", 3.3}, {"twist", "", 7.0}};
+  const std::vector<NaturalFrequency> n{{NaturalKind::kVertical, "vertical", "", 3.3},
+                                        {NaturalKind::kTwist, "twist", "", 7.0}};
   NaturalMatch m = MatchNatural(3.1, n);
   EXPECT_EQ(m.index, 0);
   EXPECT_EQ(m.multiple, 1.0);
@@ -76,6 +77,131 @@ TEST(Resonance, MatchNaturalPrefersTheFundamentalThenHalvesAndDoubles) {
   EXPECT_EQ(m.multiple, 1.0);
   EXPECT_EQ(MatchNatural(0.0, n).index, -1);
   EXPECT_EQ(MatchNatural(3.0, {}).index, -1);
+}
+
+TEST(Resonance, ModeKindsFromTheModesPartsNotTheirText) {
+  Mode m;
+  m.parts = {{Motion::kSphereTranslation, "z", 1.0}};
+  EXPECT_EQ(KindOf(m), NaturalKind::kVertical);
+  m.parts = {{Motion::kSphereTranslation, "xy", 1.0}};
+  EXPECT_EQ(KindOf(m), NaturalKind::kHorizontal);
+  m.parts = {{Motion::kSphereRotation, "z", 1.0}};
+  EXPECT_EQ(KindOf(m), NaturalKind::kTwist);
+  m.parts = {{Motion::kSphereRotation, "x", 1.0}};
+  EXPECT_EQ(KindOf(m), NaturalKind::kRocking);
+  m.parts = {{Motion::kSphereTranslation, "x", 0.6}, {Motion::kSphereRotation, "y", 0.4}};
+  EXPECT_EQ(KindOf(m), NaturalKind::kOther);
+  m.parts = {{Motion::kFrameTranslation, "z", 1.0}};
+  EXPECT_EQ(KindOf(m), NaturalKind::kOther);
+  m.parts.clear();
+  EXPECT_EQ(KindOf(m), NaturalKind::kOther);
+  EXPECT_TRUE(IsRotation(NaturalKind::kTwist));
+  EXPECT_TRUE(IsRotation(NaturalKind::kRocking));
+  EXPECT_FALSE(IsRotation(NaturalKind::kVertical));
+  EXPECT_FALSE(IsRotation(NaturalKind::kHorizontal));
+  EXPECT_FALSE(IsRotation(NaturalKind::kVerticalOnGround));
+  EXPECT_STREQ(ToString(NaturalKind::kVerticalOnGround), "vertical on the ground");
+  // the default robot's: labels are the kinds' names
+  const std::vector<NaturalFrequency> nat = NaturalFrequencies(DefaultModel(), false);
+  ASSERT_EQ(nat.size(), 4u);
+  const NaturalKind kinds[4] = {NaturalKind::kVertical, NaturalKind::kHorizontal,
+                                NaturalKind::kTwist, NaturalKind::kRocking};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(nat[i].kind, kinds[i]) << i;
+    EXPECT_EQ(nat[i].label, ToString(kinds[i])) << i;
+  }
+}
+
+TEST(Resonance, SweepMarkersHalveOnlyTheTranslationsInsideTheSweep) {
+  const std::vector<NaturalFrequency> n{{NaturalKind::kVertical, "vertical", "", 3.0},
+                                        {NaturalKind::kTwist, "twist", "", 7.0},
+                                        {NaturalKind::kHorizontal, "horizontal", "", 9.0}};
+  SweepOptions o;
+  o.min_hz = 1.0;
+  o.max_hz = 8.0;
+  const std::vector<SweepMarker> k = SweepMarkers(n, o);
+  // 3 and 1.5 (vertical), 7 but not 3.5 (twist: a rotation), 4.5 but not 9 (outside)
+  ASSERT_EQ(k.size(), 4u);
+  EXPECT_EQ(k[0].frequency_hz, 3.0);
+  EXPECT_EQ(k[0].multiple, 1.0);
+  EXPECT_EQ(k[1].frequency_hz, 1.5);
+  EXPECT_EQ(k[1].multiple, 0.5);
+  EXPECT_EQ(k[2].frequency_hz, 7.0);
+  EXPECT_EQ(k[2].index, 1);
+  EXPECT_EQ(k[3].frequency_hz, 4.5);
+  EXPECT_EQ(k[3].index, 2);
+  EXPECT_EQ(k[3].multiple, 0.5);
+}
+
+TEST(Resonance, PhaseRelativeToMotorZeroOnlyAtOneFrequency) {
+  DriveResult d;
+  for (auto& mr : d.motors) mr.term.frequency_hz = 3.0;
+  d.motors[0].term.phase = 0.5;
+  d.motors[1].term.phase = 0.5 + std::numbers::pi / 2;    // +90 deg
+  d.motors[2].term.phase = 0.5 + 1.5 * std::numbers::pi;  // +270 deg, folded to -90
+  d.motors[3].term.frequency_hz = 3.1;
+  EXPECT_NEAR(*PhaseRelativeToMotor0Deg(d, 0), 0.0, 1e-12);
+  EXPECT_NEAR(*PhaseRelativeToMotor0Deg(d, 1), 90.0, 1e-9);
+  EXPECT_NEAR(*PhaseRelativeToMotor0Deg(d, 2), -90.0, 1e-9);
+  EXPECT_FALSE(PhaseRelativeToMotor0Deg(d, 3).has_value());
+  d.motors[0].term.frequency_hz = 0;  // a constant motor 0: no phase to compare with
+  EXPECT_FALSE(PhaseRelativeToMotor0Deg(d, 1).has_value());
+}
+
+TEST(Resonance, BaseSpringTiltAndTheFirstOrderBound) {
+  const model::Model& m = DefaultModel();
+  const SagTilt t = BaseSpringTilt(m);
+  double tilt = 0;
+  for (int i = 1; i < model::kMotors; ++i) tilt = std::max(tilt, SpringTilt(m, i));
+  EXPECT_EQ(t.tilt_rad, tilt);
+  EXPECT_NEAR(t.tilt_rad * 180 / std::numbers::pi, 6.3, 0.05);  // what analyze resonance prints
+  EXPECT_NEAR(t.first_order_below_rad, 0.38, 0.005);
+  // the top spring is along its disk's u: no tilt
+  EXPECT_NEAR(SpringTilt(m, 0), 0.0, 1e-9);
+}
+
+TEST(Resonance, CheckOptionsNamesTheOptionValueAndRange) {
+  using testing::ErrorOf;
+  ResonanceOptions o;
+  EXPECT_EQ(ErrorOf([&] { CheckResonanceOptions(o); }), "");
+  auto with = [&](auto change) {
+    ResonanceOptions x;
+    change(x);
+    return ErrorOf([&] { CheckResonanceOptions(x); });
+  };
+  EXPECT_EQ(with([](ResonanceOptions& x) { x.drive.duration = 2; }),
+            "--duration: 2 is out of range, allowed [3, 600] s");
+  EXPECT_EQ(with([](ResonanceOptions& x) { x.sweep.threads = -1; }),
+            "--threads: -1 is out of range, allowed [0, 1024] (0: every core)");
+  EXPECT_EQ(with([](ResonanceOptions& x) { x.sweep.min_hz = 0; }),
+            "--sweep-min: 0 is out of range, allowed (0, 50] Hz");
+  EXPECT_EQ(with([](ResonanceOptions& x) { x.sweep.max_hz = 60; }),
+            "--sweep-max: 60 is out of range, allowed (0, 50] Hz");
+  EXPECT_EQ(with([](ResonanceOptions& x) {
+              x.sweep.min_hz = 5;
+              x.sweep.max_hz = 4;
+            }),
+            "--sweep-min: 5 Hz must be below --sweep-max 4 Hz");
+  EXPECT_EQ(with([](ResonanceOptions& x) { x.sweep.step_hz = -1; }),
+            "--sweep-step: -1 must be > 0 Hz");
+  EXPECT_EQ(with([](ResonanceOptions& x) { x.sweep.step_hz = 0.0001; }),
+            "--sweep-step: 0.0001 Hz gives 75001 frequencies, at most 2000");
+  // without the sweep its settings are not looked at
+  EXPECT_EQ(with([](ResonanceOptions& x) {
+              x.run_sweep = false;
+              x.sweep.min_hz = 0;
+            }),
+            "");
+  const model::Model& m = DefaultModel();
+  o.sweep.amplitude = 9;
+  EXPECT_EQ(ErrorOf([&] { CheckSweepDrive(m, o); }),
+            "--sweep-amplitude: 9 is out of range, allowed [0, 5.2] rad (the servo's travel)");
+  o.sweep.amplitude = 1;
+  o.sweep.offset = 9;
+  EXPECT_EQ(ErrorOf([&] { CheckSweepDrive(m, o); }),
+            "--sweep-offset: 9 is out of range, allowed [-2.6, 2.6] rad (the servo's range)");
+  o.run_sweep = false;
+  EXPECT_EQ(ErrorOf([&] { CheckSweepDrive(m, o); }), "");
 }
 
 TEST(Resonance, BandsAreRunsAboveHalfTheLargestStrongestFirst) {
@@ -147,7 +273,8 @@ TEST(Resonance, SpringDriveIsAboutLMinusRCosTheta) {
 TEST(Resonance, SphereInFrameUsesTheFrameAxes) {
   sim::Sample s{};
   s.frame.position = model::Vec3(1, 2, 3);
-  s.frame.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(kTwoPi / 4, model::Vec3::UnitZ()));
+  s.frame.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, model::Vec3::UnitZ()));
   s.sphere.position = s.frame.position + model::Vec3(0, 0.01, -0.02);  // world +y
   const model::Vec3 d = SphereInFrame(s);
   EXPECT_NEAR(d.x(), 0.01, 1e-12);  // the frame's x axis points along world +y
@@ -158,7 +285,7 @@ TEST(Resonance, SphereInFrameUsesTheFrameAxes) {
 TEST(Resonance, DominantPeakOfASine) {
   std::vector<double> x;
   const double dt = 0.005;
-  for (int k = 0; k < 1100; ++k) x.push_back(0.01 * std::sin(kTwoPi * 4.2 * k * dt));
+  for (int k = 0; k < 1100; ++k) x.push_back(0.01 * std::sin(2 * std::numbers::pi * 4.2 * k * dt));
   const Peak p = DominantPeak(AmplitudeSpectrum(x, dt), 0.2, 40);
   EXPECT_NEAR(p.frequency_hz, 4.2, 2e-3);
   EXPECT_NEAR(p.amplitude, 0.01, 2e-4);
@@ -352,16 +479,22 @@ TEST(Resonance, DemoDrivesNearANaturalFrequency) {
                      mr.spring_length.frequency_hz}) {
       EXPECT_TRUE(std::isfinite(f) && f > 0.2 && f < 40) << "motor " << i << ": " << f;
     }
-    // the paper's claim: close (here within 10 %) to a natural frequency, itself not a multiple
+    // the paper's claim: near (kNearNaturalTolerance) a natural frequency, itself not a multiple
     const NaturalMatch mt = MatchNatural(mr.angle.frequency_hz, r.natural);
     EXPECT_EQ(mt.multiple, 1.0) << i;
-    EXPECT_NEAR(mt.ratio, 1.0, 0.1) << i;
+    EXPECT_TRUE(IsNear(mt)) << i << ": " << mt.ratio;
     // the genes' frequency is what the servo runs at
     EXPECT_NEAR(mr.angle.frequency_hz, mr.term.frequency_hz, 0.02) << i;
   }
   EXPECT_TRUE(std::isfinite(r.drive.sphere.frequency_hz) && r.drive.sphere.frequency_hz > 0.2);
   for (const Peak& p : r.drive.sphere_axis) EXPECT_TRUE(std::isfinite(p.frequency_hz));
   EXPECT_EQ(r.sweep.points.size(), 3u);
+  // the range of the drive frequencies
+  EXPECT_GT(r.drive.drive_max_hz, 0.0);
+  for (const MotorResonance& mr : r.drive.motors) {
+    EXPECT_LE(r.drive.drive_min_hz, mr.angle.frequency_hz);
+    EXPECT_GE(r.drive.drive_max_hz, mr.angle.frequency_hz);
+  }
 }
 
 }  // namespace

@@ -2,13 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <numbers>
 
+#include "../input_error.h"
 #include "tetrabot/analysis/rolling.h"
 
 namespace tetrabot::analysis {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(Rolling, GeometryOfARegularTetrahedron) {
   const model::Model m = model::Compile(model::RobotSpec{});
@@ -16,7 +17,7 @@ TEST(Rolling, GeometryOfARegularTetrahedron) {
   // edge to centroid a / (2 sqrt 2); the centroid 35.26 deg above the ground seen from the edge
   EXPECT_NEAR(rm.pivot_to_centroid(), 0.480 / (2 * std::sqrt(2.0)), 1e-12);
   EXPECT_NEAR(rm.beta(), std::asin(1 / std::sqrt(3.0)), 1e-12);
-  EXPECT_NEAR(rm.tip_angle() * 180 / kPi, 54.7356, 1e-4);
+  EXPECT_NEAR(rm.tip_angle() * 180 / std::numbers::pi, 54.7356, 1e-4);
 }
 
 TEST(Rolling, RestIsAnEquilibrium) {
@@ -124,6 +125,45 @@ TEST(Rolling, OdeCheckClassifiesWhatTheFrameDid) {
   const RollingCheck hard = CheckRollingInOde(m, 3.5, 0.0, 5.0);
   EXPECT_TRUE(hard.healthy);
   EXPECT_NE(hard.outcome, "neither");
+}
+
+TEST(Rolling, CheckOptionsNamesTheOptionAndItsRange) {
+  RollingOptions o;
+  EXPECT_EQ(testing::ErrorOf([&] { CheckRollingOptions(o); }), "");
+  o.directions = 3;
+  EXPECT_EQ(testing::ErrorOf([&] { CheckRollingOptions(o); }),
+            "--directions: 3 is out of range, allowed [4, 3600]");
+  o.directions = 36;
+  o.dt = 0.003;
+  EXPECT_EQ(testing::ErrorOf([&] { CheckRollingOptions(o); }),
+            "--dt: out of range, allowed (0, 0.002] s");
+  o.dt = kMaxRollingDt;
+  EXPECT_EQ(testing::ErrorOf([&] { CheckRollingOptions(o); }), "");
+}
+
+TEST(Rolling, ThresholdsAreCheckedAtTheBestAndTheHorizontalDirection) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  RollingResult r;
+  r.psi_deg = {-20, 5, 30};
+  r.threshold = {std::numeric_limits<double>::infinity(), 2.0, 1.5};
+  r.min_psi_deg = 30;
+  r.min_threshold = 1.5;
+  const std::vector<RollingCheckAt> c = CheckThresholdsInOde(m, r);
+  // the most favourable first, then the one nearest psi = 0; each at the
+  // spec's friction and at kHoldingMu
+  ASSERT_EQ(c.size(), 4u);
+  const double psi[4] = {30, 30, 5, 5};
+  const double speed[4] = {1.5, 1.5, 2.0, 2.0};
+  const double mu[4] = {m.spec.contact.mu, kHoldingMu, m.spec.contact.mu, kHoldingMu};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(c[i].psi_deg, psi[i]) << i;
+    EXPECT_EQ(c[i].check.speed, speed[i]) << i;
+    EXPECT_EQ(c[i].check.mu, mu[i]) << i;
+    EXPECT_FALSE(c[i].check.outcome.empty()) << i;
+  }
+  // an infinite threshold is not simulated
+  r.threshold[1] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(CheckThresholdsInOde(m, r).size(), 2u);
 }
 
 }  // namespace

@@ -118,37 +118,66 @@ struct RollingResult {
   // direction over the edge, positive upward); infinity where even max_speed
   // does not tip
   std::vector<double> psi_deg;
-  std::vector<double> threshold;  // m/s
-  double min_threshold = 0;       // m/s, the most favourable direction
-  double min_psi_deg = 0;
-  double min_threshold_half_dt = 0;  // the same, integrated with dt / 2 (error control)
+  std::vector<double> threshold;     // m/s
+  double min_threshold = 0;          // m/s, the most favourable direction
+  double min_psi_deg = 0;            // deg, that direction
+  double min_threshold_half_dt = 0;  // m/s, the same, integrated with dt / 2 (error control)
   // energy bounds: the sphere's kinetic energy equal to the lift of the frame's
   // centroid over the edge, and of both bodies' centres
   double energy_bound_frame = 0;  // m/s
   double energy_bound_both = 0;   // m/s
-  double tip_angle_deg = 0;
+  double tip_angle_deg = 0;       // deg, the frame's rotation that puts the centroid above the edge
   double paper_threshold = paper::kTippingSpeedMPerS;  // m/s, III.D (1.4)
   EdgeDemand edge;                                     // at the most favourable threshold
 };
 
-// Whether the sphere launched from rest with velocity `speed` in direction psi
-// tips the frame over the edge within the horizon.
+// The bounds of the options a front end may set.
+inline constexpr int kMinRollingDirections = 4;
+inline constexpr int kMaxRollingDirections = 3600;
+inline constexpr double kMaxRollingDt = 0.002;  // s, of the RK4 step (not the simulation's dt)
+
+// Throws io::InputError with one line naming the CLI's option ("--directions:
+// 2 is out of range, allowed [4, 3600]", "--dt: out of range, allowed (0,
+// 0.002] s") unless directions and dt are within the bounds above.
+void CheckRollingOptions(const RollingOptions& o);
+
+// Whether the sphere launched from rest with velocity `speed` (m/s) in
+// direction psi (rad) tips the frame over the edge within the horizon.
 bool Tips(const RollingModel& model, double speed, double psi_rad, const RollingOptions& o);
 
+// The threshold against direction, its error control, the energy bounds and
+// what the edge must supply. Throws nothing; does not call
+// CheckRollingOptions (directions < 1 leaves the curve empty).
 RollingResult AnalyzeRolling(const model::Model& m, const RollingOptions& o = {});
 
 // The full ODE check: the sphere given `speed` in direction psi at rest,
 // friction mu for both directions; what the frame did.
 struct RollingCheck {
-  double mu = 0;
+  double mu = 0;            // 1, friction both directions
   double speed = 0;         // m/s
   std::string outcome;      // "rolls" (tipped over the edge), else "hops" (the whole
                             // robot left the ground), else "slides" (> 1 cm), else "neither"
-  double max_tilt_deg = 0;  // largest rotation of the frame
+  double max_tilt_deg = 0;  // deg, largest rotation of the frame
   double airborne_s = 0;    // s with no frame contact
   double edge_slip = 0;     // m, travel of the edge along the ground while touching it
   bool healthy = true;
 };
+// Throws io::InputError if mu is outside the spec's range (model::Compile),
+// and what sim::RunEpisode throws; a diverging episode is data (healthy).
 RollingCheck CheckRollingInOde(const model::Model& m, double speed, double psi_rad, double mu);
+
+// One check of the threshold in the full simulation.
+struct RollingCheckAt {
+  double psi_deg = 0;  // deg, the direction (as RollingResult's psi_deg)
+  RollingCheck check;
+};
+
+// The full simulation at the simplified model's thresholds: the most
+// favourable direction, then the one nearest the horizontal push, each with
+// the spec's friction and with mu = kHoldingMu (enough for the edge to
+// hold); directions whose threshold is infinite are left out. `r` must have
+// a non-empty curve. Throws what CheckRollingInOde throws.
+inline constexpr double kHoldingMu = 1000.0;  // 1
+std::vector<RollingCheckAt> CheckThresholdsInOde(const model::Model& m, const RollingResult& r);
 
 }  // namespace tetrabot::analysis
