@@ -72,11 +72,32 @@ TEST(Resonance, MatchNaturalPrefersTheFundamentalThenHalvesAndDoubles) {
   m = MatchNatural(14.5, n);  // twice the twist
   EXPECT_EQ(m.index, 1);
   EXPECT_EQ(m.multiple, 2.0);
-  m = MatchNatural(6.5, n);  // within 10 % of the twist: the fundamental, though 6.6 = 2 x 3.3
+  // within kNearNaturalTolerance (5 %) of the twist: the fundamental, though
+  // 6.75 is nearer 6.6 = 2 x 3.3 on a log scale
+  m = MatchNatural(6.75, n);
   EXPECT_EQ(m.index, 1);
   EXPECT_EQ(m.multiple, 1.0);
+  EXPECT_TRUE(IsNear(m));
+  // 7 % below the twist is beyond the tolerance: the nearest multiple wins
+  m = MatchNatural(6.5, n);
+  EXPECT_EQ(m.index, 0);
+  EXPECT_EQ(m.multiple, 2.0);
+  EXPECT_TRUE(IsNear(m));  // 6.5 / 6.6: 1.5 % off
   EXPECT_EQ(MatchNatural(0.0, n).index, -1);
   EXPECT_EQ(MatchNatural(3.0, {}).index, -1);
+}
+
+TEST(Resonance, NearMeansWithinFivePercent) {
+  EXPECT_EQ(kNearNaturalTolerance, 0.05);
+  EXPECT_TRUE(IsNear({0, 1.0, 1.0499}));
+  EXPECT_TRUE(IsNear({0, 0.5, 0.9501}));
+  EXPECT_FALSE(IsNear({0, 1.0, 1.051}));
+  EXPECT_FALSE(IsNear({0, 2.0, 0.94}));
+  EXPECT_FALSE(IsNear({}));  // no match
+  // at the edge MatchNatural still prefers the fundamental
+  const std::vector<NaturalFrequency> n{{NaturalKind::kVertical, "vertical", "", 4.0}};
+  EXPECT_EQ(MatchNatural(4.0 * 1.049, n).multiple, 1.0);
+  EXPECT_EQ(MatchNatural(4.0 * 0.951, n).multiple, 1.0);
 }
 
 TEST(Resonance, ModeKindsFromTheModesPartsNotTheirText) {

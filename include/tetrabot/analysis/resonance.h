@@ -88,9 +88,10 @@ struct NaturalFrequency {
 std::vector<NaturalFrequency> NaturalFrequencies(const model::Model& model, bool simulate);
 
 // How near a frequency must be to count as at a natural frequency (or at a
-// half or double of it): |f / (multiple * natural) - 1| <= this.
-// MatchNatural prefers the fundamental when it is this near.
-inline constexpr double kNearNaturalTolerance = 0.10;
+// half or double of it): |f / (multiple * natural) - 1| <= this. 5 %: the
+// tolerance the best-gait experiment's "resonant" verdict and the report
+// state. MatchNatural prefers the fundamental when it is this near.
+inline constexpr double kNearNaturalTolerance = 0.05;
 
 // Which natural frequency a frequency f is near: f ~ multiple * natural[index].
 // The nearest with multiple 1 if it is within kNearNaturalTolerance;
