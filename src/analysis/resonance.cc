@@ -1,9 +1,5 @@
 #include "tetrabot/analysis/resonance.h"
 
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -14,6 +10,7 @@
 #include <string>
 
 #include "tetrabot/analysis/modes.h"
+#include "tetrabot/common/parallel.h"
 #include "tetrabot/io/error.h"
 
 namespace tetrabot::analysis {
@@ -366,19 +363,9 @@ SweepResult SweepFrequency(const model::Model& m, const SweepOptions& o) {
   const std::vector<double> f = SweepFrequencies(o);
   SweepResult r;
   r.points.resize(f.size());
-  if (o.threads == 1) {
-    for (size_t i = 0; i < f.size(); ++i) r.points[i] = RunSweepPoint(m, o, f[i]);
-  } else {
-    // one episode per task, each written to its own slot: the same results on any number of threads
-    tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::info::default_concurrency());
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, f.size(), 1),
-                        [&](const tbb::blocked_range<size_t>& b) {
-                          for (size_t i = b.begin(); i != b.end(); ++i)
-                            r.points[i] = RunSweepPoint(m, o, f[i]);
-                        });
-    });
-  }
+  // one episode per task, each written to its own slot: the same results on any number of threads
+  ParallelFor(static_cast<int>(f.size()), o.threads,
+              [&](int i) { r.points[i] = RunSweepPoint(m, o, f[i]); });
   std::vector<double> distance, amplitude;
   std::vector<bool> healthy;
   for (const SweepPoint& p : r.points) {
