@@ -18,16 +18,19 @@ enum class GaitPhase {
   kResting,   // on the ground, no vertex sliding
   kRolling,   // the frame tilted past the tipping angle (over an edge)
 };
+// "airborne", "sliding", "resting", "rolling".
 const char* ToString(GaitPhase p);
 
 inline constexpr double kSlideSpeed = 0.01;  // m/s, a touching vertex faster than this slides
 inline constexpr double kTipTiltDeg = 54.7356103172;  // deg, 90 - atan(1/sqrt 2): over an edge
 
+// The phase of one sample: rolling first (the frame's z tilted by at least
+// kTipTiltDeg), then airborne, sliding, resting. Throws nothing.
 GaitPhase PhaseOf(const model::Model& model, const sim::Sample& s);
 
 struct GaitShares {
-  int samples = 0;
-  double airborne = 0;  // share of samples in each phase
+  int samples = 0;      // 1, samples classified
+  double airborne = 0;  // 1, share of samples in each phase
   double sliding = 0;
   double resting = 0;
   double rolling = 0;
@@ -36,6 +39,8 @@ struct GaitShares {
   // "stationary"
   std::string label;
 };
+// Every sample's PhaseOf; "stationary" with zero shares for no samples.
+// Throws nothing.
 GaitShares ClassifyGait(const model::Model& model, const std::vector<sim::Sample>& samples);
 
 // The path of the frame's centre on the ground, cut into windows of `window_s`:
@@ -43,11 +48,12 @@ GaitShares ClassifyGait(const model::Model& model, const std::vector<sim::Sample
 struct PathShape {
   double length_m = 0;            // summed window displacements
   double net_heading_deg = 0;     // of the whole displacement, from +x
-  double curvature_per_m = 0;     // heading turned / length; > 0 curves left, < 0 right
+  double curvature_per_m = 0;     // 1/m, heading turned (rad) / length; > 0 curves left, < 0 right
   double turn_deg = 0;            // heading of the last window minus the first, unwrapped
-  double heading_spread_deg = 0;  // standard deviation of the window headings
-  std::vector<double> window_heading_deg;
+  double heading_spread_deg = 0;  // deg, standard deviation of the window headings
+  std::vector<double> window_heading_deg;  // deg, from +x, each window's
 };
+// Zeros for fewer than 2 samples or window_s <= 0 (s). Throws nothing.
 PathShape AnalyzePath(const std::vector<sim::Sample>& samples, double window_s);
 
 }  // namespace tetrabot::analysis

@@ -75,7 +75,8 @@ ModesResult AnalyzeModes(const model::Model& model, const ModesOptions& options 
 
 // The Hessian of the springs' potential energy (plus gravity) about a
 // configuration, by central differences: exposed for tests. `free_frame`
-// adds the frame's 6 coordinates. Units: J/m^2, J/(m rad), J/rad^2.
+// adds the frame's 6 coordinates. Units: J/m^2, J/(m rad), J/rad^2. Throws
+// nothing.
 Eigen::MatrixXd PotentialHessian(const model::Model& model, const model::Vec3& sphere_offset,
                                  bool free_frame, bool gravity);
 

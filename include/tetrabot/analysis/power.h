@@ -41,14 +41,16 @@ struct MotorPoint {
 };
 
 // The motor model above for the torque the servo exerts on its disk (N*m)
-// and the disk's speed (rad/s).
+// and the disk's speed (rad/s). Throws nothing (a valid spec's constants are
+// positive).
 MotorPoint MotorPower(const model::PowerSpec& spec, double disk_torque, double disk_speed);
 
 // Energy stored in the battery packs (W*h): packs * voltage * capacity. Series
-// or parallel, the energy is the same.
+// or parallel, the energy is the same. Throws nothing.
 double BatteryEnergyWh(const model::PowerSpec& spec);
 
-// Hours the batteries last at a mean power (W): energy / power; infinite at 0 W.
+// Hours the batteries last at a mean power (W): energy / power; infinite at
+// 0 W (or below). Throws nothing.
 double BatteryLifeHours(double energy_wh, double mean_power_w);
 
 // A gait that travels less than this over the episode (m) does not move: its

@@ -125,22 +125,25 @@ TermDrive LargestTerm(const control::Controller& c, int motor);
 
 // The length (m) of spring `motor` at motor angle theta with the bodies held
 // in their rest pose (frame at rest, sphere at its static equilibrium,
-// unrotated): what the motor alone does to the spring.
+// unrotated): what the motor alone does to the spring. `motor` in [0,
+// kMotors), theta in rad; throws nothing.
 double SpringDriveLength(const model::Model& model, int motor, double theta);
 
 // The angle (rad) between spring `motor` at rest (frame at rest, sphere at its
 // static equilibrium, motors at 0) and its disk's axis u: the sag's tilt,
 // which makes the spring drive first order about offset 0 (slope r sin(tilt)).
+// Throws nothing.
 double SpringTilt(const model::Model& model, int motor);
 
 // The sphere's centre minus the frame's, in the frame's body axes (m).
+// Throws nothing.
 model::Vec3 SphereInFrame(const sim::Sample& s);
 
 // What the sag does to the spring drive (see the top of this file): the
 // largest tilt of a base spring against its disk's u, and the amplitude
 // about offset 0 below which the first-order term r sin(tilt) theta it adds
 // exceeds the second-order one, 4 sin(tilt) / (1 + r / L), L the spring
-// drive length of a base motor at angle 0.
+// drive length of a base motor at angle 0. Throws nothing.
 struct SagTilt {
   double tilt_rad = 0;               // rad, the largest of the three base springs'
   double first_order_below_rad = 0;  // rad, drive amplitude B about offset 0

@@ -36,11 +36,11 @@ class RollingModel {
  public:
   explicit RollingModel(const model::Model& m, bool ground = true);
 
-  // generalised accelerations
+  // generalised accelerations (rad/s^2, m/s^2, m/s^2)
   Eigen::Vector3d Acceleration(const RollingState& s) const;
   // kinetic + gravitational + elastic energy (J)
   double Energy(const RollingState& s) const;
-  // one classic RK4 step of dt
+  // one classic RK4 step of dt (s). None of the members throws.
   void Step(RollingState& s, double dt) const;
   // the rest state: frame on the ground, sphere at its static equilibrium
   RollingState Rest() const;
@@ -97,6 +97,7 @@ class ConstrainedRollingModel {
 // normal reaction (negative: the edge would have to pull the frame down, so
 // the robot lifts off) and the largest friction coefficient |tangential| /
 // normal while the normal reaction carries at least 10 % of the robot's weight.
+// Throws nothing.
 struct EdgeDemand {
   double min_normal = 0;    // N
   double max_friction = 0;  // 1
@@ -166,6 +167,9 @@ struct RollingCheck {
 // and what sim::RunEpisode throws; a diverging episode is data (healthy).
 RollingCheck CheckRollingInOde(const model::Model& m, double speed, double psi_rad, double mu);
 
+// Friction enough for the edge to hold in the full simulation's check.
+inline constexpr double kHoldingMu = 1000.0;  // 1
+
 // One check of the threshold in the full simulation.
 struct RollingCheckAt {
   double psi_deg = 0;  // deg, the direction (as RollingResult's psi_deg)
@@ -177,7 +181,6 @@ struct RollingCheckAt {
 // the spec's friction and with mu = kHoldingMu (enough for the edge to
 // hold); directions whose threshold is infinite are left out. `r` must have
 // a non-empty curve. Throws what CheckRollingInOde throws.
-inline constexpr double kHoldingMu = 1000.0;  // 1
 std::vector<RollingCheckAt> CheckThresholdsInOde(const model::Model& m, const RollingResult& r);
 
 }  // namespace tetrabot::analysis
