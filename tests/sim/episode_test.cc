@@ -138,6 +138,23 @@ TEST(OdeContact, SoftnessGivesTableOneAtOneMillisecondAndTheSameContactAtAnyStep
   }
 }
 
+TEST(OdeContact, FromOdeTermsIsTheInverse) {
+  // Table I's CFM 0.1 with the default ERP 0.2 at 1 ms: the default spec's contact
+  const ContactStiffnessDamping k =
+      ContactFromOdeSoftness(paper::kOdeDefaultErp, paper::kContactSoftCfm, 0.001);
+  const model::ContactSpec c;
+  EXPECT_NEAR(k.stiffness, c.stiffness, 1e-9);
+  EXPECT_NEAR(k.damping, c.damping, 1e-12);
+  // and back, at another step and surface
+  model::ContactSpec soft;
+  const ContactStiffnessDamping s = ContactFromOdeSoftness(0.5, 0.02, 0.0005);
+  soft.stiffness = s.stiffness;
+  soft.damping = s.damping;
+  const OdeSoftContact back = OdeContactSoftness(soft, 0.0005);
+  EXPECT_NEAR(back.erp, 0.5, 1e-12);
+  EXPECT_NEAR(back.cfm, 0.02, 1e-12);
+}
+
 TEST(Episode, TimeStepBoundIsTheModelsOne) {
   const model::Model m = model::Compile(model::RobotSpec{});
   EpisodeSettings s;

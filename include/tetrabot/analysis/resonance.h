@@ -247,7 +247,8 @@ struct SweepResult {
 
 // Runs the episodes in parallel (one per frequency, each a pure function of
 // its inputs). Throws std::invalid_argument for an empty or malformed range
-// (SweepFrequencies) or a duration not above the transient; unhealthy
+// (SweepFrequencies), a duration not above the transient or threads < 0
+// (ParallelFor); unhealthy
 // episodes are points with healthy false.
 SweepResult SweepFrequency(const model::Model& model, const SweepOptions& options);
 

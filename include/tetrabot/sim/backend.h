@@ -82,6 +82,16 @@ struct OdeSoftContact {
 };
 OdeSoftContact OdeContactSoftness(const model::ContactSpec& contact, double dt);
 
+// The inverse, for a surface given in ODE's terms (an experiment that varies
+// Table I's CFM): the stiffness kp = ERP / (CFM dt) and damping kd = (1 -
+// ERP) / CFM per contact point that OdeContactSoftness maps back to erp and
+// cfm at dt. cfm > 0 and dt > 0; throws nothing.
+struct ContactStiffnessDamping {
+  double stiffness = 0;  // N/m
+  double damping = 0;    // N*s/m
+};
+ContactStiffnessDamping ContactFromOdeSoftness(double erp, double cfm, double dt);
+
 }  // namespace tetrabot::sim
 
 namespace tetrabot::model {

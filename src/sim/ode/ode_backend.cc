@@ -75,6 +75,10 @@ OdeSoftContact OdeContactSoftness(const model::ContactSpec& c, double dt) {
   return {dt * c.stiffness / denom, 1.0 / denom};
 }
 
+ContactStiffnessDamping ContactFromOdeSoftness(double erp, double cfm, double dt) {
+  return {erp / (cfm * dt), (1.0 - erp) / cfm};
+}
+
 namespace {
 
 class OdeBackend final : public Backend {
