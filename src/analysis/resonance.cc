@@ -125,6 +125,20 @@ const char* ToString(NaturalKind kind) {
   return "mode";
 }
 
+std::optional<NaturalKind> NaturalKindFromLabel(const std::string& label) {
+  for (NaturalKind k : {NaturalKind::kVertical, NaturalKind::kHorizontal, NaturalKind::kTwist,
+                        NaturalKind::kRocking, NaturalKind::kVerticalOnGround}) {
+    if (label == ToString(k)) return k;
+  }
+  // "mode N", as NaturalFrequencies numbers the others
+  const std::string prefix = std::string(ToString(NaturalKind::kOther)) + " ";
+  if (label.size() > prefix.size() && label.compare(0, prefix.size(), prefix) == 0 &&
+      label.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {
+    return NaturalKind::kOther;
+  }
+  return std::nullopt;
+}
+
 bool IsRotation(NaturalKind kind) {
   return kind == NaturalKind::kTwist || kind == NaturalKind::kRocking;
 }

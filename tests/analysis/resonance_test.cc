@@ -122,6 +122,15 @@ TEST(Resonance, ModeKindsFromTheModesPartsNotTheirText) {
   EXPECT_FALSE(IsRotation(NaturalKind::kHorizontal));
   EXPECT_FALSE(IsRotation(NaturalKind::kVerticalOnGround));
   EXPECT_STREQ(ToString(NaturalKind::kVerticalOnGround), "vertical on the ground");
+  // back from a label, as a reader of result.json has it
+  for (NaturalKind k : {NaturalKind::kVertical, NaturalKind::kHorizontal, NaturalKind::kTwist,
+                        NaturalKind::kRocking, NaturalKind::kVerticalOnGround}) {
+    EXPECT_EQ(NaturalKindFromLabel(ToString(k)), k);
+  }
+  EXPECT_EQ(NaturalKindFromLabel("mode 5"), NaturalKind::kOther);
+  EXPECT_FALSE(NaturalKindFromLabel("mode").has_value());
+  EXPECT_FALSE(NaturalKindFromLabel("mode x").has_value());
+  EXPECT_FALSE(NaturalKindFromLabel("Vertical").has_value());
   // the default robot's: labels are the kinds' names
   const std::vector<NaturalFrequency> nat = NaturalFrequencies(DefaultModel(), false);
   ASSERT_EQ(nat.size(), 4u);

@@ -66,6 +66,11 @@ enum class NaturalKind {
 // number).
 const char* ToString(NaturalKind kind);
 
+// The kind a label names: ToString's inverse, and kOther for "mode N" (N a
+// number); none for any other text. For readers of results that keep only
+// the label (a result.json's natural frequencies). Throws nothing.
+std::optional<NaturalKind> NaturalKindFromLabel(const std::string& label);
+
 // Whether the mode turns the sphere (twist, rocking) rather than moving its
 // centre. A sweep drives the translations also at twice its frequency (the
 // spring drive about offset 0 is even in the angle), the rotations not.
