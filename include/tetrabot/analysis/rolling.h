@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "tetrabot/model/model.h"
+#include "tetrabot/model/paper.h"
 
 namespace tetrabot::analysis {
 
@@ -35,11 +36,11 @@ class RollingModel {
  public:
   explicit RollingModel(const model::Model& m, bool ground = true);
 
-  // generalised accelerations
+  // generalised accelerations (rad/s^2, m/s^2, m/s^2)
   Eigen::Vector3d Acceleration(const RollingState& s) const;
   // kinetic + gravitational + elastic energy (J)
   double Energy(const RollingState& s) const;
-  // one classic RK4 step of dt
+  // one classic RK4 step of dt (s). None of the members throws.
   void Step(RollingState& s, double dt) const;
   // the rest state: frame on the ground, sphere at its static equilibrium
   RollingState Rest() const;
@@ -47,19 +48,19 @@ class RollingModel {
   // sphere carried rigidly with it) from rest to the tipping angle
   double LiftToTip(bool with_sphere) const;
 
-  double tip_angle() const { return tip_angle_; }   // rad: the centroid above the edge
-  double beta() const { return beta_; }             // rad: the centroid's angle above the ground
-  double pivot_to_centroid() const { return r_; }   // m
-  double inertia() const { return inertia_; }       // kg m^2, frame + sphere rotation about the edge
+  double tip_angle() const { return tip_angle_; }  // rad: the centroid above the edge
+  double beta() const { return beta_; }            // rad: the centroid's angle above the ground
+  double pivot_to_centroid() const { return r_; }  // m
+  double inertia() const { return inertia_; }      // kg m^2, frame + sphere rotation about the edge
 
  private:
   Eigen::Vector3d Forces(const RollingState& s) const;  // generalised forces Q
   const model::Model& m_;
   bool ground_;
-  Eigen::Vector3d pivot_;                  // a point of the edge
-  std::vector<Eigen::Vector3d> vertex_;    // vertices relative to the pivot, at rest
-  std::vector<Eigen::Vector3d> mount_;     // mount points relative to the sphere centre, at rest
-  Eigen::Vector3d centroid_;               // relative to the pivot, at rest
+  Eigen::Vector3d pivot_;                // a point of the edge
+  std::vector<Eigen::Vector3d> vertex_;  // vertices relative to the pivot, at rest
+  std::vector<Eigen::Vector3d> mount_;   // mount points relative to the sphere centre, at rest
+  Eigen::Vector3d centroid_;             // relative to the pivot, at rest
   double r_ = 0, beta_ = 0, tip_angle_ = 0, inertia_ = 0;
 };
 
@@ -85,10 +86,10 @@ class ConstrainedRollingModel {
 
  private:
   const model::Model& m_;
-  Eigen::Vector3d pivot_, centroid_;       // world, at rest
-  std::vector<Eigen::Vector3d> vertex_;    // relative to the centroid, at rest
-  std::vector<Eigen::Vector3d> mount_;     // relative to the sphere centre, at rest
-  double inertia_ = 0;                     // frame + sphere rotation about the centroid axis
+  Eigen::Vector3d pivot_, centroid_;     // world, at rest
+  std::vector<Eigen::Vector3d> vertex_;  // relative to the centroid, at rest
+  std::vector<Eigen::Vector3d> mount_;   // relative to the sphere centre, at rest
+  double inertia_ = 0;                   // frame + sphere rotation about the centroid axis
 };
 
 // What the fixed edge must supply while the sphere launched at `speed` in
@@ -96,20 +97,21 @@ class ConstrainedRollingModel {
 // normal reaction (negative: the edge would have to pull the frame down, so
 // the robot lifts off) and the largest friction coefficient |tangential| /
 // normal while the normal reaction carries at least 10 % of the robot's weight.
+// Throws nothing.
 struct EdgeDemand {
-  double min_normal = 0;        // N
-  double max_friction = 0;      // 1
+  double min_normal = 0;    // N
+  double max_friction = 0;  // 1
 };
 struct RollingOptions;
 EdgeDemand EdgeReaction(const model::Model& m, double speed, double psi_rad,
                         const RollingOptions& o);
 
 struct RollingOptions {
-  double dt = 2e-4;            // s, RK4 step
-  double horizon = 1.0;        // s simulated per trial
-  int directions = 36;         // directions of the sphere's initial velocity over the full circle
-  double max_speed = 10.0;     // m/s, the largest speed tried
-  double tolerance = 1e-3;     // m/s, of the bisection
+  double dt = 2e-4;         // s, RK4 step
+  double horizon = 1.0;     // s simulated per trial
+  int directions = 36;      // directions of the sphere's initial velocity over the full circle
+  double max_speed = 10.0;  // m/s, the largest speed tried
+  double tolerance = 1e-3;  // m/s, of the bisection
 };
 
 struct RollingResult {
@@ -117,37 +119,68 @@ struct RollingResult {
   // direction over the edge, positive upward); infinity where even max_speed
   // does not tip
   std::vector<double> psi_deg;
-  std::vector<double> threshold;           // m/s
-  double min_threshold = 0;                // m/s, the most favourable direction
-  double min_psi_deg = 0;
-  double min_threshold_half_dt = 0;        // the same, integrated with dt / 2 (error control)
+  std::vector<double> threshold;     // m/s
+  double min_threshold = 0;          // m/s, the most favourable direction
+  double min_psi_deg = 0;            // deg, that direction
+  double min_threshold_half_dt = 0;  // m/s, the same, integrated with dt / 2 (error control)
   // energy bounds: the sphere's kinetic energy equal to the lift of the frame's
   // centroid over the edge, and of both bodies' centres
-  double energy_bound_frame = 0;           // m/s
-  double energy_bound_both = 0;            // m/s
-  double tip_angle_deg = 0;
-  double paper_threshold = 1.4;            // m/s, III.D
-  EdgeDemand edge;                          // at the most favourable threshold
+  double energy_bound_frame = 0;  // m/s
+  double energy_bound_both = 0;   // m/s
+  double tip_angle_deg = 0;       // deg, the frame's rotation that puts the centroid above the edge
+  double paper_threshold = paper::kTippingSpeedMPerS;  // m/s, III.D (1.4)
+  EdgeDemand edge;                                     // at the most favourable threshold
 };
 
-// Whether the sphere launched from rest with velocity `speed` in direction psi
-// tips the frame over the edge within the horizon.
+// The bounds of the options a front end may set.
+inline constexpr int kMinRollingDirections = 4;
+inline constexpr int kMaxRollingDirections = 3600;
+inline constexpr double kMaxRollingDt = 0.002;  // s, of the RK4 step (not the simulation's dt)
+
+// Throws io::InputError with one line naming the CLI's option ("--directions:
+// 2 is out of range, allowed [4, 3600]", "--dt: out of range, allowed (0,
+// 0.002] s") unless directions and dt are within the bounds above.
+void CheckRollingOptions(const RollingOptions& o);
+
+// Whether the sphere launched from rest with velocity `speed` (m/s) in
+// direction psi (rad) tips the frame over the edge within the horizon.
 bool Tips(const RollingModel& model, double speed, double psi_rad, const RollingOptions& o);
 
+// The threshold against direction, its error control, the energy bounds and
+// what the edge must supply. Throws nothing; does not call
+// CheckRollingOptions (directions < 1 leaves the curve empty).
 RollingResult AnalyzeRolling(const model::Model& m, const RollingOptions& o = {});
 
 // The full ODE check: the sphere given `speed` in direction psi at rest,
 // friction mu for both directions; what the frame did.
 struct RollingCheck {
-  double mu = 0;
-  double speed = 0;            // m/s
-  std::string outcome;         // "rolls" (tipped over the edge), else "hops" (the whole
-                               // robot left the ground), else "slides" (> 1 cm), else "neither"
-  double max_tilt_deg = 0;     // largest rotation of the frame
-  double airborne_s = 0;       // s with no frame contact
-  double edge_slip = 0;        // m, travel of the edge along the ground while touching it
+  double mu = 0;            // 1, friction both directions
+  double speed = 0;         // m/s
+  std::string outcome;      // "rolls" (tipped over the edge), else "hops" (the whole
+                            // robot left the ground), else "slides" (> 1 cm), else "neither"
+  double max_tilt_deg = 0;  // deg, largest rotation of the frame
+  double airborne_s = 0;    // s with no frame contact
+  double edge_slip = 0;     // m, travel of the edge along the ground while touching it
   bool healthy = true;
 };
+// Throws io::InputError if mu is outside the spec's range (model::Compile),
+// and what sim::RunEpisode throws; a diverging episode is data (healthy).
 RollingCheck CheckRollingInOde(const model::Model& m, double speed, double psi_rad, double mu);
+
+// Friction enough for the edge to hold in the full simulation's check.
+inline constexpr double kHoldingMu = 1000.0;  // 1
+
+// One check of the threshold in the full simulation.
+struct RollingCheckAt {
+  double psi_deg = 0;  // deg, the direction (as RollingResult's psi_deg)
+  RollingCheck check;
+};
+
+// The full simulation at the simplified model's thresholds: the most
+// favourable direction, then the one nearest the horizontal push, each with
+// the spec's friction and with mu = kHoldingMu (enough for the edge to
+// hold); directions whose threshold is infinite are left out. `r` must have
+// a non-empty curve. Throws what CheckRollingInOde throws.
+std::vector<RollingCheckAt> CheckThresholdsInOde(const model::Model& m, const RollingResult& r);
 
 }  // namespace tetrabot::analysis

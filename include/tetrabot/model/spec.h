@@ -7,7 +7,10 @@
 // (scenarios/default-robot.yaml) carries the source of every value.
 #pragma once
 
+#include <numbers>
 #include <string>
+
+#include "tetrabot/model/paper.h"
 
 namespace tetrabot::model {
 
@@ -15,26 +18,27 @@ namespace tetrabot::model {
 // The rigid tetrahedral frame: one rigid body, 4 vertex spheres and 6 edge
 // tubes as collision geoms.
 struct FrameSpec {
-  double mass = 0.776;              // kg, total frame mass (Table II)
-  double side_length = 0.480;       // m, tetrahedron edge, vertex centre to vertex centre (Table II)
-  double vertex_radius = 0.020;     // m, radius of each vertex sphere (assumption)
-  double tube_radius = 0.008;       // m, outer radius of each edge tube (assumption)
-  double vertex_mass_share = 0.5;   // 1, share of the frame mass in the 4 vertices (assumption)
+  double mass = paper::kFrameMassKg;         // kg, total frame mass (Table II: 0.776)
+  double side_length = paper::kSideLengthM;  // m, tetrahedron edge, vertex centre to vertex
+                                             // centre (Table II: 0.480)
+  double vertex_radius = 0.020;              // m, radius of each vertex sphere (assumption)
+  double tube_radius = 0.008;                // m, outer radius of each edge tube (assumption)
+  double vertex_mass_share = 0.5;  // 1, share of the frame mass in the 4 vertices (assumption)
 };
 
 // ---------------------------------------------------------------- sphere
 // The central sphere carrying the four servos; a second rigid body.
 struct SphereSpec {
-  double mass = 1.392;    // kg (Table II)
-  double radius = 0.070;  // m (Table II)
+  double mass = paper::kSphereMassKg;     // kg (Table II: 1.392)
+  double radius = paper::kSphereRadiusM;  // m (Table II: 0.070)
 };
 
 // ---------------------------------------------------------------- springs
 // Four identical extension springs, vertex to mount point. Pull only.
 struct SpringSpec {
-  double stiffness = 360.0;   // N/m (Table II)
-  double rest_length = 0.150; // m, unstretched length (assumption)
-  double damping = 0.2;       // N*s/m, along the spring (assumption)
+  double stiffness = paper::kSpringStiffnessNPerM;  // N/m (Table II: 360)
+  double rest_length = 0.150;                       // m, unstretched length (assumption)
+  double damping = 0.2;                             // N*s/m, along the spring (assumption)
 };
 
 // ---------------------------------------------------------------- servos
@@ -42,55 +46,67 @@ struct SpringSpec {
 // point. The disk plane contains the direction to its vertex (a pulley), so
 // turning the disk lengthens or shortens the spring.
 struct ActuatorSpec {
-  double disk_radius = 0.030;        // m, mount point distance from the disk axis (assumption)
-  double disk_offset = 0.075;        // m, sphere centre to disk centre, toward the vertex (assumption)
-  double max_speed = 6.5;            // rad/s, servo speed bound (assumption; see README)
-  double max_acceleration = 200.0;   // rad/s^2, servo acceleration bound (assumption)
-  double angle_min = -2.6;           // rad, lower end of the servo range (assumption)
-  double angle_max = 2.6;            // rad, upper end of the servo range (assumption)
+  double disk_radius = 0.030;  // m, mount point distance from the disk axis (assumption)
+  double disk_offset = 0.075;  // m, sphere centre to disk centre, toward the vertex (assumption)
+  double max_speed = 6.5;      // rad/s, servo speed bound (assumption; see README)
+  double max_acceleration = 200.0;  // rad/s^2, servo acceleration bound (assumption)
+  double angle_min = -2.6;          // rad, lower end of the servo range (assumption)
+  double angle_max = 2.6;           // rad, upper end of the servo range (assumption)
 };
 
 // ---------------------------------------------------------------- contact
-// Ground contact: Table I's friction pyramid (dContactApprox1) and soft
-// contact. The softness is given as a stiffness and damping, which Table I's
-// CFM 0.1 with ODE's default ERP 0.2 give at dt = 1 ms; ERP and CFM are
-// derived from them for the actual time step so that the physics do not
-// change with dt.
+// Contact of the robot's geoms with the ground and with each other: Coulomb
+// friction in two directions along the ground, and a soft contact, a spring
+// and damper along the contact normal at every contact point, at most
+// max_contacts points per pair of touching geoms. Stated in physical terms so
+// that it means the same at any time step and for any engine; each engine
+// maps it to its own terms (sim/ode/ for ODE's).
+//
+// Table I gives the paper's contact in ODE's terms (a friction pyramid and a
+// soft constraint, CFM 0.1); its values are converted: the stiffness and
+// damping below are what CFM 0.1 with ODE's default ERP 0.2 amount to at a
+// 1 ms step (paper.h; a test checks the conversion).
 struct ContactSpec {
-  double mu = 5.0;           // 1, Coulomb friction, first direction (Table I)
-  double mu2 = 5.0;          // 1, Coulomb friction, second direction (Table I)
-  double stiffness = 2000.0; // N/m, per contact point (Table I at dt = 1 ms)
-  double damping = 8.0;      // N*s/m, per contact point (Table I at dt = 1 ms)
-  int max_contacts = 4;      // 1, contact points per geom pair (assumption)
+  double mu = paper::kContactMu;    // 1, Coulomb friction, first direction (Table I: 5.0)
+  double mu2 = paper::kContactMu2;  // 1, Coulomb friction, second direction (Table I: 5.0)
+  double stiffness = 2000.0;        // N/m, normal, per contact point (Table I, converted)
+  double damping = 8.0;             // N*s/m, normal, per contact point (Table I, converted)
+  int max_contacts = 4;             // 1, contact points per pair of geoms (assumption)
 };
 
 // ---------------------------------------------------------------- simulation
+
+// The largest time step anything accepts (s): the spec's simulation.dt, the
+// CLI's --dt and sim::RunEpisode all check (0, kMaxTimeStep]. An input bound
+// against nonsense, not an accuracy promise: 20 times the default step.
+inline constexpr double kMaxTimeStep = 0.02;
+
 struct SimulationSpec {
-  double dt = 0.001;          // s, fixed time step (assumption), allowed (0, 0.02]
-  double gravity = 9.81;      // m/s^2, downward
-  double settle_time = 1.0;   // s, settling before t = 0 with motors at 0
+  double dt = 0.001;         // s, fixed time step (assumption), allowed (0, kMaxTimeStep]
+  double gravity = 9.81;     // m/s^2, downward
+  double settle_time = 1.0;  // s, settling before t = 0 with motors at 0
 };
 
 // ---------------------------------------------------------------- health
 // Bounds beyond which an episode is declared numerically unhealthy.
 struct HealthSpec {
-  double max_speed = 30.0;          // m/s, any body
-  double max_angular_speed = 300.0; // rad/s, any body
-  double max_penetration = 0.03;    // m, depth of any ground contact
+  double max_speed = 30.0;           // m/s, any body
+  double max_angular_speed = 300.0;  // rad/s, any body
+  double max_penetration = 0.03;     // m, depth of any ground contact
 };
 
 // ---------------------------------------------------------------- controller layout
 // Search space of the sine-sum controller (equation 5): bounds of each gene.
 struct GenomeSpec {
-  int sines_per_motor = 2;          // n of equation (5)
-  double offset_min = -1.3;         // rad, A (two terms span the servo range)
-  double offset_max = 1.3;          // rad
-  double amplitude_min = 0.0;       // rad, B
-  double amplitude_max = 1.3;       // rad
-  double frequency_min = 0.0;       // rad/s, C
-  double frequency_max = 40.0;      // rad/s
-  double phase_min = 0.0;           // rad, D
-  double phase_max = 6.283185307179586;  // rad
+  int sines_per_motor = 2;                  // n of equation (5)
+  double offset_min = -1.3;                 // rad, A (two terms span the servo range)
+  double offset_max = 1.3;                  // rad
+  double amplitude_min = 0.0;               // rad, B
+  double amplitude_max = 1.3;               // rad
+  double frequency_min = 0.0;               // rad/s, C
+  double frequency_max = 40.0;              // rad/s
+  double phase_min = 0.0;                   // rad, D
+  double phase_max = 2 * std::numbers::pi;  // rad
 };
 
 // ---------------------------------------------------------------- power
@@ -101,15 +117,18 @@ struct GenomeSpec {
 // are assumptions for the Dynamixel DX-117 (a 12 V class servo, gear
 // reduction about 1/192, stall torque about 3.7 N*m), see README.
 struct PowerSpec {
-  double standing_power = 0.77;      // W, electronics and idle servos, robot at rest (Table III)
-  double supply_voltage = 15.0;      // V, servo supply (II.E: 15 V packs)
-  double torque_constant = 0.009;    // N*m/A, = back-EMF constant V*s/rad (assumption)
-  double winding_resistance = 5.0;   // ohm, motor terminal resistance (assumption)
-  double gear_ratio = 192.6;         // 1, motor turns per disk turn (assumption: DX-117 1/192.6)
-  double gear_efficiency = 0.7;      // 1, gear train, both directions of power flow (assumption)
-  int battery_packs = 2;             // 1, number of packs (II.E)
-  double battery_voltage = 15.0;     // V, nominal voltage of each pack (II.E)
-  double battery_capacity = 2200.0;  // mA*h, charge of each pack (II.E)
+  double standing_power = paper::kStandingPowerW;   // W, electronics and idle servos, robot at
+                                                    // rest (Table III: 0.77)
+  double supply_voltage = paper::kBatteryVoltageV;  // V, servo supply (II.E: 15 V packs)
+  double torque_constant = 0.009;   // N*m/A, = back-EMF constant V*s/rad (assumption)
+  double winding_resistance = 5.0;  // ohm, motor terminal resistance (assumption)
+  double gear_ratio = 192.6;        // 1, motor turns per disk turn (assumption: DX-117 1/192.6)
+  double gear_efficiency = 0.7;     // 1, gear train, both directions of power flow (assumption)
+  int battery_packs = paper::kBatteryPacks;              // 1, number of packs (II.E: 2)
+  double battery_voltage = paper::kBatteryVoltageV;      // V, nominal voltage of each pack
+                                                         // (II.E: 15)
+  double battery_capacity = paper::kBatteryCapacityMah;  // mA*h, charge of each pack
+                                                         // (II.E: 2200)
 };
 
 // The whole editable robot.
@@ -126,8 +145,9 @@ struct RobotSpec {
   PowerSpec power;
 };
 
-// Throws InputError naming `source`, the field and its allowed range for the
-// first field out of range.
+// Throws io::InputError naming `source`, the field and its allowed range for
+// the first field out of range (in the order of the spec's field table), or
+// for bounds that contradict each other. Returns normally for a valid spec.
 void Validate(const RobotSpec& spec, const std::string& source);
 
 }  // namespace tetrabot::model
