@@ -11,6 +11,7 @@
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/number.h"
+#include "tetrabot/model/paper.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/records/episode.h"
 #include "tetrabot/sim/episode.h"
@@ -21,8 +22,8 @@ namespace {
 struct SimulateOptions {
   std::string robot = "default";
   std::string controller;
-  double duration = 7.5;
-  std::optional<double> dt;  // the spec's when not given
+  double duration = paper::kEpisodeDurationS;  // s
+  std::optional<double> dt;                    // the spec's when not given
   std::string trajectory;
   int stride = 1;
   std::string permute;
@@ -65,7 +66,7 @@ int Run(const SimulateOptions& o) {
   if (!o.permute.empty())
     controller.permutation = control::ParsePermutation(o.permute, "--permute");
   CheckRange("--duration", o.duration, 0.0, 86400.0, true, "s");
-  if (o.dt) CheckRange("--dt", *o.dt, 0.0, 0.02, true, "s");
+  if (o.dt) CheckRange("--dt", *o.dt, 0.0, model::kMaxTimeStep, true, "s");
   if (o.stride < 1) throw io::InputError("--trajectory-stride: must be >= 1");
   if (!o.trajectory.empty()) CheckWritable(o.trajectory);
   if (!o.replay.empty()) {

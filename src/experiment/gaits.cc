@@ -9,12 +9,16 @@
 #include "tetrabot/analysis/power.h"
 #include "tetrabot/analysis/resonance.h"
 #include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/number.h"
 #include "tetrabot/records/experiments.h"
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::experiment {
 
 namespace {
+
+// a share as "5 %"
+std::string Percent(double share) { return io::Shortest(100 * share) + " %"; }
 
 // the path every `every_s` (and its last point), relative to the start,
 // rounded to 0.01 mm: a figure needs no more
@@ -70,9 +74,10 @@ records::BestGaitResult RunBestGait(Context& c) {
                           records::Match(m.spring_length.frequency_hz, natural)});
   }
   res.sphere = records::Match(drive.sphere.frequency_hz, natural);
-  res.resonant =
-      res.sphere.natural && res.sphere.multiple == 1.0 && std::fabs(res.sphere.ratio - 1.0) <= 0.05;
-  res.rule = "sphere's dominant frequency within 5 % of a natural frequency";
+  res.resonant = res.sphere.natural && res.sphere.multiple == 1.0 &&
+                 std::fabs(res.sphere.ratio - 1.0) <= analysis::kNearNaturalTolerance;
+  res.rule = "sphere's dominant frequency within " + Percent(analysis::kNearNaturalTolerance) +
+             " of a natural frequency";
   c.board.Done("resonance");
   if (c.Interrupted()) throw Interrupted{};
 

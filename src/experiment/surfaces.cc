@@ -24,7 +24,7 @@ records::SurfacesResult RunSurfaces(Context& c) {
   // dt kp = ERP / CFM
   const model::RobotSpec base = c.model.spec;
   const double dt = base.simulation.dt;
-  const model::ErpCfm nominal = model::ContactErpCfm(base.contact, dt);
+  const sim::OdeSoftContact nominal = sim::OdeContactSoftness(base.contact, dt);
   struct Cell {
     int controller, mu, cfm;
     sim::EpisodeResult result;
@@ -50,8 +50,9 @@ records::SurfacesResult RunSurfaces(Context& c) {
       model::RobotSpec spec = base;
       spec.contact.mu = spec.contact.mu2 = mus[cell.mu];
       const double cfm = cfms[cell.cfm];
-      spec.contact.stiffness = erp / (cfm * dt);
-      spec.contact.damping = (1.0 - erp) / cfm;
+      const sim::ContactStiffnessDamping kd = sim::ContactFromOdeSoftness(erp, cfm, dt);
+      spec.contact.stiffness = kd.stiffness;
+      spec.contact.damping = kd.damping;
       const model::Model m = model::Compile(spec, e.file + ": surface");
       cell.result = sim::RunEpisode(m, controllers[cell.controller].controller, s);
     }
@@ -75,9 +76,9 @@ records::SurfacesResult RunSurfaces(Context& c) {
       ++cells_k;
       if (relative >= 0.5) ++moving;
       const double cfm = cfms[cell.cfm];
-      sc.grid.push_back({mus[cell.mu], cfm, erp / (cfm * dt), (1.0 - erp) / cfm, r.healthy(),
-                         r.reason, r.healthy() ? r.distance * 100 : 0.0, speed, relative,
-                         r.max_hop * 100});
+      const sim::ContactStiffnessDamping kd = sim::ContactFromOdeSoftness(erp, cfm, dt);
+      sc.grid.push_back({mus[cell.mu], cfm, kd.stiffness, kd.damping, r.healthy(), r.reason,
+                         r.healthy() ? r.distance * 100 : 0.0, speed, relative, r.max_hop * 100});
     }
     sc.controller = controllers[k].ToRecord();
     sc.nominal_speed_m_per_min = nominal_runs[k].speed;

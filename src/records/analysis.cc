@@ -101,7 +101,14 @@ const io::Table<PathXY>& PathFields() {
 const io::Table<analysis::NaturalFrequency>& NaturalFields() {
   using R = analysis::NaturalFrequency;
   static const io::Table<R> t{
-      io::Member("label", "", "the mode", &R::label),
+      io::Custom<R>(
+          "label", "", "the mode (its kind in words; \"mode N\" for another)",
+          [](const R& r) { return Json(r.label); },
+          [](R& r, const Json& j, const io::Where& w) {
+            r.label = io::detail::FromJsonValue<std::string>(j, w);
+            r.kind =
+                analysis::NaturalKindFromLabel(r.label).value_or(analysis::NaturalKind::kOther);
+          }),
       io::Member("source", "", "how it was found (linearised, or measured in a scene)", &R::source),
       io::Member("frequency_hz", "Hz", "natural frequency", &R::frequency_hz),
   };

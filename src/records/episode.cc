@@ -17,11 +17,11 @@ model::Vec3 ReadXyz(const Json& j, const io::Where& w) {
 }  // namespace
 
 sim::Status ParseStatus(const std::string& name, const io::Where& where) {
-  for (sim::Status s : {sim::Status::kOk, sim::Status::kNonFinite, sim::Status::kSpeed,
-                        sim::Status::kAngularSpeed, sim::Status::kPenetration}) {
-    if (name == sim::ToString(s)) return s;
+  const std::optional<sim::Status> s = sim::kStatusNames.Parse(name);
+  if (!s) {
+    where.Fail("'" + name + "' is not a status of an episode, allowed " + sim::kStatusNames.List());
   }
-  where.Fail("'" + name + "' is not a status of an episode");
+  return *s;
 }
 
 const io::Table<EpisodeResult>& EpisodeFields() {

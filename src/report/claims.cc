@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "report_parts.h"
+#include "tetrabot/analysis/resonance.h"
+#include "tetrabot/model/paper.h"
 
 namespace tetrabot::report {
 
@@ -62,7 +64,7 @@ std::vector<Claim> Claims(const Results& results) {
       const sim::EpisodeResult& e = best->episode;
       const double cm = e.distance * 100;
       c.ours = Fmt(cm, 1) + " cm, " + Fmt(e.speed, 2) + " m/min (" + best->controller.source + ")";
-      c.verdict = Near(cm, 56.0, 0.15, model_reason);
+      c.verdict = Near(cm, 100 * paper::kBestSimulatedDistanceM, 0.15, model_reason);
     } else {
       c.ours = NotRun("best-gait");
       c.verdict = "not run";
@@ -118,8 +120,10 @@ std::vector<Claim> Claims(const Results& results) {
                   (s.multiple == 1.0 ? "" : Fmt(s.multiple, 1) + " × ") + *s.natural + " mode (" +
                   Fmt(s.natural_hz, 3) + " Hz)";
       }
-      c.verdict = best->resonance.resonant ? "reproduced (within 5 % of a natural frequency)"
-                                           : "not reproduced (no natural frequency within 5 %)";
+      const std::string within = Fmt(100 * analysis::kNearNaturalTolerance, 0) + " %";
+      c.verdict = best->resonance.resonant
+                      ? "reproduced (within " + within + " of a natural frequency)"
+                      : "not reproduced (no natural frequency within " + within + ")";
     } else {
       c.ours = NotRun("best-gait");
       c.verdict = "not run";
@@ -161,7 +165,7 @@ std::vector<Claim> Claims(const Results& results) {
         parts += std::string(parts.empty() ? "" : ", ") + "prototype gait " + Fmt(h, 1) + " cm";
       }
       c.ours = parts;
-      c.verdict = Near(hop, 5.0, 0.5,
+      c.verdict = Near(hop, 100 * paper::kPrototypeHopHeightM, 0.5,
                        "a simulated gait, not the prototype's; the paper's 5 cm is an "
                        "observation from video");
     } else {
@@ -186,8 +190,8 @@ std::vector<Claim> Claims(const Results& results) {
       const double v = e.speed;
       speed.ours = Fmt(v, 2) + " m/min over " + Fmt(e.duration, 0) + " s, at " +
                    Fmt(proto->common_frequency_hz, 2) + " Hz";
-      speed.verdict =
-          Near(v, 2.3, 0.25, "simulation against the prototype on a real floor; " + model_reason);
+      speed.verdict = Near(v, paper::kPrototypeSpeedMPerMin, 0.25,
+                           "simulation against the prototype on a real floor; " + model_reason);
       const records::PathShapeRecord& ps = proto->path_shape;
       const double k = ps.shape.curvature_per_m;
       const double turn = ps.shape.turn_deg;
@@ -206,7 +210,7 @@ std::vector<Claim> Claims(const Results& results) {
       }
       for (double g : proto->gaps_deg) {
         gaps += (gaps.empty() ? "" : ", ") + Signed(g, 0);
-        all = all && std::fabs(std::fabs(g) - 120.0) <= 15.0;
+        all = all && std::fabs(std::fabs(g) - paper::kDirectionSpacingDeg) <= 15.0;
       }
       dirs.ours = "headings " + heads + " deg; gaps " + gaps + " deg";
       dirs.verdict = all ? "reproduced (every gap within 120 ± 15 deg)"
@@ -247,7 +251,7 @@ std::vector<Claim> Claims(const Results& results) {
       const double v = r.threshold_m_per_s;
       c.ours = Fmt(v, 2) + " m/s (energy bounds " + Fmt(r.energy_bound_frame_m_per_s, 2) + "–" +
                Fmt(r.energy_bound_both_m_per_s, 2) + " m/s)";
-      c.verdict = Near(v, 1.4, 0.15,
+      c.verdict = Near(v, paper::kTippingSpeedMPerS, 0.15,
                        "the paper's masses and geometry with our assumed spring rest length and "
                        "the sphere's full dynamics; the paper's derivation is not given in full");
     } else {
@@ -277,7 +281,7 @@ std::vector<Claim> Claims(const Results& results) {
       }
       const double mean = sum / n;
       avg.ours = Fmt(mean, 2) + " W (" + parts + ")";
-      avg.verdict = Near(mean, 3.0, 0.15,
+      avg.verdict = Near(mean, paper::kAveragePowerW, 0.15,
                          "a DC-motor estimate for simulated gaits that drive the servos much "
                          "harder than the prototype's; rotor inertia and the supply limit are "
                          "not modelled (README)");
@@ -295,7 +299,7 @@ std::vector<Claim> Claims(const Results& results) {
     if (robot) {
       const double w = robot->rest.mean_power_w;
       rest.ours = Fmt(w, 3) + " W";
-      rest.verdict = std::fabs(w - 0.77) <= 0.01
+      rest.verdict = std::fabs(w - paper::kStandingPowerW) <= 0.01
                          ? "reproduced (the spec's standing power is the paper's measurement, so "
                            "this checks only that the model adds nothing at rest)"
                          : "differs";

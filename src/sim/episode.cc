@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 #include "tetrabot/sim/servo.h"
@@ -9,7 +10,7 @@
 namespace tetrabot::sim {
 namespace {
 
-constexpr double kRadToDeg = 57.29577951308232;
+constexpr double kRadToDeg = 180 / std::numbers::pi;
 
 // Everything one episode changes: the backend, servos and counters.
 class Stepper {
@@ -190,22 +191,6 @@ class Stepper {
 double Yaw(const Mat3& r) { return std::atan2(r(1, 0), r(0, 0)); }
 
 }  // namespace
-
-const char* ToString(Status s) {
-  switch (s) {
-    case Status::kOk:
-      return "ok";
-    case Status::kNonFinite:
-      return "non-finite";
-    case Status::kSpeed:
-      return "speed";
-    case Status::kAngularSpeed:
-      return "angular-speed";
-    case Status::kPenetration:
-      return "penetration";
-  }
-  return "unknown";
-}
 
 EpisodeResult RunEpisode(const model::Model& model, const control::Controller& controller,
                          const EpisodeSettings& settings, std::vector<Sample>* trajectory) {

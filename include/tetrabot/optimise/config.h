@@ -9,6 +9,8 @@
 
 #include <string>
 
+#include "tetrabot/model/paper.h"
+
 #include "tetrabot/common/names.h"
 
 namespace tetrabot::optimise {
@@ -45,15 +47,16 @@ inline const char* ToString(AtLocalMaximum a) { return kAtLocalMaximumNames(a); 
 // children and the hill climber's mutants; each has its own copy.
 struct MutationConfig {
   Mutation mutation = Mutation::kUniform;
-  double mutation_rate = 0.05;  // 1, probability per gene
+  double mutation_rate = paper::kGaMutationRate;  // 1, probability per gene
   double gaussian_sigma = 0.1;  // 1, share of a gene's range (gaussian mutation only)
 };
 
 // The genetic algorithm of section II.C (its section "ga").
 struct GaConfig : MutationConfig {
-  int population = 100;             // chromosomes per generation
-  int survivors = 50;               // the best survive (elitism) and are the parents
-  double convergence_share = 0.95;  // 1; a gene has converged when this share share one value
+  int population = paper::kGaPopulation;  // chromosomes per generation
+  int survivors = paper::kGaSurvivors;    // the best survive (elitism) and are the parents
+  double convergence_share =
+      paper::kGaConvergedShare;  // 1; a gene has converged when this share share one value
 };
 
 // The hill climber the paper compares against (its section "hillclimb").
@@ -73,10 +76,10 @@ struct StopConfig {
 };
 
 struct EvolveConfig {
-  Algorithm algorithm = Algorithm::kGa;  // the optimiser that runs
-  int sines_per_motor = 2;               // n of equation (5)
-  long long seed = 1;                    // of the run's random generator
-  double duration = 7.5;                 // s, episode length (paper: 7.5 s)
+  Algorithm algorithm = Algorithm::kGa;                  // the optimiser that runs
+  int sines_per_motor = paper::kPrototypeSinesPerMotor;  // n of equation (5)
+  long long seed = 1;                                    // of the run's random generator
+  double duration = paper::kEpisodeDurationS;            // s, episode length (paper II.C)
   int cache_capacity = 200;  // fitness cache entries (recently used genomes); 0 = no cache
   GaConfig ga;
   HillClimbConfig hillclimb;

@@ -93,14 +93,3 @@ struct ContactStiffnessDamping {
 ContactStiffnessDamping ContactFromOdeSoftness(double erp, double cfm, double dt);
 
 }  // namespace tetrabot::sim
-
-namespace tetrabot::model {
-// Transitional, for src/experiment/surfaces.cc only (another part's file):
-// the old names of sim::OdeSoftContact and sim::OdeContactSoftness, which
-// moved out of model/ (the model speaks of stiffness and damping, not of
-// ODE's terms). Delete both when surfaces.cc calls sim::OdeContactSoftness.
-using ErpCfm = sim::OdeSoftContact;
-inline ErpCfm ContactErpCfm(const ContactSpec& contact, double dt) {
-  return sim::OdeContactSoftness(contact, dt);
-}
-}  // namespace tetrabot::model

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tetrabot/common/names.h"
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/paper.h"
@@ -41,8 +42,10 @@ enum class Status {
   kAngularSpeed,  // a body turns faster than health.max_angular_speed (rad/s)
   kPenetration,   // a contact is deeper than health.max_penetration (m): the solver failed
 };
-// "ok", "non-finite", "speed", "angular-speed", "penetration".
-const char* ToString(Status s);
+// Each status's name in files and messages, in the enum's order.
+inline constexpr NameTable<Status, 5> kStatusNames{
+    {"ok", "non-finite", "speed", "angular-speed", "penetration"}};
+inline const char* ToString(Status s) { return kStatusNames(s); }
 
 // One recorded instant.
 struct Sample {
