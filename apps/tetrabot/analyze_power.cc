@@ -16,6 +16,7 @@
 #include "tetrabot/io/svg.h"
 #include "tetrabot/model/paper.h"
 #include "tetrabot/model/spec_io.h"
+#include "tetrabot/records/analysis.h"
 
 namespace tetrabot::cli {
 namespace {
@@ -76,24 +77,8 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
       ordered_json x;
       x["controller"] = row.label;
       x["sines_per_motor"] = row.sines;
-      x["healthy"] = r.healthy;
-      if (!r.healthy) x["reason"] = r.reason;
-      x["duration_s"] = r.duration_s;
-      x["sample_rate_hz"] = r.sample_rate_hz;
-      x["mean_power_w"] = r.mean_power_w;
-      x["standing_power_w"] = r.standing_power_w;
-      x["motor_mean_power_w"] = r.motor_mean_power_w;
-      x["motor_peak_power_w"] = r.motor_peak_power_w;
-      x["peak_power_w"] = r.peak_power_w;
-      x["mean_mechanical_power_w"] = r.mean_mechanical_power_w;
-      x["voltage_limited_fraction"] = r.voltage_limited_fraction;
-      x["energy_j"] = r.energy_j;
-      x["distance_m"] = r.distance_m;
-      x["speed_m_per_min"] = r.speed_m_min;
-      x["weight_n"] = r.weight_n;
-      x["cost_of_transport"] = Number(r.cost_of_transport);
-      x["motor_cost_of_transport"] = Number(r.motor_cost_of_transport);
-      x["battery_life_h"] = Number(r.battery_life_h);
+      const io::Json power = io::Write(r, records::PowerFields());
+      for (auto it = power.begin(); it != power.end(); ++it) x[it.key()] = it.value();
       a.push_back(x);
     }
     j["rows"] = a;

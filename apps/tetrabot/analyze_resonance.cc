@@ -14,6 +14,7 @@
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/svg.h"
 #include "tetrabot/model/spec_io.h"
+#include "tetrabot/records/analysis.h"
 
 namespace tetrabot::cli {
 namespace {
@@ -61,20 +62,14 @@ std::string MatchText(double f, const std::vector<analysis::NaturalFrequency>& n
   return MatchName(m) + " x" + Num(m.ratio, "%.3f");
 }
 
+// f against every natural frequency, and the match (the record a best-gait
+// result holds too)
 ordered_json MatchJson(double f, const std::vector<analysis::NaturalFrequency>& nat) {
-  const analysis::NaturalMatch m = analysis::MatchNatural(f, nat);
   ordered_json ratios = ordered_json::array();
   for (const auto& n : nat) ratios.push_back(Finite(f / n.frequency_hz));
   ordered_json j;
   j["ratios"] = ratios;  // f / natural, in the order of natural_frequencies
-  if (m.index < 0) {
-    j["nearest"] = nullptr;
-  } else {
-    j["nearest"] = {{"natural", nat[m.index].label},
-                    {"index", m.index},
-                    {"multiple", m.multiple},
-                    {"ratio", m.ratio}};
-  }
+  j["nearest"] = io::Write(records::Match(f, nat), records::MatchFields());
   return j;
 }
 

@@ -8,7 +8,9 @@ const io::Table<analysis::PowerResult>& PowerFields() {
   using R = analysis::PowerResult;
   static const io::Table<R> t{
       io::Member("healthy", "", "the episode stayed numerically healthy", &R::healthy),
-      io::Member("reason", "", "why the episode stopped, if unhealthy", &R::reason),
+      io::Optional(
+          io::Member("reason", "", "why the episode stopped (only when unhealthy)", &R::reason),
+          [](const R& r) { return !r.healthy; }),
       io::Member("duration_s", "s", "simulated time after t = 0", &R::duration_s),
       io::Member("sample_rate_hz", "Hz", "power samples per second (every step)",
                  &R::sample_rate_hz),
@@ -121,6 +123,7 @@ FrequencyMatch Match(double f, const std::vector<analysis::NaturalFrequency>& na
   const analysis::NaturalMatch n = analysis::MatchNatural(f, natural);
   if (n.index < 0) return m;
   m.natural = natural[n.index].label;
+  m.index = n.index;
   m.natural_hz = natural[n.index].frequency_hz;
   m.multiple = n.multiple;
   m.ratio = n.ratio;
@@ -142,6 +145,9 @@ const io::Table<FrequencyMatch>& MatchFields() {
               r.natural = io::detail::FromJsonValue<std::string>(j, w);
             }
           }),
+      io::Optional(
+          io::Member("index", "1", "its place among the natural frequencies, from 0", &R::index),
+          matched),
       io::Optional(io::Member("natural_hz", "Hz", "that mode's frequency", &R::natural_hz),
                    matched),
       io::Optional(io::Member("multiple", "1", "0.5, 1 or 2 times the mode", &R::multiple),

@@ -44,6 +44,7 @@ const io::Table<analysis::NaturalFrequency>& NaturalFields();
 struct FrequencyMatch {
   double frequency_hz = 0;             // Hz
   std::optional<std::string> natural;  // the mode's label; none when nothing matched
+  int index = -1;                      // its place in the list of natural frequencies
   double natural_hz = 0;               // Hz
   double multiple = 1;                 // 0.5, 1 or 2
   double ratio = 0;                    // 1
