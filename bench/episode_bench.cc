@@ -24,7 +24,8 @@ double BareOdeEpisodeDistance(const tetrabot::model::Model& model,
 namespace {
 
 const tetrabot::model::Model& DefaultModel() {
-  static const tetrabot::model::Model model = tetrabot::model::Compile(tetrabot::model::RobotSpec{});
+  static const tetrabot::model::Model model =
+      tetrabot::model::Compile(tetrabot::model::RobotSpec{});
   return model;
 }
 
@@ -51,19 +52,19 @@ void SetCounters(benchmark::State& state, double steps_per_episode, double dista
 void RunProject(benchmark::State& state, const tetrabot::sim::EpisodeSettings& settings) {
   const tetrabot::model::Model& model = DefaultModel();
   const tetrabot::control::Controller& controller = Demo();
-  const int settle_steps =
-      settings.settle ? static_cast<int>(std::llround(model.spec.simulation.settle_time /
-                                                      model.spec.simulation.dt))
-                      : 0;
+  const int settle_steps = settings.settle
+                               ? static_cast<int>(std::llround(model.spec.simulation.settle_time /
+                                                               model.spec.simulation.dt))
+                               : 0;
   double steps = 0, distance = 0;
   for (auto _ : state) {
     const tetrabot::sim::EpisodeResult r = tetrabot::sim::RunEpisode(model, controller, settings);
-    if (!r.healthy() || !(r.distance > 0.0)) {
+    if (!r.healthy() || !(r.distance_m > 0.0)) {
       state.SkipWithError(r.healthy() ? "episode distance is not > 0" : r.reason.c_str());
       break;
     }
     steps = r.steps + settle_steps;
-    distance = r.distance;
+    distance = r.distance_m;
     benchmark::DoNotOptimize(distance);
   }
   SetCounters(state, steps, distance);
@@ -86,7 +87,7 @@ void BM_BareOdeEpisode(benchmark::State& state) {
   static bool agree = false;
   if (!compared) {
     compared = true;
-    const double project = tetrabot::sim::RunEpisode(model, controller, settings).distance;
+    const double project = tetrabot::sim::RunEpisode(model, controller, settings).distance_m;
     const double bare = BareOdeEpisodeDistance(model, controller);
     const bool identical = std::memcmp(&project, &bare, sizeof(double)) == 0;
     agree = std::abs(project - bare) <= 1e-6;

@@ -124,7 +124,7 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
       }
       std::printf("  %-22s %5d %8.3f %31s %8.2f %9.3f %8.3f %8s %8s %8.1f%s\n", row.label.c_str(),
                   row.sines, r.mean_power_w, each.c_str(), r.peak_power_w, r.distance_m,
-                  r.speed_m_min, Fixed(r.cost_of_transport, 1).c_str(),
+                  r.speed_m_per_min, Fixed(r.cost_of_transport, 1).c_str(),
                   Fixed(r.motor_cost_of_transport, 1).c_str(), r.battery_life_h,
                   r.healthy ? "" : ("  UNHEALTHY: " + r.reason).c_str());
     }
@@ -179,7 +179,7 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
       for (double w : r.motor_mean_power_w) csv += "," + CsvNumber(w);
       csv += "," + CsvNumber(r.peak_power_w) + "," + CsvNumber(r.mean_mechanical_power_w) + "," +
              CsvNumber(r.energy_j) + "," + CsvNumber(r.distance_m) + "," +
-             CsvNumber(r.speed_m_min) + "," + CsvNumber(r.cost_of_transport) + "," +
+             CsvNumber(r.speed_m_per_min) + "," + CsvNumber(r.cost_of_transport) + "," +
              CsvNumber(r.motor_cost_of_transport) + "," + CsvNumber(r.battery_life_h) + "\n";
     }
     for (const auto& t : paper::kTableIII) {

@@ -140,8 +140,8 @@ int Resonance(const ResonanceArgs& a) {
     j["natural_frequencies"] = jn;
     j["episode"] = {{"healthy", e.healthy()},
                     {"reason", e.reason},
-                    {"duration_s", e.duration},
-                    {"distance_cm", e.distance * 100},
+                    {"duration_s", e.duration_s},
+                    {"distance_cm", e.distance_m * 100},
                     {"spectra_from_s", o.drive.transient},
                     {"sample_dt_s", d.sample_dt}};
     ordered_json motors = ordered_json::array();
@@ -215,14 +215,14 @@ int Resonance(const ResonanceArgs& a) {
       std::printf("  N%zu %7.3f Hz  %-24s %s\n", i + 1, nat[i].frequency_hz, nat[i].label.c_str(),
                   nat[i].source.c_str());
     }
-    std::printf("\nthe controller, %.1f s on the ground: ", e.duration);
+    std::printf("\nthe controller, %.1f s on the ground: ", e.duration_s);
     if (e.healthy()) {
-      std::printf("healthy, %.2f cm\n", e.distance * 100);
+      std::printf("healthy, %.2f cm\n", e.distance_m * 100);
     } else {
       std::printf("UNHEALTHY (%s); spectra of what ran\n", e.reason.c_str());
     }
     std::printf("dominant frequencies, spectra of t = %.1f..%.1f s; ratio f / N:\n",
-                o.drive.transient, e.duration);
+                o.drive.transient, e.duration_s);
     std::printf("  %-36s %8s %12s ", "", "Hz", "amplitude");
     for (size_t i = 0; i < nat.size(); ++i)
       std::printf(" %6s", ("N" + std::to_string(i + 1)).c_str());

@@ -130,19 +130,19 @@ int Run(const SimulateOptions& o) {
     std::printf("robot       %s (%s)\n", o.robot.c_str(), spec.name.c_str());
     std::printf("controller  %s, %d sines per motor, permutation %s\n", o.controller.c_str(),
                 controller.sines_per_motor, PermutationText(controller.permutation).c_str());
-    std::printf("episode     %.3f s from rest, dt = %.3g ms, %d steps\n", r.duration, r.dt * 1e3,
-                r.steps);
+    std::printf("episode     %.3f s from rest, dt = %.3g ms, %d steps\n", r.duration_s,
+                r.dt_s * 1e3, r.steps);
     if (r.healthy()) {
       std::printf("status      healthy\n");
-      std::printf("distance    %.2f cm\n", r.distance * 100.0);
-      std::printf("speed       %.3f m/min\n", r.speed);
-      std::printf("heading     %.1f deg (direction of travel), frame yaw %+.1f deg\n", r.heading,
-                  r.yaw);
+      std::printf("distance    %.2f cm\n", r.distance_m * 100.0);
+      std::printf("speed       %.3f m/min\n", r.speed_m_per_min);
+      std::printf("heading     %.1f deg (direction of travel), frame yaw %+.1f deg\n",
+                  r.heading_deg, r.yaw_deg);
       std::printf(
           "contact     frame on ground %.1f %%, airborne %.1f %%, sphere on ground %.1f %%\n",
           100 * r.frame_contact_fraction, 100 * r.airborne_fraction,
           100 * r.sphere_ground_fraction);
-      std::printf("max hop     %.2f cm\n", r.max_hop * 100.0);
+      std::printf("max hop     %.2f cm\n", r.max_hop_m * 100.0);
       if (r.solver_warnings > 0) {
         std::printf("solver      %ld recoverable ODE warnings (e.g. LCP internal error)\n",
                     r.solver_warnings);

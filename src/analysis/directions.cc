@@ -43,9 +43,9 @@ DirectionsResult AnalyzeDirections(const model::Model& model, const control::Con
     DirectionRun run;
     run.permutation = p;
     run.healthy = e.healthy();
-    run.distance_m = e.distance;
-    run.heading_deg = e.heading;
-    run.yaw_deg = e.yaw;
+    run.distance_m = e.distance_m;
+    run.heading_deg = e.heading_deg;
+    run.yaw_deg = e.yaw_deg;
     for (const sim::Sample& smp : traj) {
       run.path_x.push_back(smp.frame.position.x() - e.start_position.x());
       run.path_y.push_back(smp.frame.position.y() - e.start_position.y());

@@ -135,7 +135,7 @@ MeasuredMode Measure(const model::Model& m, const ModesOptions& o, bool frame_fi
   std::vector<double> x;
   x.reserve(traj.size());
   for (const sim::Sample& smp : traj) x.push_back(signal(smp));
-  mm.spectrum = AmplitudeSpectrum(x, r.dt);
+  mm.spectrum = AmplitudeSpectrum(x, r.dt_s);
   mm.frequency_hz = PeakFrequency(mm.spectrum, 0.3, 50.0);
   return mm;
 }

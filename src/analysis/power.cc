@@ -52,14 +52,14 @@ PowerResult AnalyzePower(const model::Model& model, const control::Controller& c
   PowerResult r;
   r.healthy = e.healthy();
   r.reason = e.reason;
-  r.duration_s = e.duration;
-  r.sample_rate_hz = 1.0 / e.dt;
+  r.duration_s = e.duration_s;
+  r.sample_rate_hz = 1.0 / e.dt_s;
   r.standing_power_w = spec.standing_power;
   r.window_s = options.window;
 
   // the samples at t = k dt, k < steps, each holding for the step that follows
   const size_t n = std::min(traj.size(), static_cast<size_t>(e.steps));
-  const int per_window = std::max(1, static_cast<int>(std::llround(options.window / e.dt)));
+  const int per_window = std::max(1, static_cast<int>(std::llround(options.window / e.dt_s)));
   std::array<double, model::kMotors> sum{};
   double mechanical = 0, window_sum = 0;
   long limited = 0;
@@ -80,7 +80,7 @@ PowerResult AnalyzePower(const model::Model& model, const control::Controller& c
     r.peak_power_w = std::max(r.peak_power_w, total);
     window_sum += total;
     if (++in_window == per_window || k + 1 == n) {
-      r.window_t.push_back((static_cast<double>(k + 1) - 0.5 * in_window) * e.dt);
+      r.window_t.push_back((static_cast<double>(k + 1) - 0.5 * in_window) * e.dt_s);
       r.window_power_w.push_back(window_sum / in_window);
       window_sum = 0;
       in_window = 0;
@@ -99,8 +99,8 @@ PowerResult AnalyzePower(const model::Model& model, const control::Controller& c
   }
   r.energy_j = r.mean_power_w * r.duration_s;
 
-  r.distance_m = e.distance;
-  r.speed_m_min = e.speed;
+  r.distance_m = e.distance_m;
+  r.speed_m_per_min = e.speed_m_per_min;
   r.weight_n = (model.frame_mass + model.sphere_mass) * model.spec.simulation.gravity;
   const double travel_work = r.distance_m * r.weight_n;  // J, per unit cost of transport
   if (r.healthy && r.distance_m >= kMinTravel && travel_work > 0) {

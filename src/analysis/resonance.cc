@@ -71,10 +71,10 @@ SweepPoint RunSweepPoint(const model::Model& m, const SweepOptions& o, double f)
   p.frequency_hz = f;
   p.healthy = e.healthy();
   if (!p.healthy) return p;
-  p.distance_m = e.distance;
+  p.distance_m = e.distance_m;
   const std::array<std::vector<double>, 3> x = SphereSignals(traj, o.transient);
   std::array<Spectrum, 3> spectra;
-  const double dt = e.dt * s.record_stride;
+  const double dt = e.dt_s * s.record_stride;
   for (int a = 0; a < 3; ++a) {
     p.sphere_axis_peak_to_peak_m[a] = PeakToPeak(x[a]);
     p.sphere_peak_to_peak_m = std::max(p.sphere_peak_to_peak_m, p.sphere_axis_peak_to_peak_m[a]);
@@ -270,7 +270,7 @@ DriveResult AnalyzeDrive(const model::Model& m, const control::Controller& c,
   std::vector<sim::Sample> traj;
   DriveResult r;
   r.episode = sim::RunEpisode(m, c, s, &traj);
-  r.sample_dt = r.episode.dt * s.record_stride;
+  r.sample_dt = r.episode.dt_s * s.record_stride;
   for (int i = 0; i < model::kMotors; ++i) {
     MotorResonance& mr = r.motors[i];
     mr.term = LargestTerm(c, i);

@@ -162,7 +162,7 @@ records::PrototypeGaitResult RunPrototypeGait(Context& c) {
   double best_cm = -1;
 
   for (size_t i = 0; i < candidates.size(); ++i) {
-    const double cm = tried[i].healthy() ? tried[i].distance * 100 : 0.0;
+    const double cm = tried[i].healthy() ? tried[i].distance_m * 100 : 0.0;
     out.candidates.push_back({candidates[i], cm});
     if (cm > best_cm) {
       best_cm = cm;

@@ -70,19 +70,21 @@ records::SurfacesResult RunSurfaces(Context& c) {
     for (const Cell& cell : cells) {
       if (cell.controller != static_cast<int>(k)) continue;
       const sim::EpisodeResult& r = cell.result;
-      const double speed = r.healthy() ? r.speed : 0.0;
-      const double relative = nominal_runs[k].speed > 0 ? speed / nominal_runs[k].speed : 0.0;
+      const double speed = r.healthy() ? r.speed_m_per_min : 0.0;
+      const double relative =
+          nominal_runs[k].speed_m_per_min > 0 ? speed / nominal_runs[k].speed_m_per_min : 0.0;
       worst = std::min(worst, relative);
       ++cells_k;
       if (relative >= 0.5) ++moving;
       const double cfm = cfms[cell.cfm];
       const sim::ContactStiffnessDamping kd = sim::ContactFromOdeSoftness(erp, cfm, dt);
       sc.grid.push_back({mus[cell.mu], cfm, kd.stiffness, kd.damping, r.healthy(), r.reason,
-                         r.healthy() ? r.distance * 100 : 0.0, speed, relative, r.max_hop * 100});
+                         r.healthy() ? r.distance_m * 100 : 0.0, speed, relative,
+                         r.max_hop_m * 100});
     }
     sc.controller = controllers[k].ToRecord();
-    sc.nominal_speed_m_per_min = nominal_runs[k].speed;
-    sc.nominal_distance_cm = nominal_runs[k].distance * 100;
+    sc.nominal_speed_m_per_min = nominal_runs[k].speed_m_per_min;
+    sc.nominal_distance_cm = nominal_runs[k].distance_m * 100;
     sc.worst_relative_speed = worst;
     sc.share_at_least_half_speed = cells_k > 0 ? static_cast<double>(moving) / cells_k : 0.0;
     out.controllers.push_back(sc);

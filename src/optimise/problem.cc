@@ -11,7 +11,7 @@ Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
   fitness_ = [model = std::move(model), settings, n = sines_per_motor](const Genome& g) {
     const sim::EpisodeResult r = sim::RunEpisode(*model, control::Controller{n, g}, settings);
     if (!r.healthy()) return Evaluation{kUnhealthyFitness, false};
-    return Evaluation{r.distance, true};
+    return Evaluation{r.distance_m, true};
   };
 }
 

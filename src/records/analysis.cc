@@ -29,7 +29,7 @@ const io::Table<analysis::PowerResult>& PowerFields() {
                  &R::voltage_limited_fraction),
       io::Member("energy_j", "J", "mean power times duration", &R::energy_j),
       io::Member("distance_m", "m", "horizontal distance of the frame centre", &R::distance_m),
-      io::Member("speed_m_per_min", "m/min", "distance over the duration", &R::speed_m_min),
+      io::Member("speed_m_per_min", "m/min", "distance over the duration", &R::speed_m_per_min),
       io::Member("weight_n", "N", "weight of the whole robot", &R::weight_n),
       io::Member("cost_of_transport", "1",
                  "energy / (distance * weight), standing power included; null: does not move",

@@ -27,8 +27,8 @@ sim::Status ParseStatus(const std::string& name, const io::Where& where) {
 const io::Table<EpisodeResult>& EpisodeFields() {
   using R = EpisodeResult;
   static const io::Table<R> t{
-      io::Member("duration_s", "s", "simulated time after t = 0", &R::duration),
-      io::Member("dt_s", "s", "time step", &R::dt),
+      io::Member("duration_s", "s", "simulated time after t = 0", &R::duration_s),
+      io::Member("dt_s", "s", "time step", &R::dt_s),
       io::Member("steps", "1", "steps taken after t = 0", &R::steps),
       io::Derived<R>("healthy", "", "the episode ran to its end without a health check failing",
                      [](const R& r) { return Json(r.healthy()); }),
@@ -42,12 +42,12 @@ const io::Table<EpisodeResult>& EpisodeFields() {
       io::Member("solver_warnings", "1", "recoverable warnings of the physics engine",
                  &R::solver_warnings),
       io::Scaled<R>("distance_cm", "cm", "horizontal distance of the frame centre, start to end",
-                    &R::distance, 100.0),
-      io::Member("speed_m_per_min", "m/min", "distance over the duration", &R::speed),
-      io::Member("heading_deg", "deg", "direction of travel, world, from +x", &R::heading),
-      io::Member("yaw_deg", "deg", "change of the frame's heading", &R::yaw),
+                    &R::distance_m, 100.0),
+      io::Member("speed_m_per_min", "m/min", "distance over the duration", &R::speed_m_per_min),
+      io::Member("heading_deg", "deg", "direction of travel, world, from +x", &R::heading_deg),
+      io::Member("yaw_deg", "deg", "change of the frame's heading", &R::yaw_deg),
       io::Scaled<R>("max_hop_cm", "cm", "highest rise of the lowest vertex above the ground",
-                    &R::max_hop, 100.0),
+                    &R::max_hop_m, 100.0),
       io::Member("frame_contact_fraction", "1", "share of steps with the frame on the ground",
                  &R::frame_contact_fraction),
       io::Member("airborne_fraction", "1", "share of steps with no vertex on the ground",

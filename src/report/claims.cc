@@ -62,8 +62,9 @@ std::vector<Claim> Claims(const Results& results) {
             ""};
     if (best) {
       const sim::EpisodeResult& e = best->episode;
-      const double cm = e.distance * 100;
-      c.ours = Fmt(cm, 1) + " cm, " + Fmt(e.speed, 2) + " m/min (" + best->controller.source + ")";
+      const double cm = e.distance_m * 100;
+      c.ours = Fmt(cm, 1) + " cm, " + Fmt(e.speed_m_per_min, 2) + " m/min (" +
+               best->controller.source + ")";
       c.verdict = Near(cm, 100 * paper::kBestSimulatedDistanceM, 0.15, model_reason);
     } else {
       c.ours = NotRun("best-gait");
@@ -155,12 +156,12 @@ std::vector<Claim> Claims(const Results& results) {
       double hop = 0;
       std::string parts;
       if (best) {
-        const double h = best->episode.max_hop * 100;
+        const double h = best->episode.max_hop_m * 100;
         hop = std::max(hop, h);
         parts += "fittest gait " + Fmt(h, 1) + " cm";
       }
       if (proto) {
-        const double h = proto->episode.max_hop * 100;
+        const double h = proto->episode.max_hop_m * 100;
         hop = std::max(hop, h);
         parts += std::string(parts.empty() ? "" : ", ") + "prototype gait " + Fmt(h, 1) + " cm";
       }
@@ -187,8 +188,8 @@ std::vector<Claim> Claims(const Results& results) {
         "120 deg apart", "", ""};
     if (proto) {
       const sim::EpisodeResult& e = proto->episode;
-      const double v = e.speed;
-      speed.ours = Fmt(v, 2) + " m/min over " + Fmt(e.duration, 0) + " s, at " +
+      const double v = e.speed_m_per_min;
+      speed.ours = Fmt(v, 2) + " m/min over " + Fmt(e.duration_s, 0) + " s, at " +
                    Fmt(proto->common_frequency_hz, 2) + " Hz";
       speed.verdict = Near(v, paper::kPrototypeSpeedMPerMin, 0.25,
                            "simulation against the prototype on a real floor; " + model_reason);

@@ -159,10 +159,10 @@ void BestGait(Document& d, const records::BestGaitResult& j) {
   const analysis::GaitShares& g = j.gait;
   d.Table({"quantity", "value"},
           {{"healthy", e.healthy() ? "yes" : "no: " + e.reason},
-           {"distance in " + Fmt(e.duration, 1) + " s", Fmt(e.distance * 100, 2) + " cm"},
-           {"speed", Fmt(e.speed, 2) + " m/min"},
-           {"heading (direction of travel)", Fmt(e.heading, 1) + " deg"},
-           {"highest hop (lowest vertex above the ground)", Fmt(e.max_hop * 100, 2) + " cm"},
+           {"distance in " + Fmt(e.duration_s, 1) + " s", Fmt(e.distance_m * 100, 2) + " cm"},
+           {"speed", Fmt(e.speed_m_per_min, 2) + " m/min"},
+           {"heading (direction of travel)", Fmt(e.heading_deg, 1) + " deg"},
+           {"highest hop (lowest vertex above the ground)", Fmt(e.max_hop_m * 100, 2) + " cm"},
            {"gait", g.label},
            {"time airborne (no vertex on the ground)", Pct(g.airborne)},
            {"time sliding (a touching vertex moving > 1 cm/s)", Pct(g.sliding)},
@@ -214,16 +214,16 @@ void PrototypeGait(Document& d, const records::PrototypeGaitResult& j) {
   const analysis::PathShape& ps = j.path_shape.shape;
   d.Table(
       {"quantity", "value"},
-      {{"distance in 7.5 s, as evolved", Fmt(a.distance * 100, 2) + " cm"},
-       {"distance in 7.5 s, frequencies rounded", Fmt(b.distance * 100, 2) + " cm"},
-       {"speed over " + Fmt(e.duration, 0) + " s", Fmt(e.speed, 2) + " m/min"},
+      {{"distance in 7.5 s, as evolved", Fmt(a.distance_m * 100, 2) + " cm"},
+       {"distance in 7.5 s, frequencies rounded", Fmt(b.distance_m * 100, 2) + " cm"},
+       {"speed over " + Fmt(e.duration_s, 0) + " s", Fmt(e.speed_m_per_min, 2) + " m/min"},
        {"net heading", Fmt(ps.net_heading_deg, 1) + " deg"},
        {"heading turned (first to last window)", Signed(ps.turn_deg, 1) + " deg"},
        {"path curvature", Signed(ps.curvature_per_m, 3) + " 1/m (" + j.path_shape.Curves() + ")"},
        {"spread of the window headings", Fmt(ps.heading_spread_deg, 1) + " deg"},
        {"gait", j.gait.label + " (airborne " + Pct(j.gait.airborne) + ", sliding " +
                     Pct(j.gait.sliding) + ")"},
-       {"highest hop", Fmt(e.max_hop * 100, 2) + " cm"},
+       {"highest hop", Fmt(e.max_hop_m * 100, 2) + " cm"},
        {"mean power", Fmt(j.power.mean_power_w, 2) + " W"}});
   std::vector<std::vector<std::string>> perms;
   std::vector<std::pair<std::string, records::PathXY>> paths;

@@ -159,11 +159,11 @@ Document RunReport(const std::string& dir) {
     const analysis::GaitShares g = analysis::ClassifyGait(m, samples);
     d.Heading(2, "Its gait");
     d.Paragraph(std::string(r.healthy() ? "Healthy" : "UNHEALTHY (" + r.reason + ")") + ": " +
-                Fmt(r.distance * 100, 2) + " cm in " + Fmt(r.duration, 1) + " s (" +
-                Fmt(r.speed, 2) + " m/min), heading " + Fmt(r.heading, 1) + " deg; gait " +
-                g.label + ": airborne " + Fmt(100 * g.airborne, 1) + " %, sliding " +
-                Fmt(100 * g.sliding, 1) + " %, resting " + Fmt(100 * g.resting, 1) +
-                " %; highest hop " + Fmt(r.max_hop * 100, 2) + " cm.");
+                Fmt(r.distance_m * 100, 2) + " cm in " + Fmt(r.duration_s, 1) + " s (" +
+                Fmt(r.speed_m_per_min, 2) + " m/min), heading " + Fmt(r.heading_deg, 1) +
+                " deg; gait " + g.label + ": airborne " + Fmt(100 * g.airborne, 1) +
+                " %, sliding " + Fmt(100 * g.sliding, 1) + " %, resting " +
+                Fmt(100 * g.resting, 1) + " %; highest hop " + Fmt(r.max_hop_m * 100, 2) + " cm.");
     io::Plot p;
     p.title = "Path of the best gait (top view)";
     p.x_label = "x (m)";

@@ -206,7 +206,7 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
     throw std::invalid_argument(why);
   }
   EpisodeResult r;
-  r.dt = dt;
+  r.dt_s = dt;
   Scene scene{settings.gravity, settings.ground, settings.frame_fixed, dt};
   Stepper stepper(model, controller, scene);
   Backend& backend = stepper.backend();
@@ -265,14 +265,14 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
     max_hop = std::max(max_hop, stepper.LowestVertexClearance());
   }
   r.steps = k;
-  r.duration = k * dt;
+  r.duration_s = k * dt;
   r.solver_warnings = backend.solver_warnings();
   r.frame_final = backend.GetState(Body::kFrame);
   r.sphere_final = backend.GetState(Body::kSphere);
   if (!healthy) {
     r.status = stepper.status();
     r.reason = stepper.reason();
-    r.failed_at = stepper.failed_at();
+    r.failed_at_s = stepper.failed_at();
     return r;  // no score for a run that blew up
   }
   if (trajectory != nullptr && stride > 0 && k % stride == 0) {
@@ -280,12 +280,12 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
     stepper.Record(k * dt, *trajectory);
   }
   const Vec3 travel = r.frame_final.position - r.start_position;
-  r.distance = std::hypot(travel.x(), travel.y());
-  r.speed = r.duration > 0 ? r.distance / r.duration * 60.0 : 0.0;
-  r.heading = std::atan2(travel.y(), travel.x()) * kRadToDeg;
+  r.distance_m = std::hypot(travel.x(), travel.y());
+  r.speed_m_per_min = r.duration_s > 0 ? r.distance_m / r.duration_s * 60.0 : 0.0;
+  r.heading_deg = std::atan2(travel.y(), travel.x()) * kRadToDeg;
   double yaw = (Yaw(stepper.frame().rotation) - start_yaw) * kRadToDeg;
-  r.yaw = std::remainder(yaw, 360.0);
-  r.max_hop = std::max(0.0, max_hop);
+  r.yaw_deg = std::remainder(yaw, 360.0);
+  r.max_hop_m = std::max(0.0, max_hop);
   if (k > 0) {
     r.frame_contact_fraction = double(frame_contact_steps) / k;
     r.airborne_fraction = double(airborne_steps) / k;

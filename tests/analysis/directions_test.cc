@@ -31,8 +31,8 @@ TEST(Directions, RunsEachPermutationOnceAndMeasuresItsHeading) {
   sim::EpisodeSettings s;
   s.duration = 2.0;
   const sim::EpisodeResult plain = sim::RunEpisode(m, demo, s);
-  EXPECT_EQ(r.runs[0].distance_m, plain.distance);
-  EXPECT_EQ(r.runs[0].heading_deg, plain.heading);
+  EXPECT_EQ(r.runs[0].distance_m, plain.distance_m);
+  EXPECT_EQ(r.runs[0].heading_deg, plain.heading_deg);
   // the gaps are the headings' differences, and the path ends where the distance says
   ASSERT_EQ(r.gaps_deg.size(), 3u);
   EXPECT_DOUBLE_EQ(r.gaps_deg[0], AngleDifference(r.runs[1].heading_deg, r.runs[0].heading_deg));

@@ -418,7 +418,7 @@ TEST(Resonance, SweepIsDeterministicAndIndependentOfThreads) {
   sim::EpisodeSettings s;
   s.duration = 4.0;
   const sim::EpisodeResult e = sim::RunEpisode(DefaultModel(), SweepController(2.55, 1.0, 0.8), s);
-  EXPECT_EQ(one.points[1].distance_m, e.distance);
+  EXPECT_EQ(one.points[1].distance_m, e.distance_m);
 }
 
 // The frequency response of the default sweep controller (offset 0.8, amplitude 1 rad,
@@ -502,7 +502,7 @@ TEST(Resonance, DemoDrivesNearANaturalFrequency) {
     EXPECT_TRUE(std::isfinite(n.frequency_hz) && n.frequency_hz > 0) << n.label;
   }
   ASSERT_TRUE(r.drive.episode.healthy()) << r.drive.episode.reason;
-  EXPECT_GT(r.drive.episode.distance, 0.3);
+  EXPECT_GT(r.drive.episode.distance_m, 0.3);
   for (int i = 0; i < model::kMotors; ++i) {
     const MotorResonance& mr = r.drive.motors[i];
     for (double f : {mr.term.frequency_hz, mr.angle.frequency_hz, mr.spring_drive.frequency_hz,

@@ -15,10 +15,10 @@
 namespace tetrabot::formats {
 namespace {
 
-using testing::ErrorOf;
 using sim::EpisodeResult;
 using sim::EpisodeSettings;
 using sim::RunEpisode;
+using testing::ErrorOf;
 
 struct Episode {
   model::Model model = model::Compile(model::RobotSpec{});
@@ -99,7 +99,7 @@ TEST(Replay, RoundTripKeepsEveryNumberWithinItsQuantum) {
   EXPECT_EQ(b.title, a.title);
   EXPECT_EQ(b.controller, "demo");
   EXPECT_EQ(b.status, "ok");
-  EXPECT_DOUBLE_EQ(b.distance, e.result.distance);
+  EXPECT_DOUBLE_EQ(b.distance_m, e.result.distance_m);
   EXPECT_DOUBLE_EQ(b.airborne_fraction, e.result.airborne_fraction);
   EXPECT_EQ(b.geometry.vertices[2], e.model.vertices[2]);
   EXPECT_EQ(b.geometry.edges, e.model.edges);

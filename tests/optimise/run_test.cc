@@ -70,7 +70,7 @@ TEST_F(RunTest, WritesEveryFileAndBestReplaysToItsFitness) {
   sim::EpisodeSettings s;
   s.duration = 0.5;
   const sim::EpisodeResult replay = sim::RunEpisode(m, best, s);
-  EXPECT_EQ(replay.distance, r.best.eval.fitness);
+  EXPECT_EQ(replay.distance_m, r.best.eval.fitness);
   const auto j = nlohmann::json::parse(Read(Dir("a") + "/best.json"));
   EXPECT_EQ(j.at("fitness_cm").get<double>(), r.best.eval.fitness * 100.0);
   // the run's config reads back as given

@@ -30,12 +30,12 @@ TEST(EpisodeRecord, RoundTripsThroughItsTable) {
   ASSERT_TRUE(r.healthy());
   const Json j = io::Write(r, EpisodeFields());
   EXPECT_EQ(j.at("steps").get<int>(), r.steps);
-  EXPECT_EQ(j.at("distance_cm").get<double>(), r.distance * 100);  // the file's unit
+  EXPECT_EQ(j.at("distance_cm").get<double>(), r.distance_m * 100);  // the file's unit
   EXPECT_EQ(j.at("status").get<std::string>(), "ok");
   EXPECT_TRUE(j.at("healthy").get<bool>());
   const sim::EpisodeResult back = io::Read<sim::EpisodeResult>(j, EpisodeFields(), {"f.json", ""});
   EXPECT_EQ(back.steps, r.steps);
-  EXPECT_NEAR(back.distance, r.distance, 1e-15);
+  EXPECT_NEAR(back.distance_m, r.distance_m, 1e-15);
   EXPECT_EQ(back.frame_final.position, r.frame_final.position);
   EXPECT_EQ(back.start_position, r.start_position);
   EXPECT_EQ(io::Write(back, EpisodeFields()), j);

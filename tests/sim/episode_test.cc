@@ -67,7 +67,7 @@ TEST(Episode, RestingRobotStaysPutOnThreeVertices) {
     EXPECT_EQ(x.sphere_contacts, 0) << "at t = " << x.t;
   }
   EXPECT_LT(worst, 0.001);  // 1 mm
-  EXPECT_LT(r.distance, 0.001);
+  EXPECT_LT(r.distance_m, 0.001);
   EXPECT_EQ(r.airborne_fraction, 0.0);
 }
 
@@ -197,8 +197,8 @@ TEST(Episode, DemoControllerMovesTheRobot) {
   const model::Model m = model::Compile(model::RobotSpec{});
   const EpisodeResult r = RunEpisode(m, control::ResolveController("demo"), EpisodeSettings{});
   ASSERT_TRUE(r.healthy()) << r.reason;
-  EXPECT_GT(r.distance, 0.05);  // > 5 cm in 7.5 s
-  EXPECT_NEAR(r.speed, r.distance / 7.5 * 60.0, 1e-12);
+  EXPECT_GT(r.distance_m, 0.05);  // > 5 cm in 7.5 s
+  EXPECT_NEAR(r.speed_m_per_min, r.distance_m / 7.5 * 60.0, 1e-12);
   EXPECT_GT(r.airborne_fraction, 0.0);
   EXPECT_NEAR(r.airborne_fraction + r.frame_contact_fraction, 1.0, 1e-12);
 }
@@ -213,9 +213,9 @@ TEST(Episode, BlowUpIsDetectedAndNeverScores) {
   EXPECT_FALSE(r.healthy());
   EXPECT_NE(r.status, Status::kOk);
   EXPECT_FALSE(r.reason.empty());
-  EXPECT_EQ(r.distance, 0.0);
-  EXPECT_EQ(r.speed, 0.0);
-  EXPECT_TRUE(std::isfinite(r.failed_at));
+  EXPECT_EQ(r.distance_m, 0.0);
+  EXPECT_EQ(r.speed_m_per_min, 0.0);
+  EXPECT_TRUE(std::isfinite(r.failed_at_s));
 }
 
 TEST(Episode, PermutingBaseMotorsRotatesTheGait) {
@@ -260,7 +260,7 @@ TEST(Episode, PermutingBaseMotorsRotatesTheGait) {
   EpisodeSettings full;
   const EpisodeResult r1 = RunEpisode(m, q, full);
   const EpisodeResult r2 = RunEpisode(m, mirrored, full);
-  EXPECT_NEAR(r2.distance, r1.distance, 1e-6);
+  EXPECT_NEAR(r2.distance_m, r1.distance_m, 1e-6);
   EXPECT_NEAR(r2.frame_final.position.y(), -r1.frame_final.position.y(), 1e-6);
 }
 

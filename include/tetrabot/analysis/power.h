@@ -72,9 +72,9 @@ struct PowerResult {
   double voltage_limited_fraction = 0;  // share of samples with a motor needing > supply voltage
   double energy_j = 0;                  // J, mean power * duration
 
-  double distance_m = 0;   // m, horizontal, frame centre
-  double speed_m_min = 0;  // m/min
-  double weight_n = 0;     // N, whole robot
+  double distance_m = 0;       // m, horizontal, frame centre
+  double speed_m_per_min = 0;  // m/min
+  double weight_n = 0;         // N, whole robot
   // energy / (distance * weight), infinite when the gait travels < kMinTravel
   double cost_of_transport = 0;        // 1, with the standing power
   double motor_cost_of_transport = 0;  // 1, motors only

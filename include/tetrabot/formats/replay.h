@@ -103,15 +103,15 @@ struct Replay {
   std::array<int, 2> version{kReplayMajor, kReplayMinor};
   std::string title, robot, controller;
   double fps = 60.0;
-  double dt = 0.0;        // s
-  double duration = 0.0;  // s
-  std::string status;     // sim::ToString of the episode's status
+  double dt_s = 0.0;        // s
+  double duration_s = 0.0;  // s
+  std::string status;       // sim::ToString of the episode's status
   std::string reason;
-  double distance = 0.0;  // m
-  double speed = 0.0;     // m/min
-  double heading = 0.0;   // deg
-  double yaw = 0.0;       // deg
-  double max_hop = 0.0;   // m
+  double distance_m = 0.0;       // m
+  double speed_m_per_min = 0.0;  // m/min
+  double heading_deg = 0.0;      // deg
+  double yaw_deg = 0.0;          // deg
+  double max_hop_m = 0.0;        // m
   double frame_contact_fraction = 0.0;
   double airborne_fraction = 0.0;
   ReplayGeometry geometry;

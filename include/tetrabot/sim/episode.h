@@ -65,18 +65,18 @@ struct Sample {
 struct EpisodeResult {
   Status status = Status::kOk;
   std::string reason;        // empty when healthy
-  double failed_at = 0.0;    // s, time of the failure
+  double failed_at_s = 0.0;  // s, time of the failure
   int steps = 0;             // steps taken after t = 0
-  double dt = 0.0;           // s, the step used
-  double duration = 0.0;     // s, simulated time after t = 0
+  double dt_s = 0.0;         // s, the step used
+  double duration_s = 0.0;   // s, simulated time after t = 0
   long solver_warnings = 0;  // recoverable warnings of the physics engine, settling included
 
   // locomotion (zero when unhealthy: a blown-up run never scores)
-  double distance = 0.0;                // m, horizontal, frame centre, start to end
-  double speed = 0.0;                   // m/min
-  double heading = 0.0;                 // deg, direction of travel, world, from +x
-  double yaw = 0.0;                     // deg, change of the frame's heading
-  double max_hop = 0.0;                 // m, highest rise of the lowest vertex above the ground
+  double distance_m = 0.0;              // m, horizontal, frame centre, start to end
+  double speed_m_per_min = 0.0;         // m/min
+  double heading_deg = 0.0;             // deg, direction of travel, world, from +x
+  double yaw_deg = 0.0;                 // deg, change of the frame's heading
+  double max_hop_m = 0.0;               // m, highest rise of the lowest vertex above the ground
   double frame_contact_fraction = 0.0;  // share of steps with the frame touching the ground
   double airborne_fraction = 0.0;       // share of steps with no vertex on the ground
   double sphere_ground_fraction = 0.0;  // share of steps with the sphere on the ground
