@@ -71,6 +71,7 @@ add_library(tetrabot
   src/records/episode.cc
   src/records/analysis.cc
   src/records/experiments.cc
+  src/records/run.cc
   src/scenarios/scenarios.cc
   ${TETRABOT_EMBEDDED}
   src/model/spec.cc

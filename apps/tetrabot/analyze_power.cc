@@ -77,8 +77,7 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
       ordered_json x;
       x["controller"] = row.label;
       x["sines_per_motor"] = row.sines;
-      const io::Json power = io::Write(r, records::PowerFields());
-      for (auto it = power.begin(); it != power.end(); ++it) x[it.key()] = it.value();
+      x.update(io::Write(r, records::PowerFields()));
       a.push_back(x);
     }
     j["rows"] = a;

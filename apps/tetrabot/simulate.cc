@@ -118,8 +118,7 @@ int Run(const SimulateOptions& o) {
     j["controller"] = o.controller;
     j["permutation"] = controller.permutation;
     j["sines_per_motor"] = controller.sines_per_motor;
-    const io::Json episode = io::Write(r, records::EpisodeFields());
-    for (auto it = episode.begin(); it != episode.end(); ++it) j[it.key()] = it.value();
+    j.update(io::Write(r, records::EpisodeFields()));
     if (!o.trajectory.empty()) j["trajectory"] = o.trajectory;
     if (!o.replay.empty()) {
       j["replay"] = o.replay;

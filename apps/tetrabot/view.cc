@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "commands.h"
+#include "tetrabot/formats/replay.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
-#include "tetrabot/formats/replay.h"
 #include "tetrabot/viewer/viewer.h"
 
 namespace tetrabot::cli {

@@ -74,8 +74,9 @@ records::BestGaitResult RunBestGait(Context& c) {
                           records::Match(m.spring_length.frequency_hz, natural)});
   }
   res.sphere = records::Match(drive.sphere.frequency_hz, natural);
-  res.resonant = res.sphere.natural && res.sphere.multiple == 1.0 &&
-                 std::fabs(res.sphere.ratio - 1.0) <= analysis::kNearNaturalTolerance;
+  // the sphere near a natural frequency itself (not a half or a double of it)
+  res.resonant = analysis::IsNear(analysis::MatchNatural(drive.sphere.frequency_hz, natural)) &&
+                 res.sphere.multiple == 1.0;
   res.rule = "sphere's dominant frequency within " + Percent(analysis::kNearNaturalTolerance) +
              " of a natural frequency";
   c.board.Done("resonance");
@@ -193,9 +194,12 @@ records::PrototypeGaitResult RunPrototypeGait(Context& c) {
   const analysis::DirectionsResult dirs =
       analysis::AnalyzeDirections(c.model, proto, duration, false);
   for (const analysis::DirectionRun& d : dirs.runs) {
-    records::PermutationRun run{d.permutation,      d.healthy,
-                                d.distance_m * 100, d.distance_m / duration * 60,
-                                d.heading_deg,      {}};
+    records::PermutationRun run{.permutation = d.permutation,
+                                .healthy = d.healthy,
+                                .distance_cm = d.distance_m * 100,
+                                .speed_m_per_min = d.distance_m / duration * 60,
+                                .heading_deg = d.heading_deg,
+                                .path = {}};
     const size_t stride = std::max<size_t>(1, d.path_x.size() / 400);
     for (size_t i = 0; i < d.path_x.size(); i += stride) {
       run.path.x_m.push_back(std::round(d.path_x[i] * 1e5) / 1e5);

@@ -14,6 +14,7 @@
 #include "tetrabot/io/number.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/optimise/run.h"
+#include "tetrabot/records/run.h"
 
 namespace tetrabot::experiment {
 
@@ -75,10 +76,10 @@ records::OptimisersResult RunOptimisers(Context& c) {
   auto finished = [&](const Unit& u) {
     const std::string p = run_dir(u) + "/result.json";
     if (!fs::exists(p)) return false;
-    return Json::parse(io::ReadTextFile(p)).value("finished", false);
+    return records::ReadRunResult(p).finished;
   };
   auto result_of = [&](const Unit& u) {
-    return Json::parse(io::ReadTextFile(run_dir(u) + "/result.json"));
+    return records::ReadRunResult(run_dir(u) + "/result.json");
   };
 
   auto run_unit = [&](const Unit& u) {
@@ -88,9 +89,8 @@ records::OptimisersResult RunOptimisers(Context& c) {
     config.sines_per_motor = u.sines;
     config.seed = u.seed;
     if (u.algorithm == optimise::Algorithm::kHillClimb) {
-      const Json ga = result_of(units[u.pair]);
       config.stop.max_generations = 0;
-      config.stop.eval_budget = ga["counts"]["simulations"].get<long>();
+      config.stop.eval_budget = static_cast<long>(result_of(units[u.pair]).counts.simulations);
       config.hillclimb.at_local_maximum = optimise::AtLocalMaximum::kContinue;
     }
     optimise::RunOptions o;
@@ -125,11 +125,19 @@ records::OptimisersResult RunOptimisers(Context& c) {
   for (const Unit& u : units) {
     if (finished(u)) c.board.Done("(finished earlier)");
   }
+  // a chain that failed stops the others at their next unit (ParallelFor
+  // itself only stops handing out chains)
+  std::atomic<bool> failed{false};
   ParallelFor(gas, c.threads, [&](int i) {
     for (const Unit* u : {&units[i], &units[gas + i]}) {
-      if (c.Interrupted()) return;
+      if (c.Interrupted() || failed.load()) return;
       if (finished(*u)) continue;
-      run_unit(*u);
+      try {
+        run_unit(*u);
+      } catch (...) {
+        failed.store(true);
+        throw;
+      }
       if (!finished(*u)) return;  // interrupted
       c.board.Done(u->id);
     }
@@ -139,7 +147,7 @@ records::OptimisersResult RunOptimisers(Context& c) {
   // ---- results, from the run directories alone
   records::OptimisersResult out;
   for (const Unit& u : units) {
-    const Json r = result_of(u);
+    const records::RunResultRecord r = result_of(u);
     const std::vector<optimise::HistoryCsvRow> h =
         optimise::ReadHistoryCsv(run_dir(u) + "/history.csv");
     records::OptimiserRun run;
@@ -147,17 +155,17 @@ records::OptimisersResult RunOptimisers(Context& c) {
     run.algorithm = u.algorithm;
     run.sines = u.sines;
     run.seed = u.seed;
-    run.reason = r["reason"].get<std::string>();
-    run.generations = r["generations"].get<int>();
-    run.evaluations = r["counts"]["evaluations"].get<long long>();
-    run.simulations = r["counts"]["simulations"].get<long long>();
-    run.unhealthy = r["counts"]["unhealthy"].get<long long>();
-    run.best_cm = r["best_fitness_cm"].get<double>();
+    run.reason = r.reason;
+    run.generations = r.generations;
+    run.evaluations = r.counts.evaluations;
+    run.simulations = r.counts.simulations;
+    run.unhealthy = r.counts.unhealthy;
+    run.best_cm = r.best_fitness_cm;
     run.final_mean_cm = h.back().mean_cm;
     run.final_converged = h.back().converged;
     run.best = "runs/" + u.id + "/best.json";
     if (u.pair >= 0) {
-      run.budget = result_of(units[u.pair])["counts"]["simulations"].get<long long>();
+      run.budget = result_of(units[u.pair]).counts.simulations;
       run.final_mean_cm = run.best_cm;  // a climber's population is its one chromosome
       // the first local maximum: `patience` tries in a row without improvement
       // (one try per step, as the classic climber here)
@@ -225,15 +233,15 @@ records::OptimisersResult RunOptimisers(Context& c) {
   }
   bool grows = gaps.size() >= 2;
   for (size_t i = 1; i < gaps.size(); ++i) grows = grows && gaps[i] > gaps[i - 1];
-  out.settings = {sines,
-                  seeds,
-                  base.ga.population,
-                  base.ga.survivors,
-                  base.ga.mutation_rate,
-                  base.ga.convergence_share,
-                  base.stop.max_generations,
-                  base.hillclimb.patience,
-                  base.duration};
+  out.settings = {.sines = sines,
+                  .seeds = seeds,
+                  .population = base.ga.population,
+                  .survivors = base.ga.survivors,
+                  .mutation_rate = base.ga.mutation_rate,
+                  .convergence_share = base.ga.convergence_share,
+                  .max_generations = base.stop.max_generations,
+                  .patience = base.hillclimb.patience,
+                  .duration_s = base.duration};
   out.ga_better_in_every_case = every_case;
   out.gap_grows_with_sines = grows;
   return out;

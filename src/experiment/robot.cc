@@ -41,9 +41,13 @@ records::RobotResult RunRobot(Context& c) {
   out.natural = natural;
   out.eq4_sphere_hz = c.model.eq4_sphere_hz;
   out.eq4_frame_hz = c.model.eq4_frame_hz;
-  out.rolling = {roll.min_threshold,      roll.min_psi_deg,       roll.min_threshold_half_dt,
-                 roll.energy_bound_frame, roll.energy_bound_both, roll.edge.min_normal,
-                 roll.edge.max_friction};
+  out.rolling = {.threshold_m_per_s = roll.min_threshold,
+                 .direction_deg = roll.min_psi_deg,
+                 .threshold_half_dt_m_per_s = roll.min_threshold_half_dt,
+                 .energy_bound_frame_m_per_s = roll.energy_bound_frame,
+                 .energy_bound_both_m_per_s = roll.energy_bound_both,
+                 .edge_min_normal_n = roll.edge.min_normal,
+                 .edge_max_friction = roll.edge.max_friction};
   out.rest = rest;
   out.battery_energy_wh = energy;
   out.battery_life_at_paper_gait_power_h = analysis::BatteryLifeHours(energy, gait_power);

@@ -78,9 +78,16 @@ records::SurfacesResult RunSurfaces(Context& c) {
       if (relative >= 0.5) ++moving;
       const double cfm = cfms[cell.cfm];
       const sim::ContactStiffnessDamping kd = sim::ContactFromOdeSoftness(erp, cfm, dt);
-      sc.grid.push_back({mus[cell.mu], cfm, kd.stiffness, kd.damping, r.healthy(), r.reason,
-                         r.healthy() ? r.distance_m * 100 : 0.0, speed, relative,
-                         r.max_hop_m * 100});
+      sc.grid.push_back({.mu = mus[cell.mu],
+                         .cfm = cfm,
+                         .stiffness_n_per_m = kd.stiffness,
+                         .damping_ns_per_m = kd.damping,
+                         .healthy = r.healthy(),
+                         .reason = r.reason,
+                         .distance_cm = r.healthy() ? r.distance_m * 100 : 0.0,
+                         .speed_m_per_min = speed,
+                         .relative_speed = relative,
+                         .max_hop_cm = r.max_hop_m * 100});
     }
     sc.controller = controllers[k].ToRecord();
     sc.nominal_speed_m_per_min = nominal_runs[k].speed_m_per_min;

@@ -388,13 +388,16 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
   r.dt_s = rd.Positive(j, "dt", "dt");
   r.duration_s = rd.Number(j, "duration", "duration");
   r.status = rd.Text(j, "status", "status");
+  if (!sim::kStatusNames.Parse(r.status)) {
+    rd.Fail("status", "'" + r.status + "' is not a status, allowed " + sim::kStatusNames.List());
+  }
   r.reason = rd.Text(j, "reason", "reason");
   const nlohmann::json& sum = rd.Object(j, "summary", "summary");
-  r.distance_m = rd.Number(sum, "distance", "summary.distance_m");
+  r.distance_m = rd.Number(sum, "distance", "summary.distance");
   r.speed_m_per_min = rd.Number(sum, "speed", "summary.speed");
-  r.heading_deg = rd.Number(sum, "heading", "summary.heading_deg");
-  r.yaw_deg = rd.Number(sum, "yaw", "summary.yaw_deg");
-  r.max_hop_m = rd.Number(sum, "max_hop", "summary.max_hop_m");
+  r.heading_deg = rd.Number(sum, "heading", "summary.heading");
+  r.yaw_deg = rd.Number(sum, "yaw", "summary.yaw");
+  r.max_hop_m = rd.Number(sum, "max_hop", "summary.max_hop");
   r.frame_contact_fraction =
       rd.Number(sum, "frame_contact_fraction", "summary.frame_contact_fraction");
   r.airborne_fraction = rd.Number(sum, "airborne_fraction", "summary.airborne_fraction");

@@ -31,13 +31,16 @@ const io::Table<analysis::PowerResult>& PowerFields() {
       io::Member("distance_m", "m", "horizontal distance of the frame centre", &R::distance_m),
       io::Member("speed_m_per_min", "m/min", "distance over the duration", &R::speed_m_per_min),
       io::Member("weight_n", "N", "weight of the whole robot", &R::weight_n),
-      io::Member("cost_of_transport", "1",
-                 "energy / (distance * weight), standing power included; null: does not move",
-                 &R::cost_of_transport),
-      io::Member("motor_cost_of_transport", "1",
-                 "the same for the motors alone; null: does not move", &R::motor_cost_of_transport),
+      io::MemberOrInfinite<R>(
+          "cost_of_transport", "1",
+          "energy / (distance * weight), standing power included; null: does not move",
+          &R::cost_of_transport),
+      io::MemberOrInfinite<R>("motor_cost_of_transport", "1",
+                              "the same for the motors alone; null: does not move",
+                              &R::motor_cost_of_transport),
       io::Member("battery_energy_wh", "W*h", "energy of the battery packs", &R::battery_energy_wh),
-      io::Member("battery_life_h", "h", "battery life at the mean power", &R::battery_life_h),
+      io::MemberOrInfinite<R>("battery_life_h", "h", "battery life at the mean power",
+                              &R::battery_life_h),
   };
   return t;
 }

@@ -100,7 +100,7 @@ const Table<BestCurve>& CurveFields() {
 
 const Table<OptimiserRun>& RunFields() {
   using R = OptimiserRun;
-  const auto climber = [](const R& r) { return r.budget.has_value(); };
+  const auto climber = [](const R& r) { return r.algorithm == optimise::Algorithm::kHillClimb; };
   static const Table<R> t{
       Member("id", "", "run directory under runs/", &R::id),
       Custom<R>(
@@ -114,7 +114,15 @@ const Table<OptimiserRun>& RunFields() {
           }),
       Member("sines", "1", "sines per motor", &R::sines),
       Member("seed", "1", "the run's seed", &R::seed),
-      Member("reason", "", "why the run stopped", &R::reason),
+      Custom<R>(
+          "reason", "", "why the run stopped",
+          [](const R& r) { return Json(optimise::kStopReasonNames(r.reason)); },
+          [](R& r, const Json& j, const Where& w) {
+            const auto reason =
+                optimise::kStopReasonNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
+            if (!reason) w.Fail("not a stop reason, allowed " + optimise::kStopReasonNames.List());
+            r.reason = *reason;
+          }),
       Member("generations", "1", "generations (GA) or steps (hill climber)", &R::generations),
       Member("evaluations", "1", "fitness evaluations, cache hits included", &R::evaluations),
       Member("simulations", "1", "episodes simulated", &R::simulations),
@@ -125,7 +133,7 @@ const Table<OptimiserRun>& RunFields() {
       Member("best", "", "its best.json, relative to the experiment directory", &R::best),
       Optional(Custom<R>(
                    "budget", "1", "simulations given (those of its GA run)",
-                   [](const R& r) { return Json(*r.budget); },
+                   [](const R& r) { return Json(r.budget.value()); },
                    [](R& r, const Json& j, const Where& w) {
                      r.budget = io::detail::FromJsonValue<long long>(j, w);
                    }),
@@ -522,7 +530,8 @@ std::string ToJson(const Provenance& p) { return io::Write(p, ProvenanceFields()
 
 Provenance ParseProvenance(const std::string& text, const std::string& file) {
   const Json j = ParseObject(text, file);
-  if (!j.is_object() || j.value("format", "") != kProvenanceFormat) {
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+      j["format"].get<std::string>() != kProvenanceFormat) {
     throw io::InputError(file + ": format: expected '" + std::string(kProvenanceFormat) + "'");
   }
   return io::Read<Provenance>(j, ProvenanceFields(), {file, ""});
@@ -541,7 +550,17 @@ void Timing::Total() {
 std::string ToJson(const Timing& t) { return io::Write(t, TimingFields()).dump(2) + "\n"; }
 
 Timing ParseTiming(const std::string& text, const std::string& file) {
-  return io::Read<Timing>(ParseObject(text, file), TimingFields(), {file, ""});
+  const Timing t = io::Read<Timing>(ParseObject(text, file), TimingFields(), {file, ""});
+  // the totals follow from the sessions: a hand-edited file that disagrees is refused
+  Timing total = t;
+  total.Total();
+  if (total.wall_s != t.wall_s || total.complete != t.complete || total.threads != t.threads) {
+    throw io::InputError(file + ": field 'wall_s': the sessions give wall_s " +
+                         io::Json(total.wall_s).dump() + ", complete " +
+                         (total.complete ? "true" : "false") + ", threads " +
+                         std::to_string(total.threads) + "; the file says otherwise");
+  }
+  return t;
 }
 
 // ---------------------------------------------------------------- the file
@@ -574,8 +593,7 @@ const Table<ExperimentResult>& HeaderFields() {
 template <class K>
 void Append(Json& j, const std::optional<K>& part, const Table<K>& table) {
   if (!part) return;
-  const Json body = io::Write(*part, table);
-  for (auto it = body.begin(); it != body.end(); ++it) j[it.key()] = it.value();
+  j.update(io::Write(*part, table));
 }
 
 }  // namespace
@@ -598,11 +616,13 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
     throw io::InputError(file + ": malformed result: " + std::string(e.what()));
   }
   const Where w{file, ""};
-  if (!j.is_object() || j.value("format", "") != kExperimentResultFormat) {
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+      j["format"].get<std::string>() != kExperimentResultFormat) {
     throw io::InputError(file + ": format: expected '" + std::string(kExperimentResultFormat) +
                          "'");
   }
-  if (j.value("version", 0) != kExperimentResultVersion) {
+  if (!j.contains("version") || !j["version"].is_number_integer() ||
+      j["version"].get<int>() != kExperimentResultVersion) {
     throw io::InputError(file + ": field 'version': this program reads version " +
                          std::to_string(kExperimentResultVersion));
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "report_parts.h"
+#include "tetrabot/analysis/power.h"
 #include "tetrabot/analysis/resonance.h"
 #include "tetrabot/model/paper.h"
 
@@ -289,7 +290,8 @@ std::vector<Claim> Claims(const Results& results) {
       if (robot) {
         const double energy = robot->battery_energy_wh;
         life.ours = Fmt(robot->battery_life_at_paper_gait_power_h, 1) + " h at 3.00 W; " +
-                    Fmt(energy / mean, 1) + " h at our gaits' " + Fmt(mean, 2) + " W";
+                    Fmt(analysis::BatteryLifeHours(energy, mean), 1) + " h at our gaits' " +
+                    Fmt(mean, 2) + " W";
         life.verdict = "reproduced at the paper's power (the arithmetic: " + Fmt(energy, 0) +
                        " Wh / 3.00 W); our gaits' power gives less";
       }

@@ -76,8 +76,9 @@ void Optimisers(Document& d, const records::OptimisersResult& j) {
                  : Fmt(l->best_cm, 1) + " cm at " + std::to_string(l->simulations) + " sims";
     }
     runs.push_back({r.id, optimise::kAlgorithmNames(r.algorithm), std::to_string(r.sines),
-                    std::to_string(r.seed), r.reason, std::to_string(r.generations),
-                    std::to_string(r.simulations), Fmt(r.best_cm, 2), local});
+                    std::to_string(r.seed), optimise::kStopReasonNames(r.reason),
+                    std::to_string(r.generations), std::to_string(r.simulations), Fmt(r.best_cm, 2),
+                    local});
   }
   d.Heading(3, "Every run");
   d.Table({"run", "algorithm", "sines", "seed", "stopped", "generations / steps", "simulations",

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "report_parts.h"
@@ -16,6 +17,7 @@
 #include "tetrabot/io/svg.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/optimise/run.h"
+#include "tetrabot/records/run.h"
 #include "tetrabot/sim/episode.h"
 #include "tetrabot/viewer/viewer.h"
 
@@ -37,14 +39,8 @@ Document RunReport(const std::string& dir) {
   const std::vector<optimise::HistoryCsvRow> h = optimise::ReadHistoryCsv(dir + "/history.csv");
   const std::string best_text = io::ReadTextFile(dir + "/best.json");
   const control::Controller best = control::ParseController(best_text, dir + "/best.json");
-  Json result;
-  if (fs::exists(dir + "/result.json")) {
-    try {
-      result = Json::parse(io::ReadTextFile(dir + "/result.json"));
-    } catch (const nlohmann::json::exception& e) {
-      throw io::InputError(dir + "/result.json: malformed: " + std::string(e.what()));
-    }
-  }
+  std::optional<records::RunResultRecord> result;
+  if (fs::exists(dir + "/result.json")) result = records::ReadRunResult(dir + "/result.json");
   const std::string name = fs::path(dir).lexically_normal().filename().string();
   Document d("Tetrabot evolve run " + name);
   const bool ga = config.algorithm == optimise::Algorithm::kGa;
@@ -57,14 +53,13 @@ Document RunReport(const std::string& dir) {
        {"seed", std::to_string(config.seed)},
        {"robot", spec.name},
        {"episode", Fmt(config.duration, 1) + " s"},
-       {"state", result.is_null() ? "running or killed (no result.json)"
-                                  : result.value("reason", "") +
-                                        (result.value("finished", false) ? "" : " (resumable)")},
+       {"state", !result ? "running or killed (no result.json)"
+                         : std::string(optimise::kStopReasonNames(result->reason)) +
+                               (result->finished ? "" : " (resumable)")},
        {ga ? "generations" : "steps", std::to_string(h.back().generation)},
        {"simulations", std::to_string(h.back().counts.simulations)},
        {"best", Fmt(h.back().best_cm, 2) + " cm in " + Fmt(config.duration, 1) + " s"},
-       {"wall time",
-        result.is_null() ? "" : Fmt(result.value("elapsed_s", 0.0) / 60, 1) + " min"}});
+       {"wall time", !result ? "" : Fmt(result->elapsed_s / 60, 1) + " min"}});
 
   // fitness history
   {

@@ -118,6 +118,48 @@ TEST(Record, AnOptionalFieldIsWrittenOnlyWhereItIsPresent) {
   EXPECT_EQ(back.ratio, some.ratio);
 }
 
+TEST(Record, NullIsANumberOnlyWhereAFieldMayBeInfinite) {
+  Json j = io::Write(ShortEpisode(), EpisodeFields());
+  j["distance_cm"] = nullptr;
+  EXPECT_EQ(ErrorOf([&] {
+              io::Read<sim::EpisodeResult>(j, EpisodeFields(), {"r.json", ""});
+            }),
+            "r.json: field 'distance_cm': expected a number");
+}
+
+TEST(Record, AnIntegerTooLargeForItsFieldIsRefusedNotTruncated) {
+  Json j = io::Write(ShortEpisode(), EpisodeFields());
+  j["steps"] = 1LL << 40;
+  EXPECT_NE(ErrorOf([&] {
+              io::Read<sim::EpisodeResult>(j, EpisodeFields(), {"r.json", ""});
+            }).find("r.json: field 'steps': out of range"),
+            std::string::npos);
+}
+
+TEST(Record, AnOptionalFieldMustBeThereWhereTheRecordSaysItHasAPlace) {
+  analysis::PowerResult p;
+  p.healthy = false;
+  p.reason = "speed";
+  Json j = io::Write(p, PowerFields());
+  ASSERT_TRUE(j.contains("reason"));
+  j.erase("reason");
+  EXPECT_EQ(ErrorOf([&] {
+              io::Read<analysis::PowerResult>(j, PowerFields(), {"p.json", ""});
+            }),
+            "p.json: field 'reason': missing");
+  analysis::PowerResult healthy;
+  EXPECT_FALSE(io::Write(healthy, PowerFields()).contains("reason"));
+}
+
+TEST(ExperimentRecord, TimingWhoseTotalsDisagreeWithItsSessionsIsRefused) {
+  const std::string text = R"({"sessions": [{"started_utc": "t", "threads": 2, "end": "finished",
+      "wall_s": 1.5, "ended_utc": "u"}], "wall_s": 9.0, "complete": true, "threads": 2})";
+  EXPECT_NE(ErrorOf([&] {
+              ParseTiming(text, "timing.json");
+            }).find("timing.json: field 'wall_s': the sessions give wall_s 1.5"),
+            std::string::npos);
+}
+
 // Every committed experiment result is read and written back to the same
 // bytes: the tables are the schema of the files, both ways.
 TEST(ExperimentRecord, EveryCommittedResultRoundTripsByteForByte) {

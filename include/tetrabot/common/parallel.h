@@ -16,6 +16,8 @@ namespace tetrabot {
 class Workers {
  public:
   // threads > 0: that many; 0: one per core (TBB's default concurrency).
+  // TBB runs at most its global limit at once (by default the cores this
+  // process may use), so a count above the cores gives no more parallelism.
   // Throws std::invalid_argument for threads < 0.
   explicit Workers(int threads);
   ~Workers();

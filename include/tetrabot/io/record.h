@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -67,9 +68,9 @@ using Table = std::vector<Field<R>>;
 
 namespace detail {
 
-// Values of type T in JSON: numbers (non-finite ones as null, read back as
-// +infinity: the only non-finite value a healthy result holds, e.g. the cost
-// of transport of a robot that does not move), flags, text, and lists of them.
+// Values of type T in JSON: numbers (a non-finite one written as null, which
+// only a field made with MemberOrInfinite reads back, as +infinity), flags,
+// text, and lists of them.
 template <class T>
 Json ToJsonValue(const T& v) {
   if constexpr (std::is_floating_point_v<T>) {
@@ -85,11 +86,17 @@ T FromJsonValue(const Json& j, const Where& w) {
     if (!j.is_boolean()) w.Fail("expected true or false");
     return j.get<bool>();
   } else if constexpr (std::is_floating_point_v<T>) {
-    if (j.is_null()) return std::numeric_limits<T>::infinity();
     if (!j.is_number()) w.Fail("expected a number");
     return j.get<T>();
   } else if constexpr (std::is_integral_v<T>) {
     if (!j.is_number_integer()) w.Fail("expected an integer");
+    // within T's range: a larger number is refused, not truncated
+    const bool fits =
+        j.is_number_unsigned()
+            ? j.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+            : j.get<std::int64_t>() >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+                  j.get<std::int64_t>() <= static_cast<std::int64_t>(std::numeric_limits<T>::max());
+    if (!fits) w.Fail("out of range of an integer of " + std::to_string(sizeof(T) * 8) + " bits");
     return j.get<T>();
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (!j.is_string()) w.Fail("expected text");
@@ -121,6 +128,20 @@ Field<R> Member(std::string name, std::string unit, std::string meaning, T R::*m
              detail::kIsScalar<T>};
   f.write = [m](const R& r) { return detail::ToJsonValue(r.*m); };
   f.read = [m](R& r, const Json& j, const Where& w) { r.*m = detail::FromJsonValue<T>(j, w); };
+  return f;
+}
+
+// A number that may be infinite (the cost of transport of a robot that does
+// not move): null in files means +infinity here. Every other number field
+// refuses null.
+template <class R>
+Field<R> MemberOrInfinite(std::string name, std::string unit, std::string meaning, double R::*m) {
+  Field<R> f{std::move(name), std::move(unit), std::move(meaning), {}, {}, {}, true};
+  f.write = [m](const R& r) { return detail::ToJsonValue(r.*m); };
+  f.read = [m](R& r, const Json& j, const Where& w) {
+    r.*m =
+        j.is_null() ? std::numeric_limits<double>::infinity() : detail::FromJsonValue<double>(j, w);
+  };
   return f;
 }
 
@@ -195,7 +216,9 @@ R Read(const Json& j, const Table<R>& table, const Where& where, R r = R{}) {
     if (!f.read) continue;
     const auto it = j.find(f.name);
     if (it == j.end()) {
-      if (f.present) continue;
+      // an optional field may be absent only where the fields read before it
+      // say it has no place (a healthy record has no reason)
+      if (f.present && !f.present(r)) continue;
       where.At(f.name).Fail("missing");
     }
     f.read(r, *it, where.At(f.name));

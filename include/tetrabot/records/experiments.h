@@ -14,6 +14,7 @@
 #include "tetrabot/analysis/resonance.h"
 #include "tetrabot/experiment/experiment.h"
 #include "tetrabot/io/record.h"
+#include "tetrabot/optimise/algorithm.h"
 #include "tetrabot/optimise/config.h"
 #include "tetrabot/records/analysis.h"
 #include "tetrabot/sim/episode.h"
@@ -52,11 +53,11 @@ struct BestCurve {  // best fitness against simulations, where it changes
   std::vector<double> best_cm;
 };
 struct OptimiserRun {
-  std::string id;         // e.g. ga-n2-s1
+  std::string id;  // e.g. ga-n2-s1
   optimise::Algorithm algorithm = optimise::Algorithm::kGa;
   int sines = 0;
   long long seed = 0;
-  std::string reason;  // why the run stopped
+  optimise::StopReason reason = optimise::StopReason::kConverged;  // why the run stopped
   int generations = 0;
   long long evaluations = 0, simulations = 0, unhealthy = 0;
   double best_cm = 0;

@@ -1,0 +1,66 @@
+#include "tetrabot/records/run.h"
+
+#include "tetrabot/io/files.h"
+
+namespace tetrabot::records {
+
+using io::Json;
+using io::Where;
+
+namespace {
+
+const io::Table<optimise::EvaluationCounts>& CountsFields() {
+  using R = optimise::EvaluationCounts;
+  static const io::Table<R> t{
+      io::Member("evaluations", "1", "fitness requests by the algorithm", &R::evaluations),
+      io::Member("simulations", "1", "episodes simulated", &R::simulations),
+      io::Member("cache_hits", "1", "requests answered by the cache", &R::cache_hits),
+      io::Member("unhealthy", "1", "simulated episodes that blew up", &R::unhealthy),
+  };
+  return t;
+}
+
+// a field holding an enum by the name in its table
+template <class R, class E, class Names>
+io::Field<R> Named(std::string name, std::string meaning, E R::*m, const Names& names) {
+  return io::Custom<R>(
+      std::move(name), "", std::move(meaning),
+      [m, &names](const R& r) { return Json(names(r.*m)); },
+      [m, &names](R& r, const Json& j, const Where& w) {
+        const auto e = names.Parse(io::detail::FromJsonValue<std::string>(j, w));
+        if (!e) w.Fail("not allowed, allowed " + names.List());
+        r.*m = *e;
+      });
+}
+
+}  // namespace
+
+const io::Table<RunResultRecord>& RunResultFields() {
+  using R = RunResultRecord;
+  static const io::Table<R> t{
+      Named<R>("reason", "why the run stopped", &R::reason, optimise::kStopReasonNames),
+      io::Member("finished", "", "false only when interrupted", &R::finished),
+      Named<R>("algorithm", "the optimiser", &R::algorithm, optimise::kAlgorithmNames),
+      io::Member("generations", "1", "generations or steps", &R::generations),
+      io::Nested<R, optimise::EvaluationCounts>("counts", "evaluation counts", &R::counts,
+                                                CountsFields),
+      io::Member("best_fitness_cm", "cm", "best fitness", &R::best_fitness_cm),
+      io::Member("elapsed_s", "s", "wall time, resumes included", &R::elapsed_s),
+  };
+  return t;
+}
+
+RunResultRecord ReadRunResult(const std::string& path) {
+  Json j;
+  try {
+    j = Json::parse(io::ReadTextFile(path));
+  } catch (const Json::exception& e) {
+    throw io::InputError(path + ": malformed: " + std::string(e.what()));
+  }
+  if (!j.is_object() || !j.contains("format") || j["format"] != "tetrabot-result") {
+    throw io::InputError(path + ": format: expected 'tetrabot-result'");
+  }
+  return io::Read<RunResultRecord>(j, RunResultFields(), {path, ""});
+}
+
+}  // namespace tetrabot::records
