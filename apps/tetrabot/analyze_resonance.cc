@@ -12,6 +12,7 @@
 #include "analyze_common.h"
 #include "tetrabot/analysis/resonance.h"
 #include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/record.h"
 #include "tetrabot/io/svg.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/records/analysis.h"
@@ -45,8 +46,6 @@ std::string Num(double x, const char* fmt = "%g") {
   return buf;
 }
 
-ordered_json Finite(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
-
 // "N5" or "N1/2" or "2 N1"
 std::string MatchName(const analysis::NaturalMatch& m) {
   if (m.index < 0) return "-";
@@ -66,7 +65,7 @@ std::string MatchText(double f, const std::vector<analysis::NaturalFrequency>& n
 // result holds too)
 ordered_json MatchJson(double f, const std::vector<analysis::NaturalFrequency>& nat) {
   ordered_json ratios = ordered_json::array();
-  for (const auto& n : nat) ratios.push_back(Finite(f / n.frequency_hz));
+  for (const auto& n : nat) ratios.push_back(io::detail::ToJsonValue(f / n.frequency_hz));
   ordered_json j;
   j["ratios"] = ratios;  // f / natural, in the order of natural_frequencies
   j["nearest"] = io::Write(records::Match(f, nat), records::MatchFields());
@@ -151,7 +150,7 @@ int Resonance(const ResonanceArgs& a) {
       term["phase_rad"] = mr.term.phase;
       term["terms"] = mr.term.terms;
       const std::optional<double> phase = analysis::PhaseRelativeToMotor0Deg(d, i);
-      term["phase_relative_to_motor0_deg"] = phase ? Finite(*phase) : nullptr;
+      term["phase_relative_to_motor0_deg"] = phase ? io::detail::ToJsonValue(*phase) : nullptr;
       motors.push_back({{"motor", i},
                         {"term", term},
                         {"angle", PeakJson(mr.angle, "rad", 1.0, nat)},

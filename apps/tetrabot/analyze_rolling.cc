@@ -8,6 +8,7 @@
 
 #include "analyze_common.h"
 #include "tetrabot/analysis/rolling.h"
+#include "tetrabot/io/record.h"
 #include "tetrabot/io/svg.h"
 #include "tetrabot/model/spec_io.h"
 
@@ -19,10 +20,6 @@ struct RollingArgs {
   int directions = 72;
   double dt = 2e-4;
 };
-
-nlohmann::ordered_json Finite(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
 
 int Rolling(const RollingArgs& a) {
   const Common& c = a.common;
@@ -39,9 +36,9 @@ int Rolling(const RollingArgs& a) {
     nlohmann::ordered_json j;
     j["robot"] = c.robot;
     j["tip_angle_deg"] = r.tip_angle_deg;
-    j["min_threshold_m_per_s"] = Finite(r.min_threshold);
+    j["min_threshold_m_per_s"] = io::detail::ToJsonValue(r.min_threshold);
     j["min_direction_deg"] = r.min_psi_deg;
-    j["min_threshold_half_dt_m_per_s"] = Finite(r.min_threshold_half_dt);
+    j["min_threshold_half_dt_m_per_s"] = io::detail::ToJsonValue(r.min_threshold_half_dt);
     j["energy_bound_frame_m_per_s"] = r.energy_bound_frame;
     j["energy_bound_both_m_per_s"] = r.energy_bound_both;
     j["paper_m_per_s"] = r.paper_threshold;
@@ -49,8 +46,8 @@ int Rolling(const RollingArgs& a) {
     j["edge_friction_needed"] = r.edge.max_friction;
     nlohmann::ordered_json curve = nlohmann::ordered_json::array();
     for (size_t i = 0; i < r.psi_deg.size(); ++i) {
-      curve.push_back(
-          {{"direction_deg", r.psi_deg[i]}, {"threshold_m_per_s", Finite(r.threshold[i])}});
+      curve.push_back({{"direction_deg", r.psi_deg[i]},
+                       {"threshold_m_per_s", io::detail::ToJsonValue(r.threshold[i])}});
     }
     j["curve"] = curve;
     nlohmann::ordered_json jode = nlohmann::ordered_json::array();

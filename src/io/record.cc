@@ -2,6 +2,23 @@
 
 namespace tetrabot::io {
 
+Json ParseRecordFile(const std::string& text, const std::string& file, const std::string& format) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::exception& e) {
+    throw InputError(file + ": malformed: " + std::string(e.what()));
+  }
+  if (!j.is_object()) throw InputError(file + ": malformed: expected a JSON object");
+  if (!format.empty()) {
+    const auto it = j.find("format");
+    if (it == j.end() || !it->is_string() || it->get<std::string>() != format) {
+      throw InputError(file + ": format: expected '" + format + "'");
+    }
+  }
+  return j;
+}
+
 std::string CsvCell(const Json& v) {
   if (v.is_null()) return "inf";
   if (!v.is_string()) return v.dump();

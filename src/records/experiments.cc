@@ -516,24 +516,12 @@ const Table<Timing>& TimingFields() {
   return t;
 }
 
-Json ParseObject(const std::string& text, const std::string& file) {
-  try {
-    return Json::parse(text);
-  } catch (const Json::exception& e) {
-    throw io::InputError(file + ": malformed: " + std::string(e.what()));
-  }
-}
-
 }  // namespace
 
 std::string ToJson(const Provenance& p) { return io::Write(p, ProvenanceFields()).dump(2) + "\n"; }
 
 Provenance ParseProvenance(const std::string& text, const std::string& file) {
-  const Json j = ParseObject(text, file);
-  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
-      j["format"].get<std::string>() != kProvenanceFormat) {
-    throw io::InputError(file + ": format: expected '" + std::string(kProvenanceFormat) + "'");
-  }
+  const Json j = io::ParseRecordFile(text, file, kProvenanceFormat);
   return io::Read<Provenance>(j, ProvenanceFields(), {file, ""});
 }
 
@@ -550,7 +538,7 @@ void Timing::Total() {
 std::string ToJson(const Timing& t) { return io::Write(t, TimingFields()).dump(2) + "\n"; }
 
 Timing ParseTiming(const std::string& text, const std::string& file) {
-  const Timing t = io::Read<Timing>(ParseObject(text, file), TimingFields(), {file, ""});
+  const Timing t = io::Read<Timing>(io::ParseRecordFile(text, file), TimingFields(), {file, ""});
   // the totals follow from the sessions: a hand-edited file that disagrees is refused
   Timing total = t;
   total.Total();
@@ -609,18 +597,8 @@ std::string ToJson(const ExperimentResult& r) {
 }
 
 ExperimentResult ParseExperimentResult(const std::string& text, const std::string& file) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const Json::exception& e) {
-    throw io::InputError(file + ": malformed result: " + std::string(e.what()));
-  }
+  const Json j = io::ParseRecordFile(text, file, kExperimentResultFormat);
   const Where w{file, ""};
-  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
-      j["format"].get<std::string>() != kExperimentResultFormat) {
-    throw io::InputError(file + ": format: expected '" + std::string(kExperimentResultFormat) +
-                         "'");
-  }
   if (!j.contains("version") || !j["version"].is_number_integer() ||
       j["version"].get<int>() != kExperimentResultVersion) {
     throw io::InputError(file + ": field 'version': this program reads version " +

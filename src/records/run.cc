@@ -51,15 +51,7 @@ const io::Table<RunResultRecord>& RunResultFields() {
 }
 
 RunResultRecord ReadRunResult(const std::string& path) {
-  Json j;
-  try {
-    j = Json::parse(io::ReadTextFile(path));
-  } catch (const Json::exception& e) {
-    throw io::InputError(path + ": malformed: " + std::string(e.what()));
-  }
-  if (!j.is_object() || !j.contains("format") || j["format"] != "tetrabot-result") {
-    throw io::InputError(path + ": format: expected 'tetrabot-result'");
-  }
+  const Json j = io::ParseRecordFile(io::ReadTextFile(path), path, "tetrabot-result");
   return io::Read<RunResultRecord>(j, RunResultFields(), {path, ""});
 }
 

@@ -281,6 +281,12 @@ std::string CsvHeader(const Table<R>& table) {
   return out + "\n";
 }
 
+// A record file's text as JSON: throws io::InputError "FILE: malformed: ..."
+// for text that is not JSON or not an object, and, when `format` is given,
+// "FILE: format: expected 'FORMAT'" for a file without that "format".
+Json ParseRecordFile(const std::string& text, const std::string& file,
+                     const std::string& format = "");
+
 // Numbers as JSON writes them (shortest round trip), text quoted where needed.
 std::string CsvCell(const Json& v);
 
