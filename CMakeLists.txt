@@ -80,9 +80,10 @@ add_library(tetrabot
   src/control/controller.cc
   src/control/controller_io.cc
   src/sim/episode.cc
+  src/sim/engine.cc
+  src/sim/ode/ode_engine.cc
   src/formats/trajectory.cc
   src/formats/replay.cc
-  src/sim/ode/ode_backend.cc
   src/optimise/config.cc
   src/optimise/problem.cc
   src/optimise/evaluator.cc
@@ -113,6 +114,22 @@ if(TETRABOT_MPI)
   target_sources(tetrabot PRIVATE src/optimise/mpi_evaluator.cc)
   target_link_libraries(tetrabot PRIVATE MPI::MPI_CXX)
   target_compile_definitions(tetrabot PUBLIC TETRABOT_HAVE_MPI)
+endif()
+# ---- MuJoCo, the second engine: optional at build time (Debian's
+# libmujoco-dev, which scripts/setup installs); without it --engine mujoco
+# says how to get it
+option(TETRABOT_MUJOCO "The MuJoCo engine (where libmujoco-dev is found)" ON)
+if(TETRABOT_MUJOCO)
+  find_package(mujoco 2.2 QUIET)
+  if(NOT mujoco_FOUND)
+    message(STATUS "MuJoCo not found: building without --engine mujoco")
+    set(TETRABOT_MUJOCO OFF)
+  endif()
+endif()
+if(TETRABOT_MUJOCO)
+  target_sources(tetrabot PRIVATE src/sim/mujoco/mujoco_engine.cc)
+  target_link_libraries(tetrabot PRIVATE mujoco::mujoco)
+  target_compile_definitions(tetrabot PUBLIC TETRABOT_HAVE_MUJOCO)
 endif()
 target_include_directories(tetrabot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetrabot

@@ -7,7 +7,7 @@
 #include "commands.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/spec_io.h"
-#include "tetrabot/sim/backend.h"
+#include "tetrabot/sim/ode/contact.h"
 
 namespace tetrabot::cli {
 namespace {
@@ -21,7 +21,7 @@ int Show(const std::string& robot, bool json) {
   const model::RobotSpec spec = model::ResolveRobotSpec(robot);
   const model::Model m = model::Compile(spec, robot);
   const model::Equilibrium& eq = m.equilibrium;
-  const sim::OdeSoftContact ec = sim::OdeContactSoftness(spec.contact, spec.simulation.dt);
+  const sim::ode::SoftContact ec = sim::ode::ContactSoftness(spec.contact, spec.simulation.dt);
   if (json) {
     nlohmann::ordered_json j;
     j["name"] = spec.name;

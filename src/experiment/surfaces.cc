@@ -5,6 +5,7 @@
 #include "kinds.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/sim/episode.h"
+#include "tetrabot/sim/ode/contact.h"
 
 namespace tetrabot::experiment {
 
@@ -24,7 +25,7 @@ records::SurfacesResult RunSurfaces(Context& c) {
   // dt kp = ERP / CFM
   const model::RobotSpec base = c.model.spec;
   const double dt = base.simulation.dt;
-  const sim::OdeSoftContact nominal = sim::OdeContactSoftness(base.contact, dt);
+  const sim::ode::SoftContact nominal = sim::ode::ContactSoftness(base.contact, dt);
   struct Cell {
     int controller, mu, cfm;
     sim::EpisodeResult result;
@@ -50,7 +51,7 @@ records::SurfacesResult RunSurfaces(Context& c) {
       model::RobotSpec spec = base;
       spec.contact.mu = spec.contact.mu2 = mus[cell.mu];
       const double cfm = cfms[cell.cfm];
-      const sim::ContactStiffnessDamping kd = sim::ContactFromOdeSoftness(erp, cfm, dt);
+      const sim::ode::StiffnessDamping kd = sim::ode::ContactFromSoftness(erp, cfm, dt);
       spec.contact.stiffness = kd.stiffness;
       spec.contact.damping = kd.damping;
       const model::Model m = model::Compile(spec, e.file + ": surface");
@@ -77,7 +78,7 @@ records::SurfacesResult RunSurfaces(Context& c) {
       ++cells_k;
       if (relative >= 0.5) ++moving;
       const double cfm = cfms[cell.cfm];
-      const sim::ContactStiffnessDamping kd = sim::ContactFromOdeSoftness(erp, cfm, dt);
+      const sim::ode::StiffnessDamping kd = sim::ode::ContactFromSoftness(erp, cfm, dt);
       sc.grid.push_back({.mu = mus[cell.mu],
                          .cfm = cfm,
                          .stiffness_n_per_m = kd.stiffness,

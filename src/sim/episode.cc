@@ -9,25 +9,46 @@
 
 namespace tetrabot::sim {
 namespace {
-
 constexpr double kRadToDeg = 180 / std::numbers::pi;
+}  // namespace
 
-// Everything one episode changes: the backend, servos and counters.
+namespace detail {
+
+// Everything one episode changes: the world, servos and counters. Copying a
+// stepper (Copy) copies its world exactly: how episodes share a settled start.
 class Stepper {
  public:
-  Stepper(const model::Model& m, const control::Controller& c, const Scene& scene)
-      : m_(m), c_(c), dt_(scene.dt), backend_(MakeOdeBackend(m, scene)) {
+  Stepper(const model::Model& m, std::unique_ptr<World> world, double dt)
+      : m_(m), dt_(dt), backend_(std::move(world)) {
     const model::ActuatorSpec& a = m.spec.actuator;
     limits_ = {a.max_speed, a.max_acceleration, a.angle_min, a.angle_max};
   }
 
-  Backend& backend() { return *backend_; }
+  // An exact copy, its world cloned; thread-safe against other copies.
+  std::unique_ptr<Stepper> Copy() const {
+    auto s = std::make_unique<Stepper>(m_, backend_->Clone(), dt_);
+    s->servo_ = servo_;
+    s->setpoint_ = setpoint_;
+    s->length_ = length_;
+    s->tension_ = tension_;
+    s->frame_ = frame_;
+    s->sphere_ = sphere_;
+    s->last_contacts_ = last_contacts_;
+    s->status_ = status_;
+    s->reason_ = reason_;
+    s->failed_at_ = failed_at_;
+    return s;
+  }
+
+  World& backend() { return *backend_; }
+  const World& backend() const { return *backend_; }
+  void set_controller(const control::Controller* c) { c_ = c; }
 
   // servos toward the set points at time t (or 0 while settling), and the
   // spring forces on both bodies for the step from t
   void Prepare(double t, bool controlled) {
     for (int i = 0; i < model::kMotors; ++i) {
-      setpoint_[i] = controlled ? c_.SetPoint(i, t) : 0.0;
+      setpoint_[i] = controlled ? c_->SetPoint(i, t) : 0.0;
       StepServo(limits_, setpoint_[i], dt_, servo_[i]);
     }
     ApplySprings();
@@ -164,6 +185,7 @@ class Stepper {
     out.push_back(s);
   }
 
+  double dt() const { return dt_; }
   const Kinematics& frame() const { return frame_; }
   const ContactStats& contacts() const { return last_contacts_; }
   Status status() const { return status_; }
@@ -172,9 +194,9 @@ class Stepper {
 
  private:
   const model::Model& m_;
-  const control::Controller& c_;
+  const control::Controller* c_ = nullptr;
   double dt_;
-  std::unique_ptr<Backend> backend_;
+  std::unique_ptr<World> backend_;
   ServoLimits limits_;
   std::array<ServoState, model::kMotors> servo_{};
   std::array<double, model::kMotors> setpoint_{};
@@ -188,16 +210,16 @@ class Stepper {
   double failed_at_ = 0.0;
 };
 
+}  // namespace detail
+
+namespace {
+
+using detail::Stepper;
+
 double Yaw(const Mat3& r) { return std::atan2(r(1, 0), r(0, 0)); }
 
-}  // namespace
-
-EpisodeResult RunEpisode(const model::Model& model, const control::Controller& controller,
-                         const EpisodeSettings& settings, std::vector<Sample>* trajectory) {
-  if (static_cast<int>(controller.genome.size()) !=
-      control::GenomeLength(controller.sines_per_motor)) {
-    throw std::invalid_argument("RunEpisode: genome length does not match sines_per_motor");
-  }
+// the time step of `settings`, checked with the duration
+double CheckedStep(const model::Model& model, const EpisodeSettings& settings) {
   const double dt = settings.dt.value_or(model.spec.simulation.dt);
   if (!(dt > 0.0 && dt <= model::kMaxTimeStep) || !(settings.duration >= 0.0)) {
     char why[96];
@@ -205,11 +227,30 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
                   model::kMaxTimeStep);
     throw std::invalid_argument(why);
   }
-  EpisodeResult r;
-  r.dt_s = dt;
-  Scene scene{settings.gravity, settings.ground, settings.frame_fixed, dt};
-  Stepper stepper(model, controller, scene);
-  Backend& backend = stepper.backend();
+  return dt;
+}
+
+void CheckController(const control::Controller& controller) {
+  if (static_cast<int>(controller.genome.size()) !=
+      control::GenomeLength(controller.sines_per_motor)) {
+    throw std::invalid_argument("RunEpisode: genome length does not match sines_per_motor");
+  }
+}
+
+std::unique_ptr<const Engine> EngineFor(const model::Model& model, const EpisodeSettings& settings,
+                                        double dt) {
+  return MakeEngine(settings.engine, model,
+                    Scene{settings.gravity, settings.ground, settings.frame_fixed, dt});
+}
+
+// A world of `engine` brought to t = 0: the static solution, settled, then
+// perturbed as `settings` say.
+std::unique_ptr<Stepper> Settle(const model::Model& model, const Engine& engine,
+                                const EpisodeSettings& settings) {
+  const double dt = engine.scene().dt;
+  auto owned = std::make_unique<Stepper>(model, engine.MakeWorld(), dt);
+  Stepper& stepper = *owned;
+  World& backend = stepper.backend();
 
   // ---- start from the static solution: frame on three vertices, sphere sagging
   const model::Equilibrium& eq = model.equilibrium;
@@ -231,7 +272,7 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
     healthy = stepper.Advance(t);
   }
 
-  // ---- perturb, then run the controller from t = 0
+  // ---- perturb
   if (healthy && (!settings.sphere_offset.isZero() || !settings.sphere_velocity.isZero() ||
                   !settings.sphere_angular_velocity.isZero())) {
     BodyState s = backend.GetState(Body::kSphere);
@@ -241,6 +282,18 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
     backend.SetState(Body::kSphere, s);
     stepper.LoadKinematics();
   }
+  return owned;
+}
+
+// Drives a stepper at t = 0 (from Settle or a copy of it) with `controller`.
+EpisodeResult Drive(Stepper& stepper, const control::Controller& controller,
+                    const EpisodeSettings& settings, std::vector<Sample>* trajectory) {
+  const double dt = stepper.dt();
+  World& backend = stepper.backend();
+  stepper.set_controller(&controller);
+  bool healthy = stepper.status() == Status::kOk;
+  EpisodeResult r;
+  r.dt_s = dt;
   r.start_position = stepper.frame().position;
   const double start_yaw = Yaw(stepper.frame().rotation);
   const int steps = static_cast<int>(std::llround(settings.duration / dt));
@@ -293,6 +346,32 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
     r.sphere_frame_fraction = double(sphere_frame_steps) / k;
   }
   return r;
+}
+
+}  // namespace
+
+Start::Start(const model::Model& model, const EpisodeSettings& settings)
+    : model_(model), settings_(settings) {
+  engine_ = EngineFor(model, settings, CheckedStep(model, settings));
+  settled_ = Settle(model, *engine_, settings);
+}
+
+Start::~Start() = default;
+
+EpisodeResult RunEpisode(const Start& start, const control::Controller& controller,
+                         std::vector<Sample>* trajectory) {
+  CheckController(controller);
+  const std::unique_ptr<Stepper> stepper = start.settled().Copy();
+  return Drive(*stepper, controller, start.settings(), trajectory);
+}
+
+EpisodeResult RunEpisode(const model::Model& model, const control::Controller& controller,
+                         const EpisodeSettings& settings, std::vector<Sample>* trajectory) {
+  CheckController(controller);
+  const std::unique_ptr<const Engine> engine =
+      EngineFor(model, settings, CheckedStep(model, settings));
+  const std::unique_ptr<Stepper> stepper = Settle(model, *engine, settings);
+  return Drive(*stepper, controller, settings, trajectory);
 }
 
 }  // namespace tetrabot::sim

@@ -10,6 +10,7 @@
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/model/paper.h"
 #include "tetrabot/sim/episode.h"
+#include "tetrabot/sim/ode/contact.h"
 
 namespace tetrabot::sim {
 namespace {
@@ -127,12 +128,12 @@ TEST(Episode, FreeVibrationMatchesLinearisedFourSpringModel) {
 
 TEST(OdeContact, SoftnessGivesTableOneAtOneMillisecondAndTheSameContactAtAnyStep) {
   const model::ContactSpec c;
-  const OdeSoftContact at1ms = OdeContactSoftness(c, 0.001);
+  const ode::SoftContact at1ms = ode::ContactSoftness(c, 0.001);
   EXPECT_NEAR(at1ms.cfm, paper::kContactSoftCfm, 1e-12);  // Table I: 0.1
   EXPECT_NEAR(at1ms.erp, paper::kOdeDefaultErp, 1e-12);   // ODE's default ERP 0.2
   // at any dt the same stiffness and damping: kp = ERP/(CFM dt), kd = (1-ERP)/CFM
   for (double dt : {0.0005, 0.002, 0.01}) {
-    const OdeSoftContact ec = OdeContactSoftness(c, dt);
+    const ode::SoftContact ec = ode::ContactSoftness(c, dt);
     EXPECT_NEAR(ec.erp / (ec.cfm * dt), c.stiffness, 1e-6);
     EXPECT_NEAR((1 - ec.erp) / ec.cfm, c.damping, 1e-9);
   }
@@ -140,17 +141,17 @@ TEST(OdeContact, SoftnessGivesTableOneAtOneMillisecondAndTheSameContactAtAnyStep
 
 TEST(OdeContact, FromOdeTermsIsTheInverse) {
   // Table I's CFM 0.1 with the default ERP 0.2 at 1 ms: the default spec's contact
-  const ContactStiffnessDamping k =
-      ContactFromOdeSoftness(paper::kOdeDefaultErp, paper::kContactSoftCfm, 0.001);
+  const ode::StiffnessDamping k =
+      ode::ContactFromSoftness(paper::kOdeDefaultErp, paper::kContactSoftCfm, 0.001);
   const model::ContactSpec c;
   EXPECT_NEAR(k.stiffness, c.stiffness, 1e-9);
   EXPECT_NEAR(k.damping, c.damping, 1e-12);
   // and back, at another step and surface
   model::ContactSpec soft;
-  const ContactStiffnessDamping s = ContactFromOdeSoftness(0.5, 0.02, 0.0005);
+  const ode::StiffnessDamping s = ode::ContactFromSoftness(0.5, 0.02, 0.0005);
   soft.stiffness = s.stiffness;
   soft.damping = s.damping;
-  const OdeSoftContact back = OdeContactSoftness(soft, 0.0005);
+  const ode::SoftContact back = ode::ContactSoftness(soft, 0.0005);
   EXPECT_NEAR(back.erp, 0.5, 1e-12);
   EXPECT_NEAR(back.cfm, 0.02, 1e-12);
 }

@@ -1,8 +1,9 @@
 // One episode: the robot settled to rest, then driven by a controller for a
-// fixed time. A pure function of (model, controller, settings): the same
-// inputs give a bit-identical result on any thread.
+// fixed time. A pure function of (model, controller, settings), the engine
+// included: the same inputs give a bit-identical result on any thread.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,11 +12,12 @@
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/paper.h"
-#include "tetrabot/sim/backend.h"
+#include "tetrabot/sim/engine.h"
 
 namespace tetrabot::sim {
 
 struct EpisodeSettings {
+  EngineKind engine = EngineKind::kOde;        // the physics engine
   double duration = paper::kEpisodeDurationS;  // s, the paper's episode (II.C: 7.5)
   std::optional<double> dt;                    // s, overrides the spec's time step
   bool settle = true;                          // settle for the spec's settle_time before t = 0
@@ -89,6 +91,43 @@ struct EpisodeResult {
   bool healthy() const { return status == Status::kOk; }
 };
 
+namespace detail {
+class Stepper;
+}
+
+// The robot at t = 0 for (model, settings): the engine built once, the
+// robot settled (settings.settle: the spec's settle_time with the motors at
+// 0) and perturbed (settings.sphere_*). The same for every controller, so an
+// evaluator computes it once and starts each episode from a copy of its
+// world: bit-identical to an episode that settles itself (a test). Const and
+// thread-safe once made; `model` must outlive it.
+class Start {
+ public:
+  // Throws what RunEpisode throws for the settings (std::invalid_argument,
+  // EngineUnavailable); what the physics does while settling is in the
+  // status of every episode started from it.
+  Start(const model::Model& model, const EpisodeSettings& settings);
+  ~Start();
+  Start(const Start&) = delete;
+  Start& operator=(const Start&) = delete;
+
+  const model::Model& model() const { return model_; }
+  const EpisodeSettings& settings() const { return settings_; }
+  const Engine& engine() const { return *engine_; }
+  const detail::Stepper& settled() const { return *settled_; }
+
+ private:
+  const model::Model& model_;
+  EpisodeSettings settings_;
+  std::unique_ptr<const Engine> engine_;
+  std::unique_ptr<detail::Stepper> settled_;
+};
+
+// Runs one episode from `start` for its settings' duration, driven by
+// `controller`; otherwise as RunEpisode below. Thread-safe.
+EpisodeResult RunEpisode(const Start& start, const control::Controller& controller,
+                         std::vector<Sample>* trajectory = nullptr);
+
 // Runs one episode: settle (settings.settle: the spec's settle_time with the
 // motors at 0), then drive for settings.duration. `trajectory`, if given, is
 // cleared and receives the recorded samples: every record_stride-th step
@@ -97,8 +136,9 @@ struct EpisodeResult {
 // Throws std::invalid_argument, before simulating anything, if the
 // controller's genome length does not match its sines_per_motor, if the time
 // step (settings.dt, else the spec's) is not in (0, model::kMaxTimeStep] or
-// if the duration is negative. Anything the physics does is in the result's
-// status; a pure function of its inputs (bit-identical on any thread).
+// if the duration is negative, and EngineUnavailable for an engine this
+// build lacks. Anything the physics does is in the result's status; a pure
+// function of its inputs (bit-identical on any thread).
 EpisodeResult RunEpisode(const model::Model& model, const control::Controller& controller,
                          const EpisodeSettings& settings,
                          std::vector<Sample>* trajectory = nullptr);

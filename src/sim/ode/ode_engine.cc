@@ -1,11 +1,13 @@
-// The ODE backend: the only code that includes <ode/ode.h>.
+// The ODE engine: the only code that includes <ode/ode.h>.
 #include <ode/ode.h>
 
 #include <array>
 #include <cstdarg>
+#include <cstring>
 #include <mutex>
 
-#include "tetrabot/sim/backend.h"
+#include "../engines.h"
+#include "tetrabot/sim/ode/contact.h"
 
 namespace tetrabot::sim {
 namespace {
@@ -46,7 +48,7 @@ constexpr int kMaxContactsPerPair = 16;
 //    limit); dContactMu2 only when mu2 != mu;
 //  - stiffness kp and damping kd along the normal -> a soft constraint:
 //    dContactSoftERP and dContactSoftCFM with ERP and CFM from
-//    OdeContactSoftness for the step in use, so that the same kp and kd give
+//    ode::ContactSoftness for the step in use, so that the same kp and kd give
 //    the same contact at any dt (ODE manual, "Soft constraint and constraint
 //    force mixing": ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd));
 //  - max_contacts -> the most contact points dCollide may return per pair of
@@ -70,22 +72,63 @@ struct ThreadingDeleter {
 
 }  // namespace
 
-OdeSoftContact OdeContactSoftness(const model::ContactSpec& c, double dt) {
+namespace ode {
+
+SoftContact ContactSoftness(const model::ContactSpec& c, double dt) {
   const double denom = dt * c.stiffness + c.damping;
   return {dt * c.stiffness / denom, 1.0 / denom};
 }
 
-ContactStiffnessDamping ContactFromOdeSoftness(double erp, double cfm, double dt) {
+StiffnessDamping ContactFromSoftness(double erp, double cfm, double dt) {
   return {erp / (cfm * dt), (1.0 - erp) / cfm};
 }
 
+}  // namespace ode
+
 namespace {
 
-class OdeBackend final : public Backend {
+// ODE compiles nothing: the engine keeps the model and the contact surface,
+// and each world builds its bodies and geoms from them.
+class OdeEngine final : public Engine {
  public:
-  OdeBackend(const model::Model& model, const Scene& scene) : scene_(scene) {
+  OdeEngine(const model::Model& model, const Scene& scene) : model_(model), scene_(scene) {
+    // surface of every contact (see "the model's contact in ODE's terms" above):
+    // Table I's mode, the spec's friction, softness from its stiffness and damping
+    const model::ContactSpec& c = model.spec.contact;
+    const ode::SoftContact ec = ode::ContactSoftness(c, scene.dt);
+    surface_.mode = dContactApprox1 | dContactSoftCFM | dContactSoftERP;
+    surface_.mu = c.mu;
+    surface_.mu2 = c.mu2;
+    if (c.mu2 != c.mu) surface_.mode |= dContactMu2;
+    surface_.soft_cfm = ec.cfm;
+    surface_.soft_erp = ec.erp;
+    max_contacts_ = std::min(c.max_contacts, kMaxContactsPerPair);
+  }
+
+  EngineKind kind() const override { return EngineKind::kOde; }
+  const Scene& scene() const override { return scene_; }
+  std::unique_ptr<World> MakeWorld() const override;
+
+  const model::Model& model() const { return model_; }
+  const dSurfaceParameters& surface() const { return surface_; }
+  int max_contacts() const { return max_contacts_; }
+
+ private:
+  const model::Model& model_;
+  Scene scene_;
+  dSurfaceParameters surface_{};
+  int max_contacts_ = 4;
+};
+
+class OdeWorld final : public World {
+ public:
+  explicit OdeWorld(const OdeEngine& engine)
+      : engine_(engine), scene_(engine.scene()), surface_(engine.surface()),
+        max_contacts_(engine.max_contacts()) {
     EnsureOdeInitialisedForThisThread();
+    const model::Model& model = engine.model();
     const model::RobotSpec& spec = model.spec;
+    const Scene& scene = scene_;
     world_.reset(dWorldCreate());
     // each world its own threading implementation: Debian's ODE asserts otherwise
     threading_.reset(dThreadingAllocateSelfThreadedImplementation());
@@ -97,18 +140,6 @@ class OdeBackend final : public Backend {
     // geoms are destroyed with the space
     dSpaceSetCleanup(space_.get(), 1);
     contacts_.reset(dJointGroupCreate(0));
-
-    // surface of every contact (see "the model's contact in ODE's terms" above):
-    // Table I's mode, the spec's friction, softness from its stiffness and damping
-    const OdeSoftContact ec = OdeContactSoftness(spec.contact, scene.dt);
-    surface_ = {};
-    surface_.mode = dContactApprox1 | dContactSoftCFM | dContactSoftERP;
-    surface_.mu = spec.contact.mu;
-    surface_.mu2 = spec.contact.mu2;
-    if (spec.contact.mu2 != spec.contact.mu) surface_.mode |= dContactMu2;
-    surface_.soft_cfm = ec.cfm;
-    surface_.soft_erp = ec.erp;
-    max_contacts_ = std::min(spec.contact.max_contacts, kMaxContactsPerPair);
 
     // ---- frame: one body, 4 vertex spheres + 6 tubes at offsets
     frame_ = dBodyCreate(world_.get());
@@ -155,7 +186,7 @@ class OdeBackend final : public Backend {
     }
   }
 
-  ~OdeBackend() override {
+  ~OdeWorld() override {
     // joints and bodies belong to the world, geoms to the space: the handles'
     // order of destruction (contacts, space, world, threading) frees them all
     contacts_.reset();
@@ -165,13 +196,39 @@ class OdeBackend final : public Backend {
   }
 
   void SetState(Body b, const BodyState& s) override {
-    dBodyID id = Id(b);
-    dBodySetPosition(id, s.position.x(), s.position.y(), s.position.z());
-    const dQuaternion q{s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z()};
-    dBodySetQuaternion(id, q);
-    dBodySetLinearVel(id, s.linear_velocity.x(), s.linear_velocity.y(), s.linear_velocity.z());
-    dBodySetAngularVel(id, s.angular_velocity.x(), s.angular_velocity.y(), s.angular_velocity.z());
-    if (b == Body::kFrame && fixed_ != nullptr) dJointSetFixed(fixed_);
+    SetBody(Id(b), s);
+    if (b == Body::kFrame && fixed_ != nullptr) {
+      dJointSetFixed(fixed_);
+      fixed_at_ = s;
+    }
+  }
+
+  // A new world with this one's bodies, bit for bit. ODE's setters
+  // renormalise a quaternion (dBodySetQuaternion), which changes its last
+  // bits about every other step, so the copy sets each body through them and
+  // then writes the exact quaternion and rotation matrix back into the
+  // body's own storage, which dBodyGetQuaternion and dBodyGetRotation point
+  // to. The setters have marked the geoms moved: they recompute their poses
+  // from these bits at the next collision, as the original's do after a
+  // step. The fixed joint is set again at the pose it was set at. Nothing
+  // else of an ODE world carries over a step: forces are cleared and contact
+  // joints emptied after each (a test steps a copy and its original side by
+  // side).
+  std::unique_ptr<World> Clone() const override {
+    auto copy = std::make_unique<OdeWorld>(engine_);
+    if (fixed_ != nullptr) {
+      copy->SetState(Body::kFrame, fixed_at_);
+    }
+    for (Body b : {Body::kFrame, Body::kSphere}) {
+      const dBodyID from = Id(b), to = copy->Id(b);
+      SetBody(to, GetState(b));
+      std::memcpy(const_cast<dReal*>(dBodyGetQuaternion(to)), dBodyGetQuaternion(from),
+                  sizeof(dQuaternion));
+      std::memcpy(const_cast<dReal*>(dBodyGetRotation(to)), dBodyGetRotation(from),
+                  sizeof(dMatrix3));
+    }
+    copy->warnings_ = warnings_;
+    return copy;
   }
 
   BodyState GetState(Body b) const override {
@@ -207,7 +264,7 @@ class OdeBackend final : public Backend {
   ContactStats Step() override {
     stats_ = {};
     const long before = t_ode_messages;
-    dSpaceCollide(space_.get(), this, &OdeBackend::NearCallback);
+    dSpaceCollide(space_.get(), this, &OdeWorld::NearCallback);
     dWorldStep(world_.get(), scene_.dt);
     dJointGroupEmpty(contacts_.get());
     warnings_ += t_ode_messages - before;
@@ -218,6 +275,14 @@ class OdeBackend final : public Backend {
 
  private:
   dBodyID Id(Body b) const { return b == Body::kFrame ? frame_ : sphere_; }
+
+  static void SetBody(dBodyID id, const BodyState& s) {
+    dBodySetPosition(id, s.position.x(), s.position.y(), s.position.z());
+    const dQuaternion q{s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z()};
+    dBodySetQuaternion(id, q);
+    dBodySetLinearVel(id, s.linear_velocity.x(), s.linear_velocity.y(), s.linear_velocity.z());
+    dBodySetAngularVel(id, s.angular_velocity.x(), s.angular_velocity.y(), s.angular_velocity.z());
+  }
 
   static void AttachAt(dGeomID g, dBodyID body, const model::Vec3& offset, const dReal* rotation,
                        unsigned long category, unsigned long collide) {
@@ -230,7 +295,7 @@ class OdeBackend final : public Backend {
 
   // contact callback: soft friction-pyramid contacts of Table I
   static void NearCallback(void* data, dGeomID a, dGeomID b) {
-    auto* self = static_cast<OdeBackend*>(data);
+    auto* self = static_cast<OdeWorld*>(data);
     // ODE skips geoms of one body and pairs whose category/collide bits do not match
     std::array<dContact, kMaxContactsPerPair> contact;
     const int n = dCollide(a, b, self->max_contacts_, &contact[0].geom, sizeof(dContact));
@@ -252,6 +317,7 @@ class OdeBackend final : public Backend {
     }
   }
 
+  const OdeEngine& engine_;
   Scene scene_;
   std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading_;
   std::unique_ptr<dxWorld, WorldDeleter> world_;
@@ -262,16 +328,19 @@ class OdeBackend final : public Backend {
   dGeomID sphere_geom_ = nullptr;
   dGeomID ground_ = nullptr;
   dJointID fixed_ = nullptr;
+  BodyState fixed_at_;  // the frame's state when the fixed joint was last set
   dSurfaceParameters surface_{};
   int max_contacts_ = 4;
   ContactStats stats_;
   long warnings_ = 0;
 };
 
+std::unique_ptr<World> OdeEngine::MakeWorld() const { return std::make_unique<OdeWorld>(*this); }
+
 }  // namespace
 
-std::unique_ptr<Backend> MakeOdeBackend(const model::Model& model, const Scene& scene) {
-  return std::make_unique<OdeBackend>(model, scene);
+std::unique_ptr<const Engine> MakeOdeEngine(const model::Model& model, const Scene& scene) {
+  return std::make_unique<OdeEngine>(model, scene);
 }
 
 }  // namespace tetrabot::sim
