@@ -2,11 +2,15 @@
 // core, on one batch of 32 random genomes of the paper's setting (n = 2,
 // 7.5 s episodes with their 1 s settle), as `tetrabot evolve` evaluates them.
 // Parallel efficiency = rate(T threads) / (T * rate(1 thread)).
+// BM_EvaluateBatchSettleEach is the same batch with every episode settling
+// the robot itself, as before the settled start was shared (sim::Start): the
+// ratio of the two is what settling once gains.
 #include <benchmark/benchmark.h>
 
 #include <tbb/info.h>
 
 #include "tetrabot/model/model.h"
+#include "tetrabot/optimise/config.h"
 #include "tetrabot/optimise/evaluator.h"
 #include "tetrabot/optimise/rng.h"
 
@@ -23,10 +27,8 @@ std::vector<optimise::Genome> Batch(const optimise::Problem& p, int n) {
   return batch;
 }
 
-void BM_EvaluateBatch(benchmark::State& state) {
+void Evaluate(benchmark::State& state, const optimise::Problem& problem) {
   const int threads = static_cast<int>(state.range(0));
-  auto model = std::make_shared<const model::Model>(model::Compile(model::RobotSpec{}));
-  const optimise::Problem problem(model, 2, 7.5);
   const auto batch = Batch(problem, 32);
   optimise::ThreadEvaluator ev(threads);
   for (auto _ : state) {
@@ -38,7 +40,29 @@ void BM_EvaluateBatch(benchmark::State& state) {
       static_cast<double>(state.iterations()) * 32, benchmark::Counter::kIsRate);
 }
 
+const sim::EpisodeSettings kSettings = optimise::EpisodeSettingsOf(optimise::EvolveConfig{});
+
+void BM_EvaluateBatch(benchmark::State& state) {
+  auto model = std::make_shared<const model::Model>(model::Compile(model::RobotSpec{}));
+  Evaluate(state, optimise::Problem(model, 2, kSettings));
+}
+
+void BM_EvaluateBatchSettleEach(benchmark::State& state) {
+  const model::Model model = model::Compile(model::RobotSpec{});
+  Evaluate(state, optimise::Problem(model.spec.genome, 2, [&model](const optimise::Genome& g) {
+             const sim::EpisodeResult r =
+                 sim::RunEpisode(model, control::Controller{2, g}, kSettings);
+             return optimise::Evaluation{r.healthy() ? r.distance_m : optimise::kUnhealthyFitness,
+                                         r.healthy()};
+           }));
+}
+
 BENCHMARK(BM_EvaluateBatch)
+    ->Arg(1)
+    ->Arg(tbb::info::default_concurrency())
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_EvaluateBatchSettleEach)
     ->Arg(1)
     ->Arg(tbb::info::default_concurrency())
     ->Unit(benchmark::kMillisecond)

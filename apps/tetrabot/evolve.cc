@@ -33,6 +33,7 @@ struct EvolveOptions {
   std::string config;
   std::optional<int> sines;
   std::optional<std::string> algorithm;
+  std::optional<std::string> engine;
   std::optional<long long> seed;
   int threads = 0;
   std::optional<int> max_generations;
@@ -107,7 +108,7 @@ int Run(const EvolveOptions& o) {
     mpi_evaluator = std::make_unique<optimise::MpiEvaluator>(*mpi, o.threads);
     options.evaluator = mpi_evaluator.get();
     options.on_start = [&](const model::RobotSpec& robot, const optimise::EvolveConfig& c) {
-      mpi_evaluator->Start(model::ToYaml(robot), c.sines_per_motor, c.duration);
+      mpi_evaluator->Start(model::ToYaml(robot), c);
     };
   }
 #else
@@ -131,6 +132,7 @@ int Run(const EvolveOptions& o) {
     overrides.config_given = o.config_given;
     overrides.sines_per_motor = o.sines;
     if (o.algorithm) overrides.algorithm = optimise::ParseAlgorithm(*o.algorithm, "--algorithm");
+    if (o.engine) overrides.engine = sim::ParseEngine(*o.engine, "--engine");
     overrides.seed = o.seed;
     overrides.max_generations = o.max_generations;
     overrides.time_budget = time_budget;
@@ -146,6 +148,7 @@ int Run(const EvolveOptions& o) {
     if (o.algorithm) {
       config.algorithm = optimise::ParseAlgorithm(*o.algorithm, src + ": field 'algorithm'");
     }
+    if (o.engine) config.engine = sim::ParseEngine(*o.engine, "--engine");
     if (o.seed) config.seed = *o.seed;
     if (o.max_generations) config.stop.max_generations = *o.max_generations;
     if (time_budget) config.stop.time_budget = *time_budget;
@@ -155,6 +158,7 @@ int Run(const EvolveOptions& o) {
   }
   if (!o.quiet && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   std::printf("run         %s\n", dir.c_str());
+  std::printf("engine      %s\n", sim::ToString(r.engine));
   std::printf("stopped     %s after %d generations\n", optimise::ToString(r.reason), r.generations);
   std::printf(
       "evaluations %lld (%lld simulated, %lld from the cache, %lld unhealthy)\n",
@@ -181,6 +185,7 @@ void AddEvolve(CLI::App& app, Action& action) {
   sub->add_option("--config", o->config, "evolution config YAML (default: the paper's setting)");
   sub->add_option("--sines", o->sines, "sines per motor, n of equation (5)");
   sub->add_option("--algorithm", o->algorithm, "ga or hillclimb");
+  sub->add_option("--engine", o->engine, "physics engine: ode (the paper's) or mujoco");
   sub->add_option("--seed", o->seed, "random seed");
   sub->add_option("--threads", o->threads, "worker threads, 0 = every core")->capture_default_str();
   sub->add_option("--max-generations", o->max_generations, "generation cap, 0 = none");

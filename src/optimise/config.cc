@@ -19,6 +19,8 @@ template <class V, class C>
 void VisitConfig(V& v, C& c) {
   EnumChoice(v, "algorithm", c.algorithm, kAlgorithmNames,
              "paper II.C: GA, hill climber to compare");
+  EnumChoice(v, "engine", c.engine, sim::kEngineNames,
+             "physics engine; the paper's is ODE (a run never mixes two)");
   v.Field("sines_per_motor", c.sines_per_motor, Range{1, 64}, "1",
           "paper: n = 2 (2, 4, 8 in the optimiser comparison)");
   v.Field("seed", c.seed, Range{0, 9.2e18}, "1", "random generator seed");
@@ -53,7 +55,24 @@ void UpgradeFromVersion1(YAML::Node& root, const std::string& source) {
   }
 }
 
+// Version 2 had no engine: its runs are ODE's.
+void UpgradeFromVersion2(YAML::Node& root, const std::string& source) {
+  const YAML::Node& in = root;
+  if (in["engine"]) {
+    throw InputError(io::yaml::At(source, in["engine"]) +
+                     ": unknown field 'engine' (new in version 3: give version: 3)");
+  }
+  root["engine"] = sim::ToString(sim::EngineKind::kOde);
+}
+
 }  // namespace
+
+sim::EpisodeSettings EpisodeSettingsOf(const EvolveConfig& c) {
+  sim::EpisodeSettings s;
+  s.engine = c.engine;
+  s.duration = c.duration;
+  return s;
+}
 
 void Validate(const EvolveConfig& c, const std::string& source) {
   // ranges of every section first (an unknown algorithm is refused here,
@@ -66,6 +85,10 @@ void Validate(const EvolveConfig& c, const std::string& source) {
                      kAlgorithmNames.List());
   }
   a->validate(c, source);
+  if (!sim::EngineBuilt(c.engine)) {
+    throw InputError(source + ": field 'engine': '" + sim::ToString(c.engine) +
+                     "' is not in this build: " + sim::EngineHint(c.engine));
+  }
 }
 
 EvolveConfig ParseEvolveConfig(const std::string& text, const std::string& source) {
@@ -73,10 +96,13 @@ EvolveConfig ParseEvolveConfig(const std::string& text, const std::string& sourc
   // the version the file says if this program reads it, else the current one
   // (whose check then names what the file says)
   const YAML::Node& in = root;
-  const bool version1 = in["version"] && in["version"].IsScalar() && in["version"].Scalar() == "1";
-  io::yaml::CheckKeys<EvolveConfig>(root, source, kEvolveFormat,
-                                    version1 ? 1 : kEvolveFormatVersion, {"extends"}, Visit);
-  if (version1) UpgradeFromVersion1(root, source);
+  const YAML::Node v = in["version"];
+  const int version = v && v.IsScalar() && (v.Scalar() == "1" || v.Scalar() == "2")
+                          ? std::stoi(v.Scalar())
+                          : kEvolveFormatVersion;
+  io::yaml::CheckKeys<EvolveConfig>(root, source, kEvolveFormat, version, {"extends"}, Visit);
+  if (version == 1) UpgradeFromVersion1(root, source);
+  if (version <= 2) UpgradeFromVersion2(root, source);
   EvolveConfig c;
   const YAML::Node extends = in["extends"];
   if (extends && !(extends.IsScalar() && extends.Scalar() == "default")) {

@@ -38,17 +38,24 @@ std::string GenomeKey(const Genome& g) {
   return key;
 }
 
-const Evaluation* FitnessCache::Find(const Genome& g) {
+namespace {
+// the cache's key: the engine's number, then the genome's bytes
+std::string CacheKey(sim::EngineKind engine, const Genome& g) {
+  return static_cast<char>(engine) + GenomeKey(g);
+}
+}  // namespace
+
+const Evaluation* FitnessCache::Find(sim::EngineKind engine, const Genome& g) {
   if (capacity_ == 0) return nullptr;
-  const auto it = index_.find(GenomeKey(g));
+  const auto it = index_.find(CacheKey(engine, g));
   if (it == index_.end()) return nullptr;
   entries_.splice(entries_.end(), entries_, it->second);  // now the most recently used
   return &it->second->second;
 }
 
-void FitnessCache::Insert(const Genome& g, const Evaluation& e) {
+void FitnessCache::Insert(sim::EngineKind engine, const Genome& g, const Evaluation& e) {
   if (capacity_ == 0) return;
-  std::string key = GenomeKey(g);
+  std::string key = CacheKey(engine, g);
   if (index_.count(key)) return;
   entries_.emplace_back(key, e);
   index_.emplace(std::move(key), std::prev(entries_.end()));
@@ -58,12 +65,13 @@ void FitnessCache::Insert(const Genome& g, const Evaluation& e) {
   }
 }
 
-std::vector<std::pair<Genome, Evaluation>> FitnessCache::Entries() const {
+std::vector<std::pair<Genome, Evaluation>> FitnessCache::Entries(sim::EngineKind engine) const {
   std::vector<std::pair<Genome, Evaluation>> out;
   out.reserve(entries_.size());
   for (const auto& [key, eval] : entries_) {
-    Genome g(key.size() / sizeof(double));
-    std::memcpy(g.data(), key.data(), key.size());
+    if (key[0] != static_cast<char>(engine)) continue;
+    Genome g((key.size() - 1) / sizeof(double));
+    std::memcpy(g.data(), key.data() + 1, key.size() - 1);
     out.emplace_back(std::move(g), eval);
   }
   return out;
@@ -78,7 +86,7 @@ std::vector<Evaluation> CachedEvaluator::Evaluate(const Problem& p,
   std::unordered_map<std::string, size_t> first_in_batch;
   std::vector<std::pair<size_t, size_t>> repeats;  // (index, index of its twin in todo)
   for (size_t i = 0; i < genomes.size(); ++i) {
-    if (const Evaluation* e = cache_.Find(genomes[i])) {
+    if (const Evaluation* e = cache_.Find(p.engine(), genomes[i])) {
       out[i] = *e;
       ++counts_.cache_hits;
       continue;
@@ -95,7 +103,7 @@ std::vector<Evaluation> CachedEvaluator::Evaluate(const Problem& p,
   const std::vector<Evaluation> simulated = inner_.Evaluate(p, todo);
   for (size_t j = 0; j < todo.size(); ++j) {
     out[where[j]] = simulated[j];
-    cache_.Insert(todo[j], simulated[j]);
+    cache_.Insert(p.engine(), todo[j], simulated[j]);
     counts_.unhealthy += !simulated[j].healthy;
   }
   for (const auto& [i, j] : repeats) out[i] = simulated[j];

@@ -59,24 +59,26 @@ void Send(const std::vector<double>& data, int dest, int tag) {
   Wait(req, MPI_STATUS_IGNORE);
 }
 
-// the job, broadcast from rank 0: [go, sines, duration] then the YAML text
+// the job, broadcast from rank 0: [go, sines, duration, engine] then the YAML text
 struct Job {
   bool go = false;
   int sines = 0;
   double duration = 0;
+  sim::EngineKind engine = sim::EngineKind::kOde;
   std::string robot_yaml;
 };
 
 void BroadcastJob(Job& job) {
-  double head[4] = {job.go ? 1.0 : 0.0, static_cast<double>(job.sines), job.duration,
-                    static_cast<double>(job.robot_yaml.size())};
+  double head[5] = {job.go ? 1.0 : 0.0, static_cast<double>(job.sines), job.duration,
+                    static_cast<double>(job.engine), static_cast<double>(job.robot_yaml.size())};
   MPI_Request req;
-  MPI_Ibcast(head, 4, MPI_DOUBLE, 0, MPI_COMM_WORLD, &req);
+  MPI_Ibcast(head, 5, MPI_DOUBLE, 0, MPI_COMM_WORLD, &req);
   Wait(req, MPI_STATUS_IGNORE);
   job.go = head[0] != 0.0;
   job.sines = static_cast<int>(head[1]);
   job.duration = head[2];
-  job.robot_yaml.resize(static_cast<size_t>(head[3]));
+  job.engine = static_cast<sim::EngineKind>(static_cast<int>(head[3]));
+  job.robot_yaml.resize(static_cast<size_t>(head[4]));
   if (!job.go) return;
   MPI_Ibcast(job.robot_yaml.data(), static_cast<int>(job.robot_yaml.size()), MPI_CHAR, 0,
              MPI_COMM_WORLD, &req);
@@ -115,9 +117,9 @@ MpiEvaluator::~MpiEvaluator() {
   for (int w = 1; w < session_.size(); ++w) Send({}, w, kTagStop);
 }
 
-void MpiEvaluator::Start(const std::string& robot_yaml, int sines, double duration) {
+void MpiEvaluator::Start(const std::string& robot_yaml, const EvolveConfig& config) {
   if (started_ || session_.size() == 1) return;
-  Job job{true, sines, duration, robot_yaml};
+  Job job{true, config.sines_per_motor, config.duration, config.engine, robot_yaml};
   BroadcastJob(job);
   started_ = true;
   for (int w = 1; w < session_.size(); ++w) {
@@ -170,7 +172,10 @@ void RunMpiWorker(const MpiSession& session, int threads) {
   if (!job.go) return;
   const auto model = std::make_shared<const model::Model>(
       model::Compile(model::ParseRobotSpec(job.robot_yaml, "robot from rank 0")));
-  const Problem problem(model, job.sines, job.duration);
+  EvolveConfig config;
+  config.duration = job.duration;
+  config.engine = job.engine;
+  const Problem problem(model, job.sines, EpisodeSettingsOf(config));
   const std::unique_ptr<Evaluator> evaluator = MakeEvaluator(threads);
   Send({static_cast<double>(evaluator->workers())}, 0, kTagHello);
   const int length = problem.dimension();

@@ -4,21 +4,27 @@
 
 namespace tetrabot::optimise {
 
-Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor, double duration)
-    : sines_(sines_per_motor), bounds_(control::Bounds(model->spec.genome, sines_per_motor)) {
-  sim::EpisodeSettings settings;
-  settings.duration = duration;
-  fitness_ = [model = std::move(model), settings, n = sines_per_motor](const Genome& g) {
-    const sim::EpisodeResult r = sim::RunEpisode(*model, control::Controller{n, g}, settings);
+Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
+                 const sim::EpisodeSettings& settings)
+    : sines_(sines_per_motor),
+      bounds_(control::Bounds(model->spec.genome, sines_per_motor)),
+      engine_(settings.engine) {
+  // the start keeps a reference to the model, which the function keeps alive
+  auto start = std::make_shared<const sim::Start>(*model, settings);
+  fitness_ = [model = std::move(model), start = std::move(start),
+              n = sines_per_motor](const Genome& g) {
+    const sim::EpisodeResult r = sim::RunEpisode(*start, control::Controller{n, g});
     if (!r.healthy()) return Evaluation{kUnhealthyFitness, false};
     return Evaluation{r.distance_m, true};
   };
 }
 
-Problem::Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness)
+Problem::Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness,
+                 sim::EngineKind engine)
     : sines_(sines_per_motor),
       bounds_(control::Bounds(genome, sines_per_motor)),
-      fitness_(std::move(fitness)) {}
+      fitness_(std::move(fitness)),
+      engine_(engine) {}
 
 control::Controller Problem::ControllerOf(const Genome& genome) const {
   return control::Controller{sines_, genome};

@@ -29,7 +29,7 @@ class Run {
         config_(config),
         options_(options),
         model_(std::make_shared<const model::Model>(model::Compile(robot, dir + "/robot.yaml"))),
-        problem_(model_, config.sines_per_motor, config.duration),
+        problem_(model_, config.sines_per_motor, EpisodeSettingsOf(config)),
         owned_evaluator_(options.evaluator ? nullptr : MakeEvaluator(options.threads)),
         cached_(options.evaluator ? *options.evaluator : *owned_evaluator_, config.cache_capacity),
         optimiser_(MakeOptimiser(config, problem_)) {
@@ -46,6 +46,12 @@ class Run {
   void LoadCheckpoint() {
     const std::string path = dir_ + "/checkpoint.json";
     Checkpoint c = ReadCheckpoint(path);
+    // fitness of two engines is never mixed in one run
+    if (c.engine != config_.engine) {
+      throw InputError(path + ": field 'engine': the checkpoint's fitness is '" +
+                       sim::ToString(c.engine) + "''s, the run's config says '" +
+                       sim::ToString(config_.engine) + "'");
+    }
     try {
       // the state is the algorithm's own; only its name is the loop's
       if (c.algorithm_state.at("algorithm").get<std::string>() != ToString(config_.algorithm)) {
@@ -61,7 +67,7 @@ class Run {
     cached_.counts() = c.counts;
     // inserted least recently used first, the cache is as it was: the same
     // hits, so the same simulation counts, as a run that never stopped
-    for (const auto& [g, e] : c.cache) cached_.cache().Insert(g, e);
+    for (const auto& [g, e] : c.cache) cached_.cache().Insert(config_.engine, g, e);
     history_ = std::move(c.history);
     timing_ = std::move(c.timing);
     elapsed_before_ = c.elapsed_s;
@@ -189,10 +195,11 @@ class Run {
 
   void WriteCheckpoint() {
     Checkpoint c;
+    c.engine = config_.engine;
     c.algorithm_state = optimiser_->Save();
     c.algorithm_state["algorithm"] = ToString(config_.algorithm);
     c.counts = cached_.counts();
-    c.cache = cached_.cache().Entries();
+    c.cache = cached_.cache().Entries(config_.engine);
     c.history = history_;
     c.timing = timing_;
     c.elapsed_s = Elapsed();
@@ -203,6 +210,7 @@ class Run {
   RunResult Result(StopReason reason) {
     RunResult r;
     r.reason = reason;
+    r.engine = config_.engine;
     r.generations = optimiser_->generation();
     r.counts = cached_.counts();
     r.best = optimiser_->Best();
@@ -214,7 +222,7 @@ class Run {
           dir_ + "/population.json",
           PopulationJson(optimiser_->Population(), config_.sines_per_motor, r.generations));
     }
-    io::WriteFileAtomically(dir_ + "/result.json", ResultJson(r, config_.algorithm));
+    io::WriteFileAtomically(dir_ + "/result.json", ResultJson(r, config_.algorithm, config_.engine));
     return r;
   }
 
@@ -252,6 +260,11 @@ void CheckOverrides(const std::string& dir, const EvolveConfig& stored, const Re
   if (o.algorithm && *o.algorithm != stored.algorithm) {
     throw InputError(std::string("--algorithm: '") + ToString(*o.algorithm) +
                      "' differs from the resumed run's '" + ToString(stored.algorithm) + "'");
+  }
+  if (o.engine && *o.engine != stored.engine) {
+    throw InputError(std::string("--engine: '") + sim::ToString(*o.engine) +
+                     "' differs from the resumed run's '" + sim::ToString(stored.engine) +
+                     "' (a run never mixes the fitness of two engines)");
   }
   if (o.seed && *o.seed != stored.seed) {
     throw InputError("--seed: differs from the resumed run's seed " + std::to_string(stored.seed));

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "state_json.h"
+#include "tetrabot/records/run.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
@@ -19,7 +20,8 @@ using io::Shortest;
 using nlohmann::json;
 
 constexpr const char* kCheckpointFormat = "tetrabot-checkpoint";
-constexpr int kCheckpointVersion = 1;
+// 2: the engine (version 1 is read as ODE's)
+constexpr int kCheckpointVersion = 2;
 
 json CountsJson(const EvaluationCounts& c) {
   return {{"evaluations", c.evaluations},
@@ -119,7 +121,8 @@ std::string BestJson(const Problem& problem, const Individual& best, int generat
   j["fitness_cm"] = best.eval.fitness * 100.0;
   j["healthy"] = best.eval.healthy;
   j["generation"] = generation;
-  j["episode"] = {{"duration_s", duration}, {"robot", "robot.yaml"}};
+  j["episode"] = {
+      {"duration_s", duration}, {"engine", sim::ToString(problem.engine())}, {"robot", "robot.yaml"}};
   return j.dump(2) + "\n";
 }
 
@@ -136,13 +139,18 @@ std::string PopulationJson(const std::vector<Individual>& population, int sines_
          "\n";
 }
 
-std::string ResultJson(const RunResult& r, Algorithm algorithm) {
-  const json res = {
-      {"format", "tetrabot-result"},      {"version", 1},
-      {"reason", ToString(r.reason)},     {"finished", r.reason != StopReason::kInterrupted},
-      {"algorithm", ToString(algorithm)}, {"generations", r.generations},
-      {"counts", CountsJson(r.counts)},   {"best_fitness_cm", r.best.eval.fitness * 100.0},
-      {"elapsed_s", r.elapsed_s}};
+std::string ResultJson(const RunResult& r, Algorithm algorithm, sim::EngineKind engine) {
+  const records::RunResultRecord rec{.reason = r.reason,
+                                     .finished = r.reason != StopReason::kInterrupted,
+                                     .algorithm = algorithm,
+                                     .engine = engine,
+                                     .generations = r.generations,
+                                     .counts = r.counts,
+                                     .best_fitness_cm = r.best.eval.fitness * 100.0,
+                                     .elapsed_s = r.elapsed_s};
+  json res = io::Write(rec, records::RunResultFields());
+  res["format"] = "tetrabot-result";
+  res["version"] = records::kRunResultVersion;
   return res.dump(2) + "\n";
 }
 
@@ -169,6 +177,7 @@ std::string CheckpointJson(const Checkpoint& c) {
   // an object's keys are written sorted (nlohmann::json), whatever the order here
   const json j = {{"format", kCheckpointFormat},
                   {"version", kCheckpointVersion},
+                  {"engine", sim::ToString(c.engine)},
                   {"algorithm_state", c.algorithm_state},
                   {"counts", CountsJson(c.counts)},
                   {"cache", cache},
@@ -188,10 +197,23 @@ Checkpoint ReadCheckpoint(const std::string& path) {
   }
   Checkpoint c;
   try {
+    const int version = j.at("version").get<int>();
     if (j.at("format").get<std::string>() != kCheckpointFormat ||
-        j.at("version").get<int>() != kCheckpointVersion) {
+        (version != 1 && version != kCheckpointVersion)) {
       throw InputError(path + ": field 'version': this program reads " + kCheckpointFormat +
-                       " version " + std::to_string(kCheckpointVersion));
+                       " versions 1 and " + std::to_string(kCheckpointVersion));
+    }
+    // version 1 had no engine: its runs are ODE's
+    if (version == 1) {
+      c.engine = sim::EngineKind::kOde;
+    } else {
+      const std::string engine = j.at("engine").get<std::string>();
+      const auto e = sim::kEngineNames.Parse(engine);
+      if (!e) {
+        throw InputError(path + ": field 'engine': '" + engine + "' is not allowed, allowed " +
+                         sim::kEngineNames.List());
+      }
+      c.engine = *e;
     }
     c.algorithm_state = j.at("algorithm_state");
     c.counts = CountsFromJson(j.at("counts"));

@@ -32,6 +32,7 @@ struct TimingRow {
 
 // Everything of a run that checkpoint.json holds.
 struct Checkpoint {
+  sim::EngineKind engine = sim::EngineKind::kOde;  // of every fitness in it
   // Optimiser::Save() plus "algorithm": the algorithm's name
   nlohmann::json algorithm_state;
   EvaluationCounts counts;
@@ -52,7 +53,7 @@ std::string BestJson(const Problem& problem, const Individual& best, int generat
 std::string PopulationJson(const std::vector<Individual>& population, int sines_per_motor,
                            int generation);
 // result.json: why and where the run stopped.
-std::string ResultJson(const RunResult& r, Algorithm algorithm);
+std::string ResultJson(const RunResult& r, Algorithm algorithm, sim::EngineKind engine);
 std::string CheckpointJson(const Checkpoint& c);
 // Reads the checkpoint at `path`; throws io::InputError naming the file for
 // an unreadable or malformed file, or a format or version it does not know.

@@ -41,6 +41,7 @@ const io::Table<RunResultRecord>& RunResultFields() {
       Named<R>("reason", "why the run stopped", &R::reason, optimise::kStopReasonNames),
       io::Member("finished", "", "false only when interrupted", &R::finished),
       Named<R>("algorithm", "the optimiser", &R::algorithm, optimise::kAlgorithmNames),
+      Named<R>("engine", "the physics engine", &R::engine, sim::kEngineNames),
       io::Member("generations", "1", "generations or steps", &R::generations),
       io::Nested<R, optimise::EvaluationCounts>("counts", "evaluation counts", &R::counts,
                                                 CountsFields),
@@ -51,7 +52,14 @@ const io::Table<RunResultRecord>& RunResultFields() {
 }
 
 RunResultRecord ReadRunResult(const std::string& path) {
-  const Json j = io::ParseRecordFile(io::ReadTextFile(path), path, "tetrabot-result");
+  Json j = io::ParseRecordFile(io::ReadTextFile(path), path, "tetrabot-result");
+  const Json version = j.value("version", Json());
+  if (version == 1) {
+    if (j.contains("engine")) Where{path, "engine"}.Fail("unknown field in version 1");
+    j["engine"] = sim::ToString(sim::EngineKind::kOde);
+  } else if (version != kRunResultVersion) {
+    Where{path, "version"}.Fail("this program reads 1 and " + std::to_string(kRunResultVersion));
+  }
   return io::Read<RunResultRecord>(j, RunResultFields(), {path, ""});
 }
 

@@ -2,6 +2,7 @@
 #include <array>
 
 #include "engines.h"
+#include "tetrabot/io/error.h"
 
 namespace tetrabot::sim {
 namespace {
@@ -32,6 +33,15 @@ const Entry& At(EngineKind kind) { return kEngines.at(static_cast<std::size_t>(k
 bool EngineBuilt(EngineKind kind) { return At(kind).make != nullptr; }
 
 std::string EngineHint(EngineKind kind) { return At(kind).hint; }
+
+EngineKind ParseEngine(const std::string& name, const std::string& where) {
+  const auto kind = kEngineNames.Parse(name);
+  if (!kind) {
+    throw io::InputError(where + ": '" + name + "' is not allowed, allowed " + kEngineNames.List());
+  }
+  if (!EngineBuilt(*kind)) throw io::InputError(where + ": '" + name + "': " + EngineHint(*kind));
+  return *kind;
+}
 
 std::unique_ptr<const Engine> MakeEngine(EngineKind kind, const model::Model& model,
                                          const Scene& scene) {

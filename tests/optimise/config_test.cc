@@ -97,7 +97,7 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
   c.hillclimb.mutation_rate = 0.25;
   c.hillclimb.gaussian_sigma = 0.5;
   const std::string yaml = ToYaml(c);
-  EXPECT_NE(yaml.find("version: 2\n"), std::string::npos);
+  EXPECT_NE(yaml.find("version: 3\n"), std::string::npos);
   EXPECT_NE(yaml.find("  mutation: gaussian "), std::string::npos) << yaml;
   const EvolveConfig back = ParseEvolveConfig(yaml, "c.yaml");
   EXPECT_EQ(back.hillclimb.mutation, Mutation::kGaussian);
@@ -108,9 +108,19 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
   EXPECT_EQ(ToYaml(back), yaml);
 }
 
-// The default config as version 1 wrote it: no mutation fields in hillclimb.
-std::string Version1(const EvolveConfig& c) {
+// The config as version 2 wrote it: no engine.
+std::string Version2(const EvolveConfig& c) {
   std::string yaml = ToYaml(c);
+  yaml.replace(yaml.find("version: 3"), 10, "version: 2");
+  const size_t at = yaml.find("\nengine:") + 1;
+  yaml.erase(at, yaml.find('\n', at) + 1 - at);
+  return yaml;
+}
+
+// The default config as version 1 wrote it: no engine, no mutation fields in
+// hillclimb.
+std::string Version1(const EvolveConfig& c) {
+  std::string yaml = Version2(c);
   yaml.replace(yaml.find("version: 2"), 10, "version: 1");
   for (const char* key : {"  mutation_rate:", "  mutation:", "  gaussian_sigma:"}) {
     const size_t hc = yaml.find("\nhillclimb:\n");
@@ -148,10 +158,49 @@ TEST(EvolveConfigYaml, AVersion1HillClimberMutatesWithTheGaSettings) {
             std::string::npos);
   // a version this program does not read
   EXPECT_NE(InputErrorOf([] {
-              ParseEvolveConfig("format: tetrabot-evolve\nversion: 3\nextends: default\n",
+              ParseEvolveConfig("format: tetrabot-evolve\nversion: 4\nextends: default\n",
                                 "v.yaml");
             }).find("field 'version'"),
             std::string::npos);
+}
+
+TEST(EvolveConfigYaml, TheEngineIsAFieldAndVersion2FilesAreOdes) {
+  EvolveConfig c;
+  EXPECT_EQ(c.engine, sim::EngineKind::kOde);  // the paper's engine by default
+  const std::string yaml = ToYaml(c);
+  EXPECT_NE(yaml.find("\nengine: ode "), std::string::npos) << yaml;
+  // a complete version-2 file (no engine) reads as ODE's
+  EXPECT_EQ(ParseEvolveConfig(Version2(c), "v2.yaml").engine, sim::EngineKind::kOde);
+  // version 2 has no such field
+  EXPECT_NE(InputErrorOf([] {
+              ParseEvolveConfig("format: tetrabot-evolve\nversion: 2\nextends: default\n"
+                                "engine: ode\n",
+                                "v2.yaml");
+            }).find("v2.yaml:4: unknown field 'engine' (new in version 3"),
+            std::string::npos);
+  // an unknown engine is refused naming the field and the engines
+  const std::string bad = InputErrorOf([] {
+    ParseEvolveConfig("format: tetrabot-evolve\nversion: 3\nextends: default\nengine: bullet\n",
+                      "e.yaml");
+  });
+  EXPECT_NE(bad.find("e.yaml"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("'engine'"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("ode, mujoco"), std::string::npos) << bad;
+  if (sim::EngineBuilt(sim::EngineKind::kMujoco)) {
+    EXPECT_EQ(ParseEvolveConfig("format: tetrabot-evolve\nversion: 3\nextends: default\n"
+                                "engine: mujoco\n",
+                                "e.yaml")
+                  .engine,
+              sim::EngineKind::kMujoco);
+  } else {
+    // a build without MuJoCo says how to get it
+    EXPECT_NE(InputErrorOf([] {
+                ParseEvolveConfig("format: tetrabot-evolve\nversion: 3\nextends: default\n"
+                                  "engine: mujoco\n",
+                                  "e.yaml");
+              }).find("libmujoco-dev"),
+              std::string::npos);
+  }
 }
 
 }  // namespace

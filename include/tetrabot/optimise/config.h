@@ -10,6 +10,7 @@
 #include <string>
 
 #include "tetrabot/model/paper.h"
+#include "tetrabot/sim/episode.h"
 
 #include "tetrabot/common/names.h"
 
@@ -77,6 +78,7 @@ struct StopConfig {
 
 struct EvolveConfig {
   Algorithm algorithm = Algorithm::kGa;                  // the optimiser that runs
+  sim::EngineKind engine = sim::EngineKind::kOde;        // the physics engine of every episode
   int sines_per_motor = paper::kPrototypeSinesPerMotor;  // n of equation (5)
   long long seed = 1;                                    // of the run's random generator
   double duration = paper::kEpisodeDurationS;            // s, episode length (paper II.C)
@@ -91,15 +93,21 @@ struct EvolveConfig {
 inline constexpr const char* kEvolveFormat = "tetrabot-evolve";
 // 2: the hillclimb section has its own mutation, mutation_rate and
 // gaussian_sigma. Version 1 files are still read (see HillClimbConfig).
-inline constexpr int kEvolveFormatVersion = 2;
+// 3: the engine. Version 1 and 2 files are still read, as ODE's (the only
+// engine there was).
+inline constexpr int kEvolveFormatVersion = 3;
+
+// The episode every genome of a run of `c` is scored in.
+sim::EpisodeSettings EpisodeSettingsOf(const EvolveConfig& c);
 
 // Checks every field of every section against its range, then the rules
 // between fields of `c.algorithm` (for the GA: survivors <= population <=
 // 2 * survivors, survivors even, cache_capacity 0 or >= population); another
-// algorithm's section is only range-checked. Throws io::InputError naming
+// algorithm's section is only range-checked. An engine this build lacks is
+// refused with how to get it. Throws io::InputError naming
 // `source` and the field, e.g. "evolve.yaml: field 'ga.survivors': ...".
 void Validate(const EvolveConfig& c, const std::string& source);
-// Reads a config of version 1 or 2 and validates it. Throws io::InputError
+// Reads a config of version 1, 2 or 3 and validates it. Throws io::InputError
 // naming `source`, the line and the field: malformed YAML, a wrong format or
 // version, an unknown or missing field, a value out of range.
 EvolveConfig ParseEvolveConfig(const std::string& yaml_text, const std::string& source);

@@ -54,8 +54,9 @@ class ThreadEvaluator final : public Evaluator {
 // std::invalid_argument for threads < 0).
 std::unique_ptr<Evaluator> MakeEvaluator(int threads);
 
-// Remembers the fitness of recently used genomes, keyed on their exact bits,
-// so survivors and repeated children are not simulated again. Bounded, least
+// Remembers the fitness of recently used genomes, keyed on the engine and the
+// genome's exact bits, so survivors and repeated children are not simulated
+// again, and a fitness of one engine never answers for another. Bounded, least
 // recently used first out (long-lived elites stay). Deterministic, and part of
 // a run's checkpoint, so a resumed run counts the same hits.
 class FitnessCache {
@@ -64,12 +65,13 @@ class FitnessCache {
   explicit FitnessCache(int capacity) : capacity_(capacity) {}
   // the cached evaluation, marked as just used; nullptr if absent (the
   // pointer is valid until the next Insert)
-  const Evaluation* Find(const Genome& g);
-  void Insert(const Genome& g, const Evaluation& e);
+  const Evaluation* Find(sim::EngineKind engine, const Genome& g);
+  void Insert(sim::EngineKind engine, const Genome& g, const Evaluation& e);
   int size() const { return static_cast<int>(entries_.size()); }
   int capacity() const { return capacity_; }
-  // entries least recently used first; inserting them in order restores the cache
-  std::vector<std::pair<Genome, Evaluation>> Entries() const;
+  // the entries of `engine`, least recently used first; inserting them in
+  // order restores a cache of that engine only
+  std::vector<std::pair<Genome, Evaluation>> Entries(sim::EngineKind engine) const;
 
  private:
   using Entry = std::pair<std::string, Evaluation>;

@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "tetrabot/optimise/config.h"
 #include "tetrabot/optimise/evaluator.h"
 
 namespace tetrabot::optimise {
@@ -33,7 +34,7 @@ class MpiSession {
 };
 
 // Rank 0's evaluator. Start() sends the job (robot spec YAML, sines per
-// motor, episode duration) to the workers; the destructor tells them to stop
+// motor, episode duration and engine) to the workers; the destructor tells them to stop
 // (or, if no job was ever sent, that there is none). Evaluate must follow
 // Start; with a single rank it evaluates locally on `threads_per_rank`
 // threads (0: every core) and throws what that evaluator throws.
@@ -41,7 +42,7 @@ class MpiEvaluator final : public Evaluator {
  public:
   MpiEvaluator(const MpiSession& session, int threads_per_rank);
   ~MpiEvaluator() override;
-  void Start(const std::string& robot_yaml, int sines_per_motor, double duration);
+  void Start(const std::string& robot_yaml, const EvolveConfig& config);
   std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes) override;
   int workers() const override;
 

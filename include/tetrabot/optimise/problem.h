@@ -1,6 +1,7 @@
 // The optimisation problem (pagmo's "problem"): fitness of a genome = the
 // horizontal distance (m) the frame's centre travels in one episode from rest
-// (paper II.C). A pure function of (model, genome, episode settings).
+// (paper II.C). A pure function of (model, genome, episode settings), the
+// engine included.
 #pragma once
 
 #include <functional>
@@ -28,12 +29,17 @@ using FitnessFn = std::function<Evaluation(const Genome&)>;
 
 class Problem {
  public:
-  // Fitness = distance in one episode of `duration` s of the robot `model`
-  // driven by the sine-sum controller of the genome.
-  Problem(std::shared_ptr<const model::Model> model, int sines_per_motor, double duration);
+  // Fitness = distance in one episode (`settings`: engine, duration, ...) of
+  // the robot `model` driven by the sine-sum controller of the genome. The
+  // robot is settled once, here (sim::Start), and every episode starts from a
+  // copy of that state. Throws what sim::Start throws (std::invalid_argument,
+  // sim::EngineUnavailable).
+  Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
+          const sim::EpisodeSettings& settings);
   // Any fitness over the genome layout of `sines_per_motor` sines (tests,
-  // analyses), with the bounds of `genome`.
-  Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness);
+  // analyses), with the bounds of `genome`; its engine is `engine`.
+  Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness,
+          sim::EngineKind engine = sim::EngineKind::kOde);
 
   // Thread-safe: the model is shared read-only, every episode has its own
   // state. An episode that blows up is an unhealthy Evaluation (fitness
@@ -45,12 +51,15 @@ class Problem {
   // genes of a genome: L = 4 * motors * sines_per_motor (control/genome layout)
   int dimension() const { return control::GenomeLength(sines_); }
   const control::GenomeBounds& bounds() const { return bounds_; }
+  // the engine whose fitness this is (a cache never mixes two)
+  sim::EngineKind engine() const { return engine_; }
   control::Controller ControllerOf(const Genome& genome) const;
 
  private:
   int sines_;
   control::GenomeBounds bounds_;
   FitnessFn fitness_;
+  sim::EngineKind engine_ = sim::EngineKind::kOde;
 };
 
 }  // namespace tetrabot::optimise

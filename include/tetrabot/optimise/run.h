@@ -44,6 +44,7 @@ struct RunResult {
   // why it stopped; kInterrupted: asked to stop, and it resumes where it
   // stopped; any other: finished (a cap can be raised on resume)
   StopReason reason = StopReason::kInterrupted;
+  sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode of the run
   int generations = 0;      // generations (GA) or steps (hill climber) done
   EvaluationCounts counts;  // of the whole run, resumes included
   Individual best;          // the fittest so far (fitness in m)
@@ -75,6 +76,7 @@ struct ResumeOverrides {
   bool config_given = false;  // a config given (refused: the run's is its config.yaml)
   std::optional<int> sines_per_motor;
   std::optional<Algorithm> algorithm;
+  std::optional<sim::EngineKind> engine;
   std::optional<long long> seed;
   std::optional<int> max_generations;  // generations (GA) or steps; 0 = no cap
   std::optional<long> eval_budget;     // simulations; 0 = none

@@ -104,6 +104,12 @@ bool EngineBuilt(EngineKind kind);
 // What to do to get `kind` when it is not built: one sentence.
 std::string EngineHint(EngineKind kind);
 
+// The engine named `name`, built in: throws io::InputError "<where>: 'x' is
+// not allowed, allowed ode, mujoco" for an unknown name, and one that says
+// how to get it for an engine this build lacks. `where` names what gave it
+// (e.g. "--engine").
+EngineKind ParseEngine(const std::string& name, const std::string& where);
+
 // The engine `kind` for `model` and `scene`; `model` must outlive it. Throws
 // EngineUnavailable when this build lacks `kind`; otherwise nothing (the
 // model is assumed valid: Compile checked it).

@@ -1,7 +1,9 @@
 // The ODE engine: the only code that includes <ode/ode.h>.
 #include <ode/ode.h>
 
+#include <algorithm>
 #include <array>
+#include <vector>
 #include <cstdarg>
 #include <cstring>
 #include <mutex>
@@ -151,6 +153,7 @@ class OdeWorld final : public World {
     dBodySetMass(frame_, &m);
     for (const model::Vec3& v : model.vertices) {
       dGeomID g = dCreateSphere(space_.get(), spec.frame.vertex_radius);
+      geoms_.push_back(g);
       AttachAt(g, frame_, v, nullptr, kFrame, kGround | kSphere);
     }
     for (const auto& e : model.edges) {
@@ -158,6 +161,7 @@ class OdeWorld final : public World {
       const model::Vec3 mid = 0.5 * (p + q);
       const model::Vec3 axis = (q - p).normalized();
       dGeomID g = dCreateCylinder(space_.get(), spec.frame.tube_radius, (q - p).norm());
+      geoms_.push_back(g);
       dMatrix3 r;
       dRFromZAxis(r, axis.x(), axis.y(), axis.z());  // a cylinder's axis is its z
       AttachAt(g, frame_, mid, r, kFrame, kGround | kSphere);
@@ -178,9 +182,11 @@ class OdeWorld final : public World {
     dGeomID sg = dCreateSphere(space_.get(), spec.sphere.radius);
     AttachAt(sg, sphere_, model::Vec3::Zero(), nullptr, kSphere, kGround | kFrame);
     sphere_geom_ = sg;
+    geoms_.push_back(sg);
 
     if (scene.ground) {
       ground_ = dCreatePlane(space_.get(), 0, 0, 1, 0);
+      geoms_.push_back(ground_);
       dGeomSetCategoryBits(ground_, kGround);
       dGeomSetCollideBits(ground_, kFrame | kSphere);
     }
@@ -210,10 +216,13 @@ class OdeWorld final : public World {
   // body's own storage, which dBodyGetQuaternion and dBodyGetRotation point
   // to. The setters have marked the geoms moved: they recompute their poses
   // from these bits at the next collision, as the original's do after a
-  // step. The fixed joint is set again at the pose it was set at. Nothing
-  // else of an ODE world carries over a step: forces are cleared and contact
-  // joints emptied after each (a test steps a copy and its original side by
-  // side).
+  // step. The fixed joint is set again at the pose it was set at. A moved
+  // geom goes to the front of its space's list, and the list's order is the
+  // order of the collision pairs, so of the contact joints, which the step's
+  // solver sums in order: the copy's list is put in the original's order.
+  // Nothing else of an ODE world carries over a step: forces are cleared and
+  // contact joints emptied after each (a test steps a copy and its original
+  // side by side).
   std::unique_ptr<World> Clone() const override {
     auto copy = std::make_unique<OdeWorld>(engine_);
     if (fixed_ != nullptr) {
@@ -226,6 +235,16 @@ class OdeWorld final : public World {
                   sizeof(dQuaternion));
       std::memcpy(const_cast<dReal*>(dBodyGetRotation(to)), dBodyGetRotation(from),
                   sizeof(dMatrix3));
+    }
+    // dSpaceAdd puts a geom at the front: adding the original's last first
+    // leaves the copy's list in the original's order
+    const int n = dSpaceGetNumGeoms(space_.get());
+    for (int i = n - 1; i >= 0; --i) {
+      const dGeomID g = dSpaceGetGeom(space_.get(), i);
+      const auto at = std::find(geoms_.begin(), geoms_.end(), g) - geoms_.begin();
+      const dGeomID twin = copy->geoms_[static_cast<std::size_t>(at)];
+      dSpaceRemove(copy->space_.get(), twin);
+      dSpaceAdd(copy->space_.get(), twin);
     }
     copy->warnings_ = warnings_;
     return copy;
@@ -327,6 +346,7 @@ class OdeWorld final : public World {
   dBodyID sphere_ = nullptr;
   dGeomID sphere_geom_ = nullptr;
   dGeomID ground_ = nullptr;
+  std::vector<dGeomID> geoms_;  // every geom, in the order made
   dJointID fixed_ = nullptr;
   BodyState fixed_at_;  // the frame's state when the fixed joint was last set
   dSurfaceParameters surface_{};

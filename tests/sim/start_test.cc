@@ -1,0 +1,142 @@
+// Settle once: an episode started from the shared settled state (sim::Start,
+// its world cloned) is bit-identical to one that settles itself, in every
+// engine this build has, for the evaluator's settings and for the scene
+// variations the analyses use; and a Start is shared safely by threads.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <thread>
+
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/formats/trajectory.h"
+#include "tetrabot/optimise/rng.h"
+#include "tetrabot/sim/episode.h"
+
+namespace tetrabot::sim {
+namespace {
+
+std::vector<EngineKind> BuiltEngines() {
+  std::vector<EngineKind> out;
+  for (std::size_t i = 0; i < kEngineNames.size(); ++i) {
+    if (EngineBuilt(static_cast<EngineKind>(i))) out.push_back(static_cast<EngineKind>(i));
+  }
+  return out;
+}
+
+// every number of a result and its trajectory, as exact bits
+std::string Fingerprint(const EpisodeResult& r, const std::vector<Sample>& traj) {
+  std::string out = std::string(ToString(r.status)) + r.reason;
+  const auto add = [&](double x) { out += std::to_string(std::bit_cast<std::uint64_t>(x)) + ","; };
+  for (double x : {r.failed_at_s, r.dt_s, r.duration_s, r.distance_m, r.speed_m_per_min,
+                   r.heading_deg, r.yaw_deg, r.max_hop_m, r.frame_contact_fraction,
+                   r.airborne_fraction, r.sphere_ground_fraction, r.sphere_frame_fraction}) {
+    add(x);
+  }
+  out += std::to_string(r.steps) + "," + std::to_string(r.solver_warnings) + ",";
+  for (const BodyState* b : {&r.frame_final, &r.sphere_final}) {
+    for (int i = 0; i < 3; ++i) {
+      add(b->position[i]);
+      add(b->linear_velocity[i]);
+      add(b->angular_velocity[i]);
+    }
+    add(b->orientation.w());
+    add(b->orientation.x());
+    add(b->orientation.y());
+    add(b->orientation.z());
+  }
+  return out + formats::TrajectoryCsv(traj);
+}
+
+std::string SelfSettled(const model::Model& m, const control::Controller& c,
+                        const EpisodeSettings& s) {
+  std::vector<Sample> traj;
+  const EpisodeResult r = RunEpisode(m, c, s, &traj);
+  return Fingerprint(r, traj);
+}
+
+std::string FromStart(const Start& start, const control::Controller& c) {
+  std::vector<Sample> traj;
+  const EpisodeResult r = RunEpisode(start, c, &traj);
+  return Fingerprint(r, traj);
+}
+
+control::Controller RandomController(const model::Model& m, int n, std::uint64_t seed) {
+  const control::GenomeBounds b = control::Bounds(m.spec.genome, n);
+  optimise::Rng rng(seed);
+  control::Controller c{n, std::vector<double>(b.lower.size())};
+  for (std::size_t i = 0; i < c.genome.size(); ++i) c.genome[i] = rng.Uniform(b.lower[i], b.upper[i]);
+  return c;
+}
+
+class StartTest : public ::testing::TestWithParam<EngineKind> {};
+
+TEST_P(StartTest, EpisodesFromTheSharedSettledStateAreBitIdenticalToSelfSettledOnes) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  EpisodeSettings s;
+  s.engine = GetParam();
+  s.record_stride = 7;
+  const Start start(m, s);
+  std::vector<control::Controller> controllers{control::ResolveController("demo")};
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) controllers.push_back(RandomController(m, 2, seed));
+  int moved = 0;
+  for (const control::Controller& c : controllers) {
+    const std::string self = SelfSettled(m, c, s);
+    EXPECT_EQ(FromStart(start, c), self);
+    // twice from one start: the start is not changed by an episode
+    EXPECT_EQ(FromStart(start, c), self);
+    std::vector<Sample> traj;
+    moved += RunEpisode(start, c, &traj).distance_m > 1e-4;
+  }
+  // gaits that move (random genomes by 0.5-1 mm, the demo by about 0.7 m)
+  EXPECT_EQ(moved, static_cast<int>(controllers.size()));
+  EXPECT_GT(RunEpisode(start, controllers[0]).distance_m, 0.1);
+  // the comparison can fail: another controller gives another fingerprint
+  EXPECT_NE(FromStart(start, controllers[1]), SelfSettled(m, controllers[2], s));
+}
+
+TEST_P(StartTest, SceneVariationsToo) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const control::Controller demo = control::ResolveController("demo");
+  std::vector<EpisodeSettings> variants(5);
+  for (EpisodeSettings& s : variants) {
+    s.engine = GetParam();
+    s.duration = 2.0;
+    s.record_stride = 3;
+  }
+  variants[0].frame_fixed = true;
+  variants[1].dt = 0.0005;
+  variants[2].sphere_offset = Vec3(0.004, -0.002, 0.003);
+  variants[2].sphere_velocity = Vec3(0.01, 0.02, 0);
+  variants[3].ground = false;
+  variants[3].gravity = false;
+  variants[4].settle = false;
+  for (const EpisodeSettings& s : variants) {
+    const Start start(m, s);
+    EXPECT_EQ(FromStart(start, demo), SelfSettled(m, demo, s));
+  }
+}
+
+TEST_P(StartTest, ThreadsShareOneStart) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  EpisodeSettings s;
+  s.engine = GetParam();
+  s.duration = 3.0;
+  const Start start(m, s);
+  std::vector<control::Controller> cs;
+  for (std::uint64_t seed = 11; seed <= 14; ++seed) cs.push_back(RandomController(m, 2, seed));
+  std::vector<std::string> serial;
+  for (const auto& c : cs) serial.push_back(SelfSettled(m, c, s));
+  std::vector<std::string> par(cs.size());
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    threads.emplace_back([&, i] { par[i] = FromStart(start, cs[i]); });
+  }
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < cs.size(); ++i) EXPECT_EQ(par[i], serial[i]) << i;
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, StartTest, ::testing::ValuesIn(BuiltEngines()),
+                         [](const auto& info) { return std::string(ToString(info.param)); });
+
+}  // namespace
+}  // namespace tetrabot::sim
