@@ -36,6 +36,7 @@ int Modes(const Common& c, double duration) {
   CheckOut(c.out);
   analysis::ModesOptions o;
   o.duration = duration;
+  o.engine = EngineOf(c);
   analysis::CheckModesOptions(o);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   const analysis::ModesResult r = analysis::AnalyzeModes(m, o);
@@ -43,6 +44,7 @@ int Modes(const Common& c, double duration) {
   if (c.json) {
     ordered_json j;
     j["robot"] = c.robot;
+    j["engine"] = c.engine;
     j["paper_eq4_hz"] = {{"sphere", r.eq4_sphere_hz}, {"frame", r.eq4_frame_hz}};
     auto modes = [](const std::vector<analysis::Mode>& v) {
       ordered_json a = ordered_json::array();
@@ -87,9 +89,9 @@ int Modes(const Common& c, double duration) {
       std::printf("      %7.3f Hz  %s\n", x.frequency_hz, x.description.c_str());
     }
     std::printf(
-        "\n(3) measured in the ODE simulation: %.0f s free vibration, peak of the "
+        "\n(3) measured in the %s simulation: %.0f s free vibration, peak of the "
         "spectrum\n",
-        duration);
+        c.engine.c_str(), duration);
     for (const auto& x : r.measured) {
       std::printf("      %-14s %-52s %7.3f Hz", x.scene.c_str(), x.excitation.c_str(),
                   x.frequency_hz);
@@ -158,12 +160,14 @@ std::string PermText(const control::Permutation& p) {
 int Directions(const Common& c, const std::string& controller_arg, double duration, bool all) {
   CheckOut(c.out);
   analysis::CheckDirectionsDuration(duration);
+  const sim::EngineKind engine = EngineOf(c);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   const control::Controller ctrl = control::ResolveController(controller_arg);
-  const analysis::DirectionsResult r = analysis::AnalyzeDirections(m, ctrl, duration, all);
+  const analysis::DirectionsResult r = analysis::AnalyzeDirections(m, ctrl, duration, all, engine);
   if (c.json) {
     ordered_json j;
     j["controller"] = controller_arg;
+    j["engine"] = c.engine;
     j["duration_s"] = duration;
     ordered_json runs = ordered_json::array();
     for (const auto& x : r.runs) {

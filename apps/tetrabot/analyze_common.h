@@ -9,17 +9,21 @@
 #include "commands.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
+#include "tetrabot/sim/engine.h"
 
 namespace tetrabot::cli {
 
 struct Common {
   std::string robot = "default";
+  std::string engine = sim::ToString(sim::EngineKind::kOde);
   bool json = false;
   std::string out;
 };
 
 inline void AddCommon(CLI::App* sub, Common& c) {
   sub->add_option("--robot", c.robot, "robot spec file or built-in name")->capture_default_str();
+  sub->add_option("--engine", c.engine, "physics engine: ode (the paper's) or mujoco")
+      ->capture_default_str();
   sub->add_flag("--json", c.json, "print the result as JSON");
   sub->add_option("--out", c.out, "write the figure (SVG) and data (CSV) into this directory");
 }
@@ -31,6 +35,9 @@ inline void WriteOut(const std::string& dir, const std::string& name, const std:
   if (ec) throw io::InputError(dir + ": --out: cannot create: " + ec.message());
   io::WriteFileAtomically(std::filesystem::path(dir) / name, text);
 }
+
+// the engine --engine names (io::InputError for one unknown or not built)
+inline sim::EngineKind EngineOf(const Common& c) { return sim::ParseEngine(c.engine, "--engine"); }
 
 inline void CheckOut(const std::string& dir) {
   std::error_code ec;

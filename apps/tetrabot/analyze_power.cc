@@ -46,6 +46,7 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
   CheckOut(c.out);
   analysis::PowerOptions o;
   o.duration = duration;
+  o.engine = EngineOf(c);
   analysis::CheckPowerOptions(o);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   std::vector<analysis::PowerInput> inputs;
@@ -63,6 +64,7 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
   if (c.json) {
     ordered_json j;
     j["robot"] = c.robot;
+    j["engine"] = c.engine;
     j["duration_s"] = duration;
     j["model"] = {{"standing_power_w", p.standing_power},
                   {"supply_voltage_v", p.supply_voltage},

@@ -113,6 +113,7 @@ int Resonance(const ResonanceArgs& a) {
   o.sweep.amplitude = a.sweep_amplitude;
   o.sweep.offset = a.sweep_offset;
   o.sweep.threads = a.threads;
+  o.drive.engine = o.sweep.engine = EngineOf(c);
   analysis::CheckResonanceOptions(o);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   const control::Controller ctrl = control::ResolveController(a.controller);
@@ -128,6 +129,7 @@ int Resonance(const ResonanceArgs& a) {
     ordered_json j;
     j["controller"] = a.controller;
     j["robot"] = c.robot;
+    j["engine"] = c.engine;
     j["paper"] = kPaper;
     ordered_json jn = ordered_json::array();
     for (size_t i = 0; i < nat.size(); ++i) {

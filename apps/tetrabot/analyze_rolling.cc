@@ -28,13 +28,15 @@ int Rolling(const RollingArgs& a) {
   o.directions = a.directions;
   o.dt = a.dt;
   analysis::CheckRollingOptions(o);
+  const sim::EngineKind engine = EngineOf(c);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
   const analysis::RollingResult r = analysis::AnalyzeRolling(m, o);
-  const std::vector<analysis::RollingCheckAt> ode = analysis::CheckThresholdsInOde(m, r);
+  const std::vector<analysis::RollingCheckAt> ode = analysis::CheckThresholdsSimulated(m, r, engine);
 
   if (c.json) {
     nlohmann::ordered_json j;
     j["robot"] = c.robot;
+    j["engine"] = c.engine;
     j["tip_angle_deg"] = r.tip_angle_deg;
     j["min_threshold_m_per_s"] = io::detail::ToJsonValue(r.min_threshold);
     j["min_direction_deg"] = r.min_psi_deg;
@@ -88,7 +90,8 @@ int Rolling(const RollingArgs& a) {
     std::printf(
         "    friction coefficient needed             %.1f (the paper's contact: mu = %.1f)\n\n",
         r.edge.max_friction, m.spec.contact.mu);
-    std::printf("  the full ODE simulation, the sphere launched at that speed from rest:\n");
+    std::printf("  the full %s simulation, the sphere launched at that speed from rest:\n",
+                c.engine.c_str());
     std::printf("    direction    speed      mu    outcome   max tilt   airborne   edge slides\n");
     for (const analysis::RollingCheckAt& x : ode) {
       const analysis::RollingCheck& k = x.check;

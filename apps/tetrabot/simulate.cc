@@ -22,6 +22,7 @@ namespace {
 struct SimulateOptions {
   std::string robot = "default";
   std::string controller;
+  std::string engine = sim::ToString(sim::EngineKind::kOde);
   double duration = paper::kEpisodeDurationS;  // s
   std::optional<double> dt;                    // the spec's when not given
   std::string trajectory;
@@ -78,9 +79,11 @@ int Run(const SimulateOptions& o) {
     }
     CheckWritable(o.replay);
   }
+  const sim::EngineKind engine = sim::ParseEngine(o.engine, "--engine");
   const model::Model model = model::Compile(spec, o.robot);
 
   sim::EpisodeSettings settings;
+  settings.engine = engine;
   settings.duration = o.duration;
   settings.dt = o.dt;
   // a replay picks its frames from every step; the CSV takes every stride-th of them
@@ -95,6 +98,7 @@ int Run(const SimulateOptions& o) {
     ro.fps = o.replay_fps;
     ro.robot = o.robot;
     ro.controller = o.controller;
+    ro.engine = engine;
     ro.title = o.controller + " on " + o.robot;
     if (controller.permutation != control::kIdentityPermutation) {
       ro.title += ", motors " + PermutationText(controller.permutation);
@@ -116,6 +120,7 @@ int Run(const SimulateOptions& o) {
     io::Json j;
     j["robot"] = o.robot;
     j["controller"] = o.controller;
+    j["engine"] = o.engine;
     j["permutation"] = controller.permutation;
     j["sines_per_motor"] = controller.sines_per_motor;
     j.update(io::Write(r, records::EpisodeFields()));
@@ -129,8 +134,8 @@ int Run(const SimulateOptions& o) {
     std::printf("robot       %s (%s)\n", o.robot.c_str(), spec.name.c_str());
     std::printf("controller  %s, %d sines per motor, permutation %s\n", o.controller.c_str(),
                 controller.sines_per_motor, PermutationText(controller.permutation).c_str());
-    std::printf("episode     %.3f s from rest, dt = %.3g ms, %d steps\n", r.duration_s,
-                r.dt_s * 1e3, r.steps);
+    std::printf("episode     %.3f s from rest, dt = %.3g ms, %d steps, engine %s\n", r.duration_s,
+                r.dt_s * 1e3, r.steps, o.engine.c_str());
     if (r.healthy()) {
       std::printf("status      healthy\n");
       std::printf("distance    %.2f cm\n", r.distance_m * 100.0);
@@ -143,8 +148,8 @@ int Run(const SimulateOptions& o) {
           100 * r.sphere_ground_fraction);
       std::printf("max hop     %.2f cm\n", r.max_hop_m * 100.0);
       if (r.solver_warnings > 0) {
-        std::printf("solver      %ld recoverable ODE warnings (e.g. LCP internal error)\n",
-                    r.solver_warnings);
+        std::printf("solver      %ld recoverable %s warnings (e.g. ODE's LCP internal error)\n",
+                    r.solver_warnings, o.engine.c_str());
       }
     } else {
       std::printf("status      UNHEALTHY (%s): %s\n", sim::ToString(r.status), r.reason.c_str());
@@ -176,6 +181,8 @@ void AddSimulate(CLI::App& app, Action& action) {
   sub->add_option("--duration", opts->duration, "simulated time after t = 0, s")
       ->capture_default_str();
   sub->add_option("--dt", opts->dt, "time step, s (default: the spec's simulation.dt)");
+  sub->add_option("--engine", opts->engine, "physics engine: ode (the paper's) or mujoco")
+      ->capture_default_str();
   sub->add_option("--trajectory", opts->trajectory, "write the trajectory as CSV to this file");
   sub->add_option("--trajectory-stride", opts->stride, "record every N-th step")
       ->capture_default_str();

@@ -22,7 +22,7 @@ void CheckDirectionsDuration(double duration) {
 }
 
 DirectionsResult AnalyzeDirections(const model::Model& model, const control::Controller& c,
-                                   double duration, bool all) {
+                                   double duration, bool all, sim::EngineKind engine) {
   std::vector<control::Permutation> perms{{0, 1, 2, 3}, {0, 2, 3, 1}, {0, 3, 1, 2}};
   if (all) {
     control::Permutation p{0, 1, 2, 3};
@@ -32,6 +32,7 @@ DirectionsResult AnalyzeDirections(const model::Model& model, const control::Con
   }
   DirectionsResult r;
   sim::EpisodeSettings s;
+  s.engine = engine;
   s.duration = duration;
   s.record_stride = 50;
   for (const control::Permutation& p : perms) {

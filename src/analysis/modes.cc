@@ -119,6 +119,7 @@ MeasuredMode Measure(const model::Model& m, const ModesOptions& o, bool frame_fi
                      const sim::EpisodeSettings& base, const char* excitation,
                      double (*signal)(const sim::Sample&)) {
   sim::EpisodeSettings s = base;
+  s.engine = o.engine;
   s.frame_fixed = frame_fixed;
   s.duration = o.duration;
   s.record_stride = 1;

@@ -44,6 +44,7 @@ PowerResult AnalyzePower(const model::Model& model, const control::Controller& c
                          const PowerOptions& options) {
   const model::PowerSpec& spec = model.spec.power;
   sim::EpisodeSettings s;
+  s.engine = options.engine;
   s.duration = options.duration;
   s.record_stride = 1;  // every step: 1 kHz at the default 1 ms, as the paper sampled
   std::vector<sim::Sample> traj;

@@ -62,6 +62,7 @@ std::array<std::vector<double>, 3> SphereSignals(const std::vector<sim::Sample>&
 
 SweepPoint RunSweepPoint(const model::Model& m, const SweepOptions& o, double f) {
   sim::EpisodeSettings s;
+  s.engine = o.engine;
   s.duration = o.duration;
   s.record_stride = RecordStride(m.spec.simulation.dt);
   std::vector<sim::Sample> traj;
@@ -156,9 +157,11 @@ NaturalKind KindOf(const Mode& mode) {
   return NaturalKind::kOther;
 }
 
-std::vector<NaturalFrequency> NaturalFrequencies(const model::Model& m, bool simulate) {
+std::vector<NaturalFrequency> NaturalFrequencies(const model::Model& m, bool simulate,
+                                                 sim::EngineKind engine) {
   ModesOptions o;
   o.simulate = simulate;
+  o.engine = engine;
   const ModesResult r = AnalyzeModes(m, o);
   std::vector<NaturalFrequency> out;
   for (size_t k = 0; k < r.fixed_frame.size(); ++k) {
@@ -264,6 +267,7 @@ DriveResult AnalyzeDrive(const model::Model& m, const control::Controller& c,
     throw std::invalid_argument("AnalyzeDrive: the duration must exceed the transient by 1 s");
   }
   sim::EpisodeSettings s;
+  s.engine = o.engine;
   s.duration = o.duration;
   s.frame_fixed = o.frame_fixed;
   s.record_stride = RecordStride(m.spec.simulation.dt);
@@ -467,7 +471,7 @@ void CheckSweepDrive(const model::Model& m, const ResonanceOptions& o) {
 ResonanceResult AnalyzeResonance(const model::Model& m, const control::Controller& c,
                                  const ResonanceOptions& o) {
   ResonanceResult r;
-  r.natural = NaturalFrequencies(m, o.ground_mode);
+  r.natural = NaturalFrequencies(m, o.ground_mode, o.drive.engine);
   r.drive = AnalyzeDrive(m, c, o.drive);
   if (o.run_sweep) r.sweep = SweepFrequency(m, o.sweep);
   return r;

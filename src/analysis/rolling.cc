@@ -201,11 +201,13 @@ RollingResult AnalyzeRolling(const model::Model& m, const RollingOptions& o) {
   return r;
 }
 
-RollingCheck CheckRollingInOde(const model::Model& base, double speed, double psi, double mu) {
+RollingCheck CheckRollingSimulated(const model::Model& base, double speed, double psi, double mu,
+                                   sim::EngineKind engine) {
   model::RobotSpec spec = base.spec;
   spec.contact.mu = spec.contact.mu2 = mu;
   const model::Model m = model::Compile(spec);
   sim::EpisodeSettings s;
+  s.engine = engine;
   s.duration = 1.5;
   s.record_stride = 5;
   s.sphere_velocity = model::Vec3(-speed * std::cos(psi), 0.0, speed * std::sin(psi));
@@ -246,7 +248,8 @@ RollingCheck CheckRollingInOde(const model::Model& base, double speed, double ps
   return c;
 }
 
-std::vector<RollingCheckAt> CheckThresholdsInOde(const model::Model& m, const RollingResult& r) {
+std::vector<RollingCheckAt> CheckThresholdsSimulated(const model::Model& m, const RollingResult& r,
+                                                     sim::EngineKind engine) {
   // the direction nearest the horizontal push (psi 0)
   size_t horizontal = 0;
   for (size_t i = 0; i < r.psi_deg.size(); ++i) {
@@ -258,7 +261,7 @@ std::vector<RollingCheckAt> CheckThresholdsInOde(const model::Model& m, const Ro
                                std::pair{r.psi_deg[horizontal], r.threshold[horizontal]}}) {
     if (!std::isfinite(v)) continue;
     for (double mu : {m.spec.contact.mu, kHoldingMu}) {
-      out.push_back({psi, CheckRollingInOde(m, v, psi * kDegToRad, mu)});
+      out.push_back({psi, CheckRollingSimulated(m, v, psi * kDegToRad, mu, engine)});
     }
   }
   return out;

@@ -197,6 +197,7 @@ Replay MakeReplay(const model::Model& model, const std::vector<Sample>& samples,
   r.title = options.title;
   r.robot = options.robot;
   r.controller = options.controller;
+  r.engine = options.engine;
   r.fps = options.fps;
   r.dt_s = result.dt_s;
   r.duration_s = result.duration_s;
@@ -259,6 +260,9 @@ std::string ToJson(const Replay& r) {
   out += ',';
   AppendKey(out, "controller");
   AppendString(out, r.controller);
+  out += ',';
+  AppendKey(out, "engine");
+  AppendString(out, sim::ToString(r.engine));
   out += ',';
   AppendNumberField(out, "fps", r.fps);
   AppendNumberField(out, "dt", r.dt_s);
@@ -384,6 +388,12 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
   r.title = rd.Text(j, "title", "title");
   r.robot = rd.Text(j, "robot", "robot");
   r.controller = rd.Text(j, "controller", "controller");
+  if (r.version[1] >= 1) {
+    const std::string engine = rd.Text(j, "engine", "engine");
+    const auto e = sim::kEngineNames.Parse(engine);
+    if (!e) rd.Fail("engine", "'" + engine + "' is not an engine, allowed " + sim::kEngineNames.List());
+    r.engine = *e;
+  }
   r.fps = rd.Positive(j, "fps", "fps");
   r.dt_s = rd.Positive(j, "dt", "dt");
   r.duration_s = rd.Number(j, "duration", "duration");

@@ -118,11 +118,11 @@ TEST(Rolling, TheEdgeWouldHaveToPullAndGripBeyondTheContact) {
 TEST(Rolling, OdeCheckClassifiesWhatTheFrameDid) {
   const model::Model m = model::Compile(model::RobotSpec{});
   // a gentle push does nothing; the simplified model's horizontal threshold makes ODE move
-  const RollingCheck calm = CheckRollingInOde(m, 0.2, 0.0, 5.0);
+  const RollingCheck calm = CheckRollingSimulated(m, 0.2, 0.0, 5.0);
   EXPECT_TRUE(calm.healthy);
   EXPECT_EQ(calm.outcome, "neither");
   EXPECT_LT(calm.max_tilt_deg, 5.0);
-  const RollingCheck hard = CheckRollingInOde(m, 3.5, 0.0, 5.0);
+  const RollingCheck hard = CheckRollingSimulated(m, 3.5, 0.0, 5.0);
   EXPECT_TRUE(hard.healthy);
   EXPECT_NE(hard.outcome, "neither");
 }
@@ -148,7 +148,7 @@ TEST(Rolling, ThresholdsAreCheckedAtTheBestAndTheHorizontalDirection) {
   r.threshold = {std::numeric_limits<double>::infinity(), 2.0, 1.5};
   r.min_psi_deg = 30;
   r.min_threshold = 1.5;
-  const std::vector<RollingCheckAt> c = CheckThresholdsInOde(m, r);
+  const std::vector<RollingCheckAt> c = CheckThresholdsSimulated(m, r);
   // the most favourable first, then the one nearest psi = 0; each at the
   // spec's friction and at kHoldingMu
   ASSERT_EQ(c.size(), 4u);
@@ -163,7 +163,7 @@ TEST(Rolling, ThresholdsAreCheckedAtTheBestAndTheHorizontalDirection) {
   }
   // an infinite threshold is not simulated
   r.threshold[1] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(CheckThresholdsInOde(m, r).size(), 2u);
+  EXPECT_EQ(CheckThresholdsSimulated(m, r).size(), 2u);
 }
 
 }  // namespace

@@ -41,9 +41,10 @@ TEST_F(ViewCliTest, SimulateWritesAVersionedReplay) {
   EXPECT_EQ(JsonRaw(out, "replay"), "\"a.replay.json\"");
   EXPECT_EQ(JsonNumber(out, "replay_frames"), 61);  // 1 s at 60 frames/s, both ends
   const std::string text = ReadFile(dir_ / "a.replay.json");
-  EXPECT_EQ(text.rfind(R"({"format":"tetrabot-replay","version":[1,0],)", 0), 0u)
+  EXPECT_EQ(text.rfind(R"({"format":"tetrabot-replay","version":[1,1],)", 0), 0u)
       << text.substr(0, 80);
   EXPECT_NE(text.find(R"("controller":"demo")"), std::string::npos);
+  EXPECT_NE(text.find(R"("engine":"ode")"), std::string::npos);  // the engine that simulated it
   EXPECT_NE(text.find(R"("frames":{"count":61,)"), std::string::npos);
   // the text output says where it went
   const RunResult r = Run({"simulate", "--controller", "demo", "--duration", "0.5", "--replay",
@@ -71,7 +72,7 @@ TEST_F(ViewCliTest, ViewWritesOneSelfContainedPage) {
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(page.find("<title>Tetrabot: demo on default</title>"), std::string::npos);
   // the replay is inside, as JSON, and nothing is loaded from elsewhere
-  EXPECT_NE(page.find(R"({"format":"tetrabot-replay","version":[1,0],)"), std::string::npos);
+  EXPECT_NE(page.find(R"({"format":"tetrabot-replay","version":[1,1],)"), std::string::npos);
   EXPECT_EQ(page.find("<script src"), std::string::npos);
   EXPECT_EQ(page.find("<link"), std::string::npos);
   EXPECT_EQ(page.find("src=\"http"), std::string::npos);
@@ -99,7 +100,7 @@ TEST_F(ViewCliTest, BadInputWritesNothing) {
   Replay("a.replay.json");
   Write("demo.controller.json", DemoController());
   std::string newer = ReadFile(dir_ / "a.replay.json");
-  newer.replace(newer.find("\"version\":[1,0]"), 15, "\"version\":[2,0]");
+  newer.replace(newer.find("\"version\":[1,1]"), 15, "\"version\":[2,0]");
   Write("newer.replay.json", newer);
   Write("broken.replay.json", "{\"format\":\"tetrabot-replay\",\"version\":[1,0]");
   ExpectRefused({"view", "missing.replay.json", "-o", "x.html"}, {"missing.replay.json"});

@@ -7,6 +7,7 @@
 
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/sim/engine.h"
 
 namespace tetrabot::analysis {
 
@@ -36,9 +37,10 @@ void CheckDirectionsDuration(double duration_s);
 // The three rotations of the base motors (top motor 0 fixed), or with `all`
 // every one of the 24 permutations after them. `duration` in s. Throws what
 // sim::RunEpisode throws; an unhealthy run is data (healthy false). It does
-// not call CheckDirectionsDuration.
+// not call CheckDirectionsDuration. The episodes in `engine`.
 DirectionsResult AnalyzeDirections(const model::Model& model, const control::Controller& c,
-                                   double duration, bool all);
+                                   double duration, bool all,
+                                   sim::EngineKind engine = sim::EngineKind::kOde);
 
 // a - b folded to (-180, 180] degrees. Throws nothing.
 double AngleDifference(double a_deg, double b_deg);

@@ -10,6 +10,7 @@
 
 #include "tetrabot/analysis/spectrum.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/sim/engine.h"
 
 namespace tetrabot::analysis {
 
@@ -55,7 +56,9 @@ struct ModesResult {
 };
 
 struct ModesOptions {
-  bool simulate = true;      // also measure in ODE (part 3)
+  bool simulate = true;      // also measure in the engine (part 3)
+  sim::EngineKind engine = sim::EngineKind::kOde;  // the physics engine of every episode
+
   double duration = 20.0;    // s of each free vibration
   double amplitude = 0.001;  // m, initial displacement of the sphere
 };

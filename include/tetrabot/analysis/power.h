@@ -26,6 +26,7 @@
 
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/sim/engine.h"
 #include "tetrabot/model/paper.h"
 
 namespace tetrabot::analysis {
@@ -88,6 +89,7 @@ struct PowerResult {
 };
 
 struct PowerOptions {
+  sim::EngineKind engine = sim::EngineKind::kOde;  // the physics engine of every episode
   double duration = paper::kPowerAveragingS;  // s, the paper's averaging period (III.C)
   double window = 0.5;  // s, averaging window of the figure's series (over a few gait cycles)
 };

@@ -90,7 +90,8 @@ struct NaturalFrequency {
 // The distinct frame-fixed linearised modes of AnalyzeModes (degenerate pairs
 // once), then, with `simulate`, the vibration measured on the ground (left
 // out when that episode is unhealthy). Throws what AnalyzeModes throws.
-std::vector<NaturalFrequency> NaturalFrequencies(const model::Model& model, bool simulate);
+std::vector<NaturalFrequency> NaturalFrequencies(const model::Model& model, bool simulate,
+                                                 sim::EngineKind engine = sim::EngineKind::kOde);
 
 // How near a frequency must be to count as at a natural frequency (or at a
 // half or double of it): |f / (multiple * natural) - 1| <= this. 5 %: the
@@ -166,6 +167,7 @@ struct MotorResonance {
 };
 
 struct DriveOptions {
+  sim::EngineKind engine = sim::EngineKind::kOde;  // the physics engine of every episode
   double duration = paper::kEpisodeDurationS;  // s, the controller's episode (the paper's, II.C)
   double transient = 2.0;                      // s, left out of every spectrum and amplitude
   double fmin = 0.2;                           // Hz, where peaks are searched
@@ -210,6 +212,7 @@ control::Controller SweepController(double frequency_hz, double amplitude, doubl
 std::optional<double> PhaseRelativeToMotor0Deg(const DriveResult& drive, int motor);
 
 struct SweepOptions {
+  sim::EngineKind engine = sim::EngineKind::kOde;  // the physics engine of every episode
   double min_hz = 0.5;     // Hz, the lowest drive frequency
   double max_hz = 8.0;     // Hz, the highest (inclusive)
   double step_hz = 0.1;    // Hz

@@ -23,6 +23,7 @@
 
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/paper.h"
+#include "tetrabot/sim/engine.h"
 
 namespace tetrabot::analysis {
 
@@ -165,7 +166,8 @@ struct RollingCheck {
 };
 // Throws io::InputError if mu is outside the spec's range (model::Compile),
 // and what sim::RunEpisode throws; a diverging episode is data (healthy).
-RollingCheck CheckRollingInOde(const model::Model& m, double speed, double psi_rad, double mu);
+RollingCheck CheckRollingSimulated(const model::Model& m, double speed, double psi_rad, double mu,
+                                   sim::EngineKind engine = sim::EngineKind::kOde);
 
 // Friction enough for the edge to hold in the full simulation's check.
 inline constexpr double kHoldingMu = 1000.0;  // 1
@@ -180,7 +182,9 @@ struct RollingCheckAt {
 // favourable direction, then the one nearest the horizontal push, each with
 // the spec's friction and with mu = kHoldingMu (enough for the edge to
 // hold); directions whose threshold is infinite are left out. `r` must have
-// a non-empty curve. Throws what CheckRollingInOde throws.
-std::vector<RollingCheckAt> CheckThresholdsInOde(const model::Model& m, const RollingResult& r);
+// a non-empty curve; the episodes in `engine`. Throws what
+// CheckRollingSimulated throws.
+std::vector<RollingCheckAt> CheckThresholdsSimulated(const model::Model& m, const RollingResult& r,
+                                                     sim::EngineKind engine = sim::EngineKind::kOde);
 
 }  // namespace tetrabot::analysis

@@ -49,7 +49,8 @@ using sim::Sample;
 
 inline constexpr const char* kReplayFormat = "tetrabot-replay";
 inline constexpr int kReplayMajor = 1;
-inline constexpr int kReplayMinor = 0;
+// 1.1: the engine ("engine"; a 1.0 file is ODE's, the only engine there was)
+inline constexpr int kReplayMinor = 1;
 
 // What to put into a replay besides the episode.
 struct ReplayOptions {
@@ -57,6 +58,7 @@ struct ReplayOptions {
   std::string title;       // shown by the viewer; "" for none
   std::string robot;       // the robot's name as the user gave it ("default", a file)
   std::string controller;  // the controller's name as the user gave it
+  sim::EngineKind engine = sim::EngineKind::kOde;  // the engine that simulated it
 };
 
 // The quantum of each kind of number (the file's "scale"): positions to
@@ -102,6 +104,7 @@ struct ReplayGeometry {
 struct Replay {
   std::array<int, 2> version{kReplayMajor, kReplayMinor};
   std::string title, robot, controller;
+  sim::EngineKind engine = sim::EngineKind::kOde;
   double fps = 60.0;
   double dt_s = 0.0;        // s
   double duration_s = 0.0;  // s
