@@ -27,6 +27,7 @@ struct ExperimentCliOptions {
   std::vector<std::string> files;
   std::string out;
   std::string scale = "quick";
+  std::string engine = sim::ToString(sim::EngineKind::kOde);
   int threads = 0;
   bool resume = false;
   bool quiet = false;
@@ -73,6 +74,7 @@ experiment::ExperimentProgressFn ProgressLine() {
 int Run(const ExperimentCliOptions& o) {
   experiment::ExperimentOptions opts;
   opts.scale = o.scale;
+  opts.engine = sim::ParseEngine(o.engine, "--engine");
   opts.threads = o.threads;
   opts.resume = o.resume;
   if (!o.quiet) opts.progress = ProgressLine();
@@ -80,6 +82,7 @@ int Run(const ExperimentCliOptions& o) {
   opts.command = "tetrabot experiment";
   for (const auto& f : o.files) opts.command += " " + f;
   opts.command += " --out " + o.out + " --scale " + o.scale;
+  if (opts.engine != sim::EngineKind::kOde) opts.command += " --engine " + o.engine;
   std::signal(SIGINT, OnExperimentSignal);
   std::signal(SIGTERM, OnExperimentSignal);
   const experiment::ExperimentsResult r = experiment::RunExperiments(o.files, o.out, opts);
@@ -104,6 +107,9 @@ void AddExperiment(CLI::App& app, Action& action) {
       ->required();
   sub->add_option("--scale", opts->scale,
                   "a scale the files define: quick (minutes), paper (the paper's settings), ...")
+      ->capture_default_str();
+  sub->add_option("--engine", opts->engine,
+                  "physics engine of every episode: ode (the paper's) or mujoco")
       ->capture_default_str();
   sub->add_option("--threads", opts->threads,
                   "threads, 0 = every core (results do not depend on it)")

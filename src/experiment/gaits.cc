@@ -50,6 +50,7 @@ records::BestGaitResult RunBestGait(Context& c) {
 
   c.board.Set("episode", "simulating");
   sim::EpisodeSettings s;
+  s.engine = c.engine;
   s.duration = duration;
   s.record_stride = 1;
   std::vector<sim::Sample> samples;
@@ -60,8 +61,9 @@ records::BestGaitResult RunBestGait(Context& c) {
 
   c.board.Set("resonance", "natural frequencies and spectra");
   const std::vector<analysis::NaturalFrequency> natural =
-      analysis::NaturalFrequencies(c.model, true);
+      analysis::NaturalFrequencies(c.model, true, c.engine);
   analysis::DriveOptions d;
+  d.engine = c.engine;
   d.duration = duration;
   const analysis::DriveResult drive = analysis::AnalyzeDrive(c.model, rc.controller, d);
   records::BestGaitResult out;
@@ -84,6 +86,7 @@ records::BestGaitResult RunBestGait(Context& c) {
 
   c.board.Set("power", "20 s of power");
   analysis::PowerOptions po;
+  po.engine = c.engine;
   po.duration = power_duration;
   const analysis::PowerResult power = analysis::AnalyzePower(c.model, rc.controller, po);
   c.board.Done("power");
@@ -156,8 +159,10 @@ records::PrototypeGaitResult RunPrototypeGait(Context& c) {
   };
   c.board.Set("frequency", "candidates");
   std::vector<sim::EpisodeResult> tried(candidates.size());
+  sim::EpisodeSettings candidate;
+  candidate.engine = c.engine;
   ParallelFor(static_cast<int>(candidates.size()), c.threads, [&](int i) {
-    tried[i] = sim::RunEpisode(c.model, with_frequency(candidates[i]), sim::EpisodeSettings{});
+    tried[i] = sim::RunEpisode(c.model, with_frequency(candidates[i]), candidate);
   });
   double common_hz = candidates.empty() ? 0.0 : candidates[0];
   double best_cm = -1;
@@ -174,6 +179,7 @@ records::PrototypeGaitResult RunPrototypeGait(Context& c) {
 
   c.board.Set("original", "7.5 s");
   sim::EpisodeSettings s7;
+  s7.engine = c.engine;
   const sim::EpisodeResult before = sim::RunEpisode(c.model, rc.controller, s7);
   const sim::EpisodeResult rounded = sim::RunEpisode(c.model, proto, s7);
   c.board.Done("original");
@@ -181,6 +187,7 @@ records::PrototypeGaitResult RunPrototypeGait(Context& c) {
 
   c.board.Set("long run", std::to_string(static_cast<int>(duration)) + " s");
   sim::EpisodeSettings s;
+  s.engine = c.engine;
   s.duration = duration;
   s.record_stride = 10;
   std::vector<sim::Sample> samples;
@@ -192,7 +199,7 @@ records::PrototypeGaitResult RunPrototypeGait(Context& c) {
 
   c.board.Set("permutations", "three base rotations");
   const analysis::DirectionsResult dirs =
-      analysis::AnalyzeDirections(c.model, proto, duration, false);
+      analysis::AnalyzeDirections(c.model, proto, duration, false, c.engine);
   for (const analysis::DirectionRun& d : dirs.runs) {
     records::PermutationRun run{.permutation = d.permutation,
                                 .healthy = d.healthy,
@@ -212,6 +219,7 @@ records::PrototypeGaitResult RunPrototypeGait(Context& c) {
 
   c.board.Set("power", "20 s of power");
   analysis::PowerOptions po;
+  po.engine = c.engine;
   po.duration = power_duration;
   const analysis::PowerResult power = analysis::AnalyzePower(c.model, proto, po);
   c.board.Done("power");

@@ -12,6 +12,7 @@
 #include "tetrabot/experiment/experiment.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/records/experiments.h"
+#include "tetrabot/sim/engine.h"
 
 namespace tetrabot::experiment {
 
@@ -45,6 +46,7 @@ struct Context {
   const std::atomic<bool>* interrupt = nullptr;
   ProgressBoard& board;
   model::Model model;
+  sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode
   // read and check the settings only, then return (before anything is run or
   // written): every file is checked before the first experiment starts
   bool check_only = false;

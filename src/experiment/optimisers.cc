@@ -38,6 +38,7 @@ records::OptimisersResult RunOptimisers(Context& c) {
   std::vector<long long> seeds;
   for (double s : e.Numbers("seeds", 0, 9e15)) seeds.push_back(static_cast<long long>(s));
   optimise::EvolveConfig base;
+  base.engine = c.engine;
   base.duration = e.Number("duration", 0.1, 600);
   base.ga.population = e.Integer("population", 2, 100000);
   base.ga.survivors = e.Integer("survivors", 2, 100000);

@@ -16,7 +16,7 @@ records::RobotResult RunRobot(Context& c) {
   c.board.Begin(e.name, 3);
   c.board.Set("modes", "natural frequencies");
   const std::vector<analysis::NaturalFrequency> natural =
-      analysis::NaturalFrequencies(c.model, true);
+      analysis::NaturalFrequencies(c.model, true, c.engine);
   c.board.Done("modes");
   if (c.Interrupted()) throw Interrupted{};
 
@@ -29,6 +29,7 @@ records::RobotResult RunRobot(Context& c) {
 
   c.board.Set("rest", "power at rest");
   analysis::PowerOptions po;
+  po.engine = c.engine;
   po.duration = rest_duration;
   const analysis::PowerResult rest =
       analysis::AnalyzePower(c.model, control::ZeroController(1), po);

@@ -256,6 +256,11 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
         throw InputError("--scale: " + e.scale + " differs from the scale of the run in " +
                          dir.string() + " (" + prov.scale + ")");
       }
+      if (prov.engine != options.engine) {
+        throw InputError(std::string("--engine: ") + sim::ToString(options.engine) +
+                         " differs from the engine of the run in " + dir.string() + " (" +
+                         sim::ToString(prov.engine) + ")");
+      }
     }
     // the kind's settings, read as the run will read them
     ProgressBoard quiet({});
@@ -266,6 +271,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
                   nullptr,
                   quiet,
                   model::Compile(model::ResolveRobotSpec(e.robot), e.file + ": robot " + e.robot)};
+    check.engine = options.engine;
     check.check_only = true;
     records::ExperimentResult unused;
     RunKind(check, unused);
@@ -285,8 +291,15 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
     const bool begun = fs::exists(dir / "provenance.json");  // by an earlier session
     if (!begun) {
       io::WriteFileAtomically((dir / "experiment.yaml").string(), e.text);
-      const records::Provenance prov{options.command, e.file,   e.scale, Version(),
-                                     SourceCommit(),  UtcNow(), {},      {}};
+      const records::Provenance prov{.command = options.command,
+                                     .file = e.file,
+                                     .scale = e.scale,
+                                     .tetrabot_version = Version(),
+                                     .source_commit = SourceCommit(),
+                                     .started_utc = UtcNow(),
+                                     .engine = options.engine,
+                                     .resumed = {},
+                                     .notes = {}};
       io::WriteFileAtomically((dir / "provenance.json").string(), records::ToJson(prov));
     }
     if (fs::exists(dir / "result.json")) {
@@ -314,6 +327,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
               options.interrupt,
               board,
               model::Compile(model::ResolveRobotSpec(e.robot), e.robot)};
+    c.engine = options.engine;
     records::ExperimentResult res;
     try {
       RunKind(c, res);

@@ -39,6 +39,7 @@ records::SurfacesResult RunSurfaces(Context& c) {
   c.board.Begin(e.name, static_cast<int>(cells.size()) + static_cast<int>(controllers.size()));
   std::vector<sim::EpisodeResult> nominal_runs(controllers.size());
   sim::EpisodeSettings s;
+  s.engine = c.engine;
   s.duration = duration;
   std::atomic<int> done{0};
   const int total = static_cast<int>(cells.size() + controllers.size());

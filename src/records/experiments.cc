@@ -478,8 +478,16 @@ const Table<Provenance>& ProvenanceFields() {
   static const Table<R> t{
       io::Derived<R>("format", "", kProvenanceFormat,
                      [](const R&) { return Json(kProvenanceFormat); }),
-      io::Derived<R>("version", "", "1", [](const R&) { return Json(1); }),
+      io::Derived<R>("version", "", "2", [](const R&) { return Json(kProvenanceVersion); }),
       Member("command", "", "the command line that began it", &R::command),
+      io::Custom<R>(
+          "engine", "", "the physics engine of every episode",
+          [](const R& r) { return Json(sim::ToString(r.engine)); },
+          [](R& r, const Json& j, const io::Where& w) {
+            const auto e = sim::kEngineNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
+            if (!e) w.Fail("not allowed, allowed " + sim::kEngineNames.List());
+            r.engine = *e;
+          }),
       Member("file", "", "the experiment file", &R::file),
       Member("scale", "", "the scale", &R::scale),
       Member("tetrabot_version", "", "the program's version", &R::tetrabot_version),
@@ -521,7 +529,13 @@ const Table<Timing>& TimingFields() {
 std::string ToJson(const Provenance& p) { return io::Write(p, ProvenanceFields()).dump(2) + "\n"; }
 
 Provenance ParseProvenance(const std::string& text, const std::string& file) {
-  const Json j = io::ParseRecordFile(text, file, kProvenanceFormat);
+  Json j = io::ParseRecordFile(text, file, kProvenanceFormat);
+  const Json version = j.value("version", Json());
+  if (version == 1) {
+    if (j.contains("engine")) io::Where{file, "engine"}.Fail("unknown field in version 1");
+    j["engine"] = sim::ToString(sim::EngineKind::kOde);
+    j["version"] = kProvenanceVersion;
+  }
   return io::Read<Provenance>(j, ProvenanceFields(), {file, ""});
 }
 

@@ -386,14 +386,17 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       commit += "; resumed " + r.utc +
                 (r.source_commit == p.source_commit ? "" : " at " + r.source_commit);
     }
-    prov.push_back({name, j.scale, "`" + p.command + "`", commit, p.started_utc, WallTime(t)});
+    prov.push_back({name, j.scale, sim::ToString(p.engine), "`" + p.command + "`", commit,
+                    p.started_utc, WallTime(t)});
   }
   d.Paragraph(
       "Made by `tetrabot report` from the result files of `tetrabot experiment`; "
       "nothing in it is edited by hand (notes added to a record are printed "
       "under the table). Every experiment reruns from its file in "
       "experiments/ with the command below, at the commit given.");
-  d.Table({"experiment", "scale", "command", "source commit", "started (UTC)", "wall time"}, prov);
+  d.Table({"experiment", "scale", "engine", "command", "source commit", "started (UTC)",
+           "wall time"},
+          prov);
   for (const std::string& n : notes) d.Paragraph("Note on the record of " + n);
 
   d.Heading(2, "Paper versus this implementation");

@@ -304,6 +304,41 @@ TEST_F(CliTest, EvolveResumeWithOtherSinesIsRefusedAndTheRunUntouched) {
   EXPECT_EQ(ReadFile(dir_ / "run/history.csv"), history);
 }
 
+// Fitness of two engines is never mixed in one run: a resume with another
+// --engine, or a checkpoint whose engine is not the config's, is refused in
+// one line (exit 2) and the run is untouched.
+TEST_F(CliTest, EvolveResumeWithAnotherEngineIsRefusedAndTheRunUntouched) {
+  Write("evolve.yaml", SmallEvolveConfig(1));
+  RunResult r = Run({"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("engine      ode"), std::string::npos) << r.out;
+  EXPECT_NE(ReadFile(dir_ / "run/checkpoint.json").find("\"engine\":\"ode\""), std::string::npos);
+  const std::string checkpoint = ReadFile(dir_ / "run/checkpoint.json");
+  const std::string history = ReadFile(dir_ / "run/history.csv");
+  r = Run({"evolve", "--resume", "run", "--engine", "mujoco", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("--engine"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(dir_ / "run/checkpoint.json"), checkpoint);
+  EXPECT_EQ(ReadFile(dir_ / "run/history.csv"), history);
+  // a checkpoint that says another engine than the run's config
+  std::string other = checkpoint;
+  other.replace(other.find("\"engine\":\"ode\""), 14, "\"engine\":\"mujoco\"");
+  Write("run/checkpoint.json", other);
+  r = Run({"evolve", "--resume", "run", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("checkpoint.json: field 'engine'"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(dir_ / "run/history.csv"), history);
+  // an unknown engine lists the engines
+  r = Run({"evolve", "--engine", "bullet", "--out", "new", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("--engine: 'bullet' is not allowed, allowed ode, mujoco"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "new"));
+}
+
 TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
   Write("evolve.yaml", SmallEvolveConfig(16));
   RunResult whole =

@@ -178,6 +178,27 @@ TEST(ExperimentRecord, EveryCommittedResultRoundTripsByteForByte) {
   EXPECT_EQ(files, 10) << "five experiments in each of docs/results/paper and quick";
 }
 
+// A provenance of version 1 (before engines) is ODE's; version 1 has no
+// engine field, and an unknown engine is refused naming the field.
+TEST(ExperimentRecord, AVersion1ProvenanceIsOdesAndAnUnknownEngineIsRefused) {
+  const std::string v1 =
+      R"({"format": "tetrabot-provenance", "version": 1, "command": "c", "file": "f",)"
+      R"( "scale": "quick", "tetrabot_version": "0.1.0", "source_commit": "x",)"
+      R"( "started_utc": "t"})";
+  const Provenance p = ParseProvenance(v1, "p.json");
+  EXPECT_EQ(p.engine, sim::EngineKind::kOde);
+  EXPECT_NE(ToJson(p).find("\"engine\": \"ode\""), std::string::npos);
+  std::string with = v1;
+  with.replace(with.find("\"command\""), 0, "\"engine\": \"ode\", ");
+  EXPECT_NE(ErrorOf([&] { ParseProvenance(with, "p.json"); }).find("p.json: field 'engine'"),
+            std::string::npos);
+  std::string v2 = ToJson(p);
+  v2.replace(v2.find("\"ode\""), 5, "\"bullet\"");
+  EXPECT_NE(ErrorOf([&] { ParseProvenance(v2, "p.json"); }).find("field 'engine'"),
+            std::string::npos);
+  EXPECT_EQ(ParseProvenance(ToJson(p), "p.json").engine, sim::EngineKind::kOde);
+}
+
 // provenance.json and timing.json too, the hand-amended ones of the paper
 // set (notes, a resume, a session reconstructed) among them
 TEST(ExperimentRecord, EveryCommittedProvenanceAndTimingRoundTripsByteForByte) {

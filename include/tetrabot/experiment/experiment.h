@@ -49,6 +49,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tetrabot/common/names.h"
+#include "tetrabot/sim/engine.h"
 
 namespace tetrabot::experiment {
 
@@ -135,6 +136,7 @@ using ExperimentProgressFn = std::function<void(const ExperimentProgress&)>;
 
 struct ExperimentOptions {
   std::string scale = "quick";
+  sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode; a resume must give the same
   int threads = 0;                // 0: every core. The results do not depend on it.
   bool resume = false;            // continue what DIR holds (else each DIR/NAME must be new)
   ExperimentProgressFn progress;  // none: no progress reported
@@ -151,8 +153,8 @@ struct ExperimentsResult {
 // controllers come from) into `out`. Every file is checked before anything
 // is written: io::InputError (one line naming the file, the key and the
 // allowed range) for a bad file, two files of one name, a dependency not run,
-// a non-empty DIR/NAME without `resume`, or a resume with another file or
-// scale; nothing is then written. An interrupt (options.interrupt set) stops
+// a non-empty DIR/NAME without `resume`, or a resume with another file,
+// scale or engine; nothing is then written. An interrupt (options.interrupt set) stops
 // after the unit in hand and returns with `interrupted`, the directory
 // resumable. An experiment already finished in `out` is not run again.
 ExperimentsResult RunExperiments(const std::vector<std::string>& files, const std::string& out,

@@ -200,10 +200,13 @@ struct Resume {
 };
 struct Provenance {
   std::string command, file, scale, tetrabot_version, source_commit, started_utc;
+  sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode
   std::vector<Resume> resumed;     // written when not empty
   std::vector<std::string> notes;  // written when not empty
 };
 inline constexpr const char* kProvenanceFormat = "tetrabot-provenance";
+// 2: the engine (a version-1 file is ODE's, the only engine there was)
+inline constexpr int kProvenanceVersion = 2;
 std::string ToJson(const Provenance& p);
 // Throws io::InputError naming `file` and the field.
 Provenance ParseProvenance(const std::string& text, const std::string& file);
