@@ -107,6 +107,7 @@ add_library(tetrabot
   src/experiment/gaits.cc
   src/experiment/surfaces.cc
   src/experiment/robot.cc
+  src/experiment/engines.cc
 )
 add_dependencies(tetrabot tetrabot_build_info)
 add_library(tetrabot::tetrabot ALIAS tetrabot)

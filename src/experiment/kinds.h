@@ -68,5 +68,6 @@ records::BestGaitResult RunBestGait(Context& c);
 records::PrototypeGaitResult RunPrototypeGait(Context& c);
 records::SurfacesResult RunSurfaces(Context& c);
 records::RobotResult RunRobot(Context& c);
+records::EnginesResult RunEngines(Context& c);
 
 }  // namespace tetrabot::experiment

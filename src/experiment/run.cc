@@ -188,6 +188,9 @@ void RunKind(Context& c, records::ExperimentResult& r) {
     case Kind::kRobot:
       r.robot_result = RunRobot(c);
       return;
+    case Kind::kEngines:
+      r.engines = RunEngines(c);
+      return;
   }
 }
 

@@ -565,6 +565,68 @@ Timing ParseTiming(const std::string& text, const std::string& file) {
   return t;
 }
 
+// ---------------------------------------------------------------- engines
+
+namespace {
+
+const Table<EngineEpisode>& EngineEpisodeFields() {
+  using R = EngineEpisode;
+  static const Table<R> t{
+      Member("healthy", "", "the episode stayed healthy", &R::healthy),
+      Member("distance_cm", "cm", "distance (0 when unhealthy)", &R::distance_cm),
+      Member("heading_deg", "deg", "direction of travel", &R::heading_deg),
+      Member("airborne_fraction", "1", "share of steps with no vertex on the ground",
+             &R::airborne_fraction),
+      Member("max_hop_cm", "cm", "highest hop", &R::max_hop_cm),
+  };
+  return t;
+}
+
+const Table<EngineGait>& EngineGaitFields() {
+  using R = EngineGait;
+  static const Table<R> t{
+      Member("run", "", "the optimiser run", &R::run),
+      Member("sines", "1", "its sines per motor", &R::sines),
+      Member("recorded_cm", "cm", "its fitness as the run recorded it", &R::recorded_cm),
+      List<R, EngineEpisode>("engines", "its episode in each engine", &R::engines,
+                             EngineEpisodeFields),
+  };
+  return t;
+}
+
+const Table<EngineAgreement>& EngineAgreementFields() {
+  using R = EngineAgreement;
+  static const Table<R> t{
+      Member("engine", "", "the engine", &R::engine),
+      Member("healthy", "1", "gaits healthy in both engines", &R::healthy),
+      Member("spearman", "1", "rank correlation of distance", &R::spearman),
+      Member("median_ratio", "1", "median distance ratio, this engine over the evolving one",
+             &R::median_ratio),
+      Member("min_ratio", "1", "smallest ratio", &R::min_ratio),
+      Member("max_ratio", "1", "largest ratio", &R::max_ratio),
+      Member("share_at_least_half", "1", "share of gaits keeping at least half their distance",
+             &R::share_at_least_half),
+  };
+  return t;
+}
+
+}  // namespace
+
+const Table<EnginesResult>& EnginesFields() {
+  using R = EnginesResult;
+  static const Table<R> t{
+      Member("duration_s", "s", "each episode", &R::duration_s),
+      Member("evolved_in", "", "the engine of the optimiser runs", &R::evolved_in),
+      Member("engines", "", "every engine, the evolving one first", &R::engines),
+      Member("reproduces_records", "", "the evolving engine gives every recorded fitness exactly",
+             &R::reproduces_records),
+      List<R, EngineGait>("gaits", "the fittest gait of every run", &R::gaits, EngineGaitFields),
+      List<R, EngineAgreement>("agreement", "each other engine against the evolving one",
+                               &R::agreement, EngineAgreementFields),
+  };
+  return t;
+}
+
 // ---------------------------------------------------------------- the file
 
 namespace {
@@ -607,6 +669,7 @@ std::string ToJson(const ExperimentResult& r) {
   Append(j, r.prototype_gait, PrototypeGaitFields());
   Append(j, r.surfaces, SurfacesFields());
   Append(j, r.robot_result, RobotFields());
+  Append(j, r.engines, EnginesFields());
   return j.dump(2) + "\n";
 }
 
@@ -634,6 +697,9 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
       break;
     case experiment::Kind::kRobot:
       r.robot_result = io::Read<RobotResult>(j, RobotFields(), w);
+      break;
+    case experiment::Kind::kEngines:
+      r.engines = io::Read<EnginesResult>(j, EnginesFields(), w);
       break;
   }
   return r;

@@ -57,10 +57,10 @@ inline constexpr const char* kExperimentFormat = "tetrabot-experiment";
 inline constexpr int kExperimentFormatVersion = 1;
 
 // What an experiment does: each kind is one file of src/experiment/.
-enum class Kind { kOptimisers, kBestGait, kPrototypeGait, kSurfaces, kRobot };
+enum class Kind { kOptimisers, kBestGait, kPrototypeGait, kSurfaces, kRobot, kEngines };
 // Each kind's name in experiment and result files, in the enum's order.
-inline constexpr NameTable<Kind, 5> kKindNames{
-    {"optimisers", "best-gait", "prototype-gait", "surfaces", "robot"}};
+inline constexpr NameTable<Kind, 6> kKindNames{
+    {"optimisers", "best-gait", "prototype-gait", "surfaces", "robot", "engines"}};
 inline const char* ToString(Kind k) { return kKindNames(k); }
 
 // A controller an experiment uses.

@@ -190,6 +190,39 @@ struct RobotResult {
 };
 const io::Table<RobotResult>& RobotFields();
 
+// ---------------------------------------------------------------- engines
+
+// One gait in one engine.
+struct EngineEpisode {
+  bool healthy = false;
+  double distance_cm = 0, heading_deg = 0, airborne_fraction = 0, max_hop_cm = 0;
+};
+// The fittest gait of one optimiser run, in every engine.
+struct EngineGait {
+  std::string run;  // the run's id, e.g. ga-n2-s1
+  int sines = 0;
+  double recorded_cm = 0;              // its fitness as the run recorded it
+  std::vector<EngineEpisode> engines;  // in the order of EnginesResult::engines
+};
+// How another engine agrees with the engine the gaits were evolved in.
+struct EngineAgreement {
+  std::string engine;
+  int healthy = 0;                  // gaits healthy in both
+  double spearman = 0;              // rank correlation of distance over those gaits
+  double median_ratio = 0;          // of distance, this engine over the evolving one
+  double min_ratio = 0, max_ratio = 0;
+  double share_at_least_half = 0;   // share of gaits keeping at least half their distance
+};
+struct EnginesResult {
+  double duration_s = 0;
+  std::string evolved_in;            // the engine of the optimiser runs
+  std::vector<std::string> engines;  // every engine, the evolving one first
+  bool reproduces_records = false;   // the evolving engine gives every recorded fitness exactly
+  std::vector<EngineGait> gaits;
+  std::vector<EngineAgreement> agreement;  // each other engine against the evolving one
+};
+const io::Table<EnginesResult>& EnginesFields();
+
 // ---------------------------------------------------------------- provenance.json, timing.json
 
 // What made an experiment's results: the command, file, scale, version and
@@ -245,6 +278,7 @@ struct ExperimentResult {
   std::optional<PrototypeGaitResult> prototype_gait;
   std::optional<SurfacesResult> surfaces;
   std::optional<RobotResult> robot_result;
+  std::optional<EnginesResult> engines;
 };
 
 // The result file's text (JSON, two-space indent, newline at the end).

@@ -1,0 +1,168 @@
+// Experiment kind "engines": how much the results depend on the physics
+// engine. The fittest gait of every run of an optimisers experiment is
+// re-evaluated, on the run's own robot and episode, in every engine; the
+// evolving engine's episode must give the recorded fitness exactly (a check
+// of the record), and each other engine is compared with it.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+
+#include "kinds.h"
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/io/files.h"
+#include "tetrabot/model/spec_io.h"
+#include "tetrabot/sim/episode.h"
+
+namespace tetrabot::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+
+// average ranks (ties share the mean of their ranks)
+std::vector<double> Ranks(const std::vector<double>& x) {
+  std::vector<size_t> order(x.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return x[a] < x[b]; });
+  std::vector<double> rank(x.size());
+  for (size_t i = 0; i < order.size();) {
+    size_t j = i;
+    while (j + 1 < order.size() && x[order[j + 1]] == x[order[i]]) ++j;
+    for (size_t k = i; k <= j; ++k) rank[order[k]] = 0.5 * static_cast<double>(i + j) + 1;
+    i = j + 1;
+  }
+  return rank;
+}
+
+// Spearman's rank correlation: Pearson's of the ranks; 0 when either is constant
+double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::vector<double> ra = Ranks(a), rb = Ranks(b);
+  const double n = static_cast<double>(a.size());
+  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / n;
+  const double mb = std::accumulate(rb.begin(), rb.end(), 0.0) / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < ra.size(); ++i) {
+    sab += (ra[i] - ma) * (rb[i] - mb);
+    saa += (ra[i] - ma) * (ra[i] - ma);
+    sbb += (rb[i] - mb) * (rb[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+double Median(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  const size_t n = x.size();
+  return n % 2 == 1 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+}  // namespace
+
+records::EnginesResult RunEngines(Context& c) {
+  const Experiment& e = c.experiment;
+  const ControllerRef ref = e.Controller("runs");
+  if (ref.best_of.empty() || ref.sines != 0) {
+    throw io::InputError(e.file + ": settings.runs: expected {best_of: EXPERIMENT}, the "
+                         "optimisers experiment whose every run's fittest gait is re-evaluated");
+  }
+  // every engine, built: the record is the same in every build that runs it
+  for (std::size_t k = 0; k < sim::kEngineNames.size(); ++k) {
+    const auto kind = static_cast<sim::EngineKind>(k);
+    if (!sim::EngineBuilt(kind)) {
+      throw io::InputError(e.file + ": kind engines needs every engine; '" +
+                           sim::ToString(kind) + "': " + sim::EngineHint(kind));
+    }
+  }
+  if (c.check_only) return {};
+
+  const fs::path source = fs::path(c.out) / ref.best_of;
+  const std::string result_file = (source / "result.json").string();
+  const records::ExperimentResult opt =
+      records::ParseExperimentResult(io::ReadTextFile(result_file), result_file);
+  if (opt.kind != Kind::kOptimisers) {
+    throw io::InputError(e.file + ": settings.runs: '" + ref.best_of +
+                         "' is not an optimisers experiment (" + result_file + ")");
+  }
+  const std::string prov_file = (source / "provenance.json").string();
+  const sim::EngineKind evolved =
+      records::ParseProvenance(io::ReadTextFile(prov_file), prov_file).engine;
+
+  records::EnginesResult out;
+  out.duration_s = opt.optimisers->settings.duration_s;
+  out.evolved_in = sim::ToString(evolved);
+  std::vector<sim::EngineKind> engines{evolved};
+  for (std::size_t k = 0; k < sim::kEngineNames.size(); ++k) {
+    if (static_cast<sim::EngineKind>(k) != evolved) engines.push_back(static_cast<sim::EngineKind>(k));
+  }
+  for (sim::EngineKind k : engines) out.engines.push_back(sim::ToString(k));
+
+  // each run's robot and fittest controller, as the run wrote them
+  struct Gait {
+    model::Model model;
+    control::Controller controller;
+  };
+  const std::vector<records::OptimiserRun>& runs = opt.optimisers->runs;
+  std::vector<Gait> gaits;
+  for (const records::OptimiserRun& r : runs) {
+    const fs::path best = source / r.best;
+    const fs::path robot = best.parent_path() / "robot.yaml";
+    gaits.push_back({model::Compile(model::LoadRobotSpec(robot.string()), robot.string()),
+                     control::LoadController(best.string())});
+  }
+  const int n = static_cast<int>(gaits.size());
+  const int m = static_cast<int>(engines.size());
+  c.board.Begin(e.name, 1);
+  std::atomic<int> done{0};
+  std::vector<sim::EpisodeResult> episodes(static_cast<std::size_t>(n * m));
+  ParallelFor(n * m, c.threads, [&](int t) {
+    if (c.Interrupted()) return;
+    sim::EpisodeSettings s;
+    s.engine = engines[t % m];
+    s.duration = out.duration_s;
+    episodes[t] = sim::RunEpisode(gaits[t / m].model, gaits[t / m].controller, s);
+    c.board.Set("episodes", std::to_string(done.fetch_add(1) + 1) + "/" + std::to_string(n * m));
+  });
+  c.board.Done("episodes");
+  if (c.Interrupted()) throw Interrupted{};
+
+  out.reproduces_records = true;
+  for (int g = 0; g < n; ++g) {
+    records::EngineGait gait{runs[g].id, runs[g].sines, runs[g].best_cm, {}};
+    for (int k = 0; k < m; ++k) {
+      const sim::EpisodeResult& r = episodes[g * m + k];
+      gait.engines.push_back({r.healthy(), r.distance_m * 100, r.heading_deg, r.airborne_fraction,
+                              r.max_hop_m * 100});
+    }
+    // the evolving engine's episode is the run's fitness, to the bit
+    if (gait.engines[0].distance_cm != runs[g].best_cm) out.reproduces_records = false;
+    out.gaits.push_back(std::move(gait));
+  }
+  for (int k = 1; k < m; ++k) {
+    records::EngineAgreement a;
+    a.engine = out.engines[k];
+    std::vector<double> ref_d, other_d, ratio;
+    for (const records::EngineGait& g : out.gaits) {
+      if (!g.engines[0].healthy || !g.engines[k].healthy) continue;
+      ref_d.push_back(g.engines[0].distance_cm);
+      other_d.push_back(g.engines[k].distance_cm);
+      if (g.engines[0].distance_cm > 0) {
+        ratio.push_back(g.engines[k].distance_cm / g.engines[0].distance_cm);
+      }
+    }
+    a.healthy = static_cast<int>(ref_d.size());
+    a.spearman = ref_d.size() >= 2 ? Spearman(ref_d, other_d) : 0.0;
+    if (!ratio.empty()) {
+      a.median_ratio = Median(ratio);
+      a.min_ratio = *std::min_element(ratio.begin(), ratio.end());
+      a.max_ratio = *std::max_element(ratio.begin(), ratio.end());
+      a.share_at_least_half =
+          static_cast<double>(std::count_if(ratio.begin(), ratio.end(),
+                                            [](double x) { return x >= 0.5; })) /
+          static_cast<double>(ratio.size());
+    }
+    out.agreement.push_back(a);
+  }
+  return out;
+}
+
+}  // namespace tetrabot::experiment
