@@ -124,6 +124,18 @@ if(TETRABOT_MUJOCO)
   if(NOT mujoco_FOUND)
     message(STATUS "MuJoCo not found: building without --engine mujoco")
     set(TETRABOT_MUJOCO OFF)
+  else()
+    # Debian's mujocoTargets.cmake names /usr/include/libqhull_r/, which only
+    # libqhull-dev provides (libmujoco-dev does not depend on it) and MuJoCo's
+    # public headers never include: drop include paths that do not exist
+    get_target_property(_mujoco_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+    set(_mujoco_kept)
+    foreach(_dir IN LISTS _mujoco_inc)
+      if(EXISTS "${_dir}")
+        list(APPEND _mujoco_kept "${_dir}")
+      endif()
+    endforeach()
+    set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_kept}")
   endif()
 endif()
 if(TETRABOT_MUJOCO)

@@ -9,6 +9,7 @@ add_executable(tetrabot_tests
   sim/spring_test.cc
   sim/episode_test.cc
   sim/determinism_test.cc
+  sim/mujoco_test.cc
   formats/replay_test.cc
   optimise/operators_test.cc
   optimise/algorithm_test.cc

@@ -1,0 +1,72 @@
+// The model's engine-neutral contact (model::ContactSpec: stiffness and
+// damping per contact point, friction, points per pair) in MuJoCo's terms.
+// No MuJoCo header: `robot show` and the README can state the mapping too.
+//
+// MuJoCo's soft constraint (MuJoCo 2.2, engine_core_constraint.c), for one
+// contact's normal row with impedance d (solimp d0 = d1 = d: constant) and a
+// negative solref (-k_s, -b_s): the reference acceleration is
+// aref = -(b_s/d) v - (k_s/d) r (r the signed distance, v its rate), the
+// regulariser R = (1 - d)/d * A~ (A~ = efc_diagApprox, MuJoCo's
+// approximation of the row's inverse effective mass: the sum of the two
+// bodies' body_invweight0, 1/m for a free body whose centre of mass is its
+// origin) and the solved normal force (cone inactive) is
+//   f = (aref - a0) / (A + R) = (k_s (-r) + b_s (-v) - d a0) / (d A + (1 - d) A~)
+// with A the row's true inverse effective mass and a0 the unconstrained
+// acceleration along the normal. With A = A~:
+//   f = (k_s / A~) depth + (b_s / A~) depth_rate - d a0 / A~.
+// So k_s = kp A~ and b_s = kd A~ give ODE's per-point spring-damper
+// f = kp depth + kd depth_rate plus a residual -d a0 / A~: a share d of the
+// force that would stop the contact rigidly (and a relative O(d (A/A~ - 1))
+// where A differs from A~, e.g. a vertex whose contact also turns the frame).
+// At rest the depth is (1 - d) times ODE's. The smaller d, the closer; d -> 1
+// (MuJoCo's "hard" end) would make the contact rigid and only its static
+// depth soft: not ODE's contact.
+//
+// Friction (elliptic cone, condim 3) shares d and b_s: its rows have
+// aref = -(b_s/d) v_t and R_f = R / impratio. The choice d = dt b_s (= dt kd
+// A~) makes b_s/d = 1/dt: a sticking contact's slip velocity is removed in
+// one step, as ODE's hard friction rows do; a large impratio (R_f / A~ =
+// (1 - d)/(d impratio) <= kFrictionLeak) makes the friction rows nearly hard,
+// so an applied tangential acceleration leaks through only by that share.
+// d is clamped to [kMinImpedance, kMaxImpedance] (MuJoCo clamps to [1e-4,
+// 0.9999] anyway): at the default contact and 1 ms, d is 0.006 to 0.02.
+#pragma once
+
+#include <algorithm>
+
+#include "tetrabot/model/model.h"
+
+namespace tetrabot::sim::mujoco {
+
+inline constexpr double kMinImpedance = 1e-4;  // MuJoCo's mjMINIMP
+inline constexpr double kMaxImpedance =
+    0.5;  // beyond it the friction rows overshoot (dt b_s/d > 2 at 1)
+inline constexpr double kFrictionLeak = 1e-3;  // R_f / A~ at the smallest impedance
+
+// One contact pair's parameters: solref = (-stiffness, -damping), solimp =
+// (impedance, impedance, 0.001, 0.5, 2).
+struct SoftContact {
+  double stiffness = 0;  // k_s = kp A~, 1/s^2 (N/m per kg of effective mass)
+  double damping = 0;    // b_s = kd A~, 1/s
+  double impedance = 0;  // d, 1
+};
+
+// For a pair of bodies whose inverse effective mass (MuJoCo's A~: the sum of
+// the bodies' body_invweight0, 1/kg) is `inverse_mass`, at time step dt (s).
+// Throws nothing.
+inline SoftContact ContactFor(const model::ContactSpec& c, double inverse_mass, double dt) {
+  SoftContact s;
+  s.stiffness = c.stiffness * inverse_mass;
+  s.damping = c.damping * inverse_mass;
+  s.impedance = std::clamp(dt * s.damping, kMinImpedance, kMaxImpedance);
+  return s;
+}
+
+// The global impratio that keeps every pair's friction leak R_f / A~ =
+// (1 - d)/(d impratio) at most kFrictionLeak, for the smallest impedance of
+// the pairs in use. Throws nothing.
+inline double FrictionImpRatio(double smallest_impedance) {
+  return (1.0 - smallest_impedance) / (smallest_impedance * kFrictionLeak);
+}
+
+}  // namespace tetrabot::sim::mujoco

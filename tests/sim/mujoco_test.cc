@@ -1,0 +1,475 @@
+// Tests the MuJoCo engine (src/sim/mujoco/) against values derived here and
+// against the ODE engine: rest and sag, free vibration, free fall, spring-only
+// motion, the angular-velocity convention, determinism, contacts and health.
+// Without MuJoCo in the build, that asking for it says how to get it.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <thread>
+
+#include "tetrabot/control/controller_io.h"
+#include "tetrabot/formats/trajectory.h"
+#include "tetrabot/sim/episode.h"
+#include "tetrabot/sim/mujoco/contact.h"
+
+namespace tetrabot::sim {
+namespace {
+
+#ifndef TETRABOT_HAVE_MUJOCO
+
+TEST(Mujoco, UnavailableSaysHowToGetIt) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  EXPECT_FALSE(EngineBuilt(EngineKind::kMujoco));
+  try {
+    MakeEngine(EngineKind::kMujoco, m, Scene{});
+    FAIL() << "no EngineUnavailable";
+  } catch (const EngineUnavailable& e) {
+    EXPECT_NE(std::string(e.what()).find("libmujoco-dev"), std::string::npos) << e.what();
+  }
+}
+
+#else
+
+// Frequency (Hz) of a sampled oscillation from its upward zero crossings about
+// its mean, linearly interpolated (as in episode_test.cc).
+double ZeroCrossingFrequency(const std::vector<double>& t, const std::vector<double>& x) {
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  std::vector<double> crossings;
+  for (size_t i = 1; i < x.size(); ++i) {
+    const double a = x[i - 1] - mean, b = x[i] - mean;
+    if (a < 0 && b >= 0) crossings.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
+  }
+  if (crossings.size() < 3) return 0.0;
+  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+}
+
+EpisodeSettings With(EngineKind e) {
+  EpisodeSettings s;
+  s.engine = e;
+  return s;
+}
+
+TEST(Mujoco, IsBuilt) {
+  EXPECT_TRUE(EngineBuilt(EngineKind::kMujoco));
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const auto engine = MakeEngine(EngineKind::kMujoco, m, Scene{});
+  EXPECT_EQ(engine->kind(), EngineKind::kMujoco);
+  // a new world: both bodies at the origin, at rest
+  const auto w = engine->MakeWorld();
+  for (Body b : {Body::kFrame, Body::kSphere}) {
+    const BodyState s = w->GetState(b);
+    EXPECT_EQ(s.position, Vec3::Zero());
+    EXPECT_EQ(s.linear_velocity, Vec3::Zero());
+    EXPECT_EQ(s.angular_velocity, Vec3::Zero());
+    EXPECT_EQ(s.orientation.coeffs(), Eigen::Quaterniond::Identity().coeffs());
+  }
+}
+
+TEST(MujocoContact, MappingGivesOdesSpringDamperPerUnitEffectiveMass) {
+  const model::ContactSpec c;  // 2000 N/m, 8 N*s/m
+  const double inverse_mass = 1.0 / 0.776;
+  const mujoco::SoftContact s = mujoco::ContactFor(c, inverse_mass, 0.001);
+  EXPECT_NEAR(s.stiffness, 2000.0 / 0.776, 1e-9);
+  EXPECT_NEAR(s.damping, 8.0 / 0.776, 1e-12);
+  // d = dt b_s: the friction rows' b_s/d removes a slip in one step
+  EXPECT_NEAR(s.damping / s.impedance, 1.0 / 0.001, 1e-9);
+  EXPECT_LT(s.impedance, 0.02);  // the normal force's rigid residual share
+  // clamped at both ends
+  EXPECT_EQ(mujoco::ContactFor(c, 1e-9, 0.001).impedance, mujoco::kMinImpedance);
+  EXPECT_EQ(mujoco::ContactFor(c, 1e3, 0.02).impedance, mujoco::kMaxImpedance);
+  // the friction leak (1 - d)/(d impratio) at the smallest d is kFrictionLeak
+  const double d = 0.006;
+  EXPECT_NEAR((1 - d) / (d * mujoco::FrictionImpRatio(d)), mujoco::kFrictionLeak, 1e-15);
+}
+
+// ---- rest: the sphere's sag in the frame, both engines and the statics
+TEST(Mujoco, SagAgreesWithOdeAndTheStaticSolution) {
+  // as Episode.SagMatchesTheStaticSolution: the sphere started centred, the
+  // frame held, heavy spring damping so that it comes to rest
+  model::RobotSpec spec;
+  spec.spring.damping = 15.0;
+  const model::Model m = model::Compile(spec);
+  double sag[2];
+  for (EngineKind e : {EngineKind::kOde, EngineKind::kMujoco}) {
+    EpisodeSettings s = With(e);
+    s.settle = false;
+    s.frame_fixed = true;
+    s.duration = 8.0;
+    s.sphere_offset = -m.equilibrium.sphere_offset;
+    const EpisodeResult r = RunEpisode(m, control::ZeroController(1), s);
+    ASSERT_TRUE(r.healthy()) << r.reason;
+    sag[static_cast<int>(e)] = r.frame_final.position.z() - r.sphere_final.position.z();
+    EXPECT_NEAR(r.sphere_final.linear_velocity.norm(), 0.0, 1e-4) << ToString(e);
+  }
+  std::printf("sag: ODE %.6f m, MuJoCo %.6f m, statics %.6f m\n", sag[0], sag[1],
+              m.equilibrium.sag);
+  EXPECT_NEAR(sag[1], sag[0], 0.0005);
+  EXPECT_NEAR(sag[1], m.equilibrium.sag, 0.0005);
+}
+
+TEST(Mujoco, SettledRobotRestsOnThreeVerticesWithTheSagOfOde) {
+  // the default settled start, free frame on the ground: three vertex contacts,
+  // the sphere's sag within 0.5 mm of ODE's and of the statics, the frame's
+  // height within the contact's compression of the static one
+  const model::Model m = model::Compile(model::RobotSpec{});
+  double sag[2];
+  for (EngineKind e : {EngineKind::kOde, EngineKind::kMujoco}) {
+    EpisodeSettings s = With(e);
+    s.duration = 2.0;
+    s.record_stride = 100;
+    std::vector<Sample> traj;
+    const EpisodeResult r = RunEpisode(m, control::ZeroController(2), s, &traj);
+    ASSERT_TRUE(r.healthy()) << r.reason;
+    for (const Sample& x : traj) {
+      EXPECT_EQ(x.frame_contacts, 3) << ToString(e) << " at t = " << x.t;
+      EXPECT_EQ(x.sphere_contacts, 0) << ToString(e) << " at t = " << x.t;
+    }
+    EXPECT_LT(r.distance_m, 0.001) << ToString(e);
+    sag[static_cast<int>(e)] = r.frame_final.position.z() - r.sphere_final.position.z();
+    // the mapping's residual: a share d (< 2 %) of the load carried rigidly
+    EXPECT_NEAR(r.frame_final.position.z(), m.equilibrium.frame_height,
+                0.05 * m.equilibrium.contact_compression)
+        << ToString(e);
+  }
+  std::printf("settled sag: ODE %.6f m, MuJoCo %.6f m\n", sag[0], sag[1]);
+  EXPECT_NEAR(sag[1], sag[0], 0.0005);
+  EXPECT_NEAR(sag[1], m.equilibrium.sag, 0.0005);
+}
+
+// ---- free vibration, frame held
+TEST(Mujoco, FreeVibrationMatchesLinearisedFourSpringModel) {
+  model::RobotSpec spec;
+  spec.spring.damping = 0.0;
+  const model::Model m = model::Compile(spec);
+  const double k = spec.spring.stiffness, l0 = spec.spring.rest_length;
+  const double len = m.centroid_to_vertex - spec.actuator.disk_offset - spec.actuator.disk_radius;
+  const double stiffness = k * (4.0 / 3.0 + 8.0 / 3.0 * (1.0 - l0 / len));
+  const double expected_hz = std::sqrt(stiffness / spec.sphere.mass) / (2 * std::numbers::pi);
+  for (const model::Vec3& dir :
+       {model::Vec3(1, 0, 0), model::Vec3(0, 0, 1), model::Vec3(0, 1, 0)}) {
+    EpisodeSettings s = With(EngineKind::kMujoco);
+    s.gravity = false;
+    s.ground = false;
+    s.frame_fixed = true;
+    s.settle = false;
+    s.duration = 3.0;
+    s.sphere_offset = 0.001 * dir;
+    s.record_stride = 1;
+    std::vector<Sample> traj;
+    const EpisodeResult r = RunEpisode(m, control::ZeroController(1), s, &traj);
+    ASSERT_TRUE(r.healthy()) << r.reason;
+    std::vector<double> t, x;
+    for (const Sample& smp : traj) {
+      t.push_back(smp.t);
+      x.push_back(smp.sphere.position.dot(dir));
+    }
+    const double hz = ZeroCrossingFrequency(t, x);
+    std::printf("free vibration along (%g %g %g): %.4f Hz, linearised %.4f Hz\n", dir.x(), dir.y(),
+                dir.z(), hz, expected_hz);
+    EXPECT_NEAR(hz, expected_hz, 0.02 * expected_hz) << dir.transpose();
+  }
+}
+
+// ---- free fall: semi-implicit Euler's discrete closed form
+TEST(Mujoco, FreeFallFollowsTheIntegratorsClosedFormInBothEngines) {
+  // no ground, no springs (the world alone, the bodies apart): both fall
+  // freely. Semi-implicit Euler: v_n = -g n h, z_n = z_0 - g h^2 n (n + 1) / 2,
+  // which differs from z_0 - g t^2 / 2 by g h t / 2 (O(dt))
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const double g = m.spec.simulation.gravity;
+  Scene scene;
+  scene.ground = false;
+  const double h = scene.dt;
+  for (EngineKind e : {EngineKind::kOde, EngineKind::kMujoco}) {
+    const auto engine = MakeEngine(e, m, scene);
+    const auto w = engine->MakeWorld();
+    BodyState frame, sphere;
+    frame.position = Vec3(0, 0, 2.0);
+    frame.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Vec3(1, 0, 0)));
+    sphere.position = Vec3(1.0, 0, 3.0);
+    w->SetState(Body::kFrame, frame);
+    w->SetState(Body::kSphere, sphere);
+    double worst = 0, worst_continuous = 0;
+    const int steps = 1000;
+    for (int n = 1; n <= steps; ++n) {
+      const ContactStats c = w->Step();
+      EXPECT_EQ(c.frame_ground + c.sphere_ground + c.sphere_frame, 0);
+      const double nn = n, t = n * h;
+      const double drop = g * h * h * nn * (nn + 1) / 2;
+      const BodyState f = w->GetState(Body::kFrame), s = w->GetState(Body::kSphere);
+      worst = std::max(worst, std::abs(f.position.z() - (frame.position.z() - drop)));
+      worst = std::max(worst, std::abs(s.position.z() - (sphere.position.z() - drop)));
+      worst = std::max(worst, std::abs(f.linear_velocity.z() + g * h * nn));
+      worst = std::max(worst, std::abs(s.linear_velocity.z() + g * h * nn));
+      worst = std::max(worst, std::abs(f.position.x() - frame.position.x()));
+      worst_continuous = std::max(worst_continuous,
+                                  std::abs(s.position.z() - (sphere.position.z() - g * t * t / 2)));
+    }
+    EXPECT_LT(worst, 1e-6) << ToString(e);
+    // the continuous closed form is off by g h t / 2 (4.9 mm at 1 s): the
+    // comparison above is the integrator's, not a loose one
+    EXPECT_NEAR(worst_continuous, g * h * (steps * h) / 2, 1e-6) << ToString(e);
+  }
+}
+
+// ---- springs only: no contact, frame held, motors driven
+TEST(Mujoco, SpringOnlyMotionAgreesWithOde) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const control::Controller demo = control::ResolveController("demo");
+  std::vector<Sample> traj[2];
+  for (EngineKind e : {EngineKind::kOde, EngineKind::kMujoco}) {
+    EpisodeSettings s = With(e);
+    s.ground = false;
+    s.frame_fixed = true;
+    s.settle = false;
+    s.duration = 2.0;
+    s.record_stride = 10;
+    const EpisodeResult r = RunEpisode(m, demo, s, &traj[static_cast<int>(e)]);
+    ASSERT_TRUE(r.healthy()) << r.reason;
+  }
+  ASSERT_EQ(traj[0].size(), traj[1].size());
+  double worst = 0, travel = 0;
+  for (size_t i = 0; i < traj[0].size(); ++i) {
+    worst = std::max(worst, (traj[0][i].sphere.position - traj[1][i].sphere.position).norm());
+    travel = std::max(travel, (traj[0][i].sphere.position - traj[0][0].sphere.position).norm());
+  }
+  std::printf("spring-only: sphere moves %.4f m, engines differ by %.3g m at most\n", travel,
+              worst);
+  EXPECT_GT(travel, 0.005);  // the motors do move the sphere
+  EXPECT_LT(worst, 1e-4);
+}
+
+// ---- the angular-velocity convention
+TEST(Mujoco, AngularVelocityIsWorldFrame) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  Scene scene;
+  scene.gravity = false;
+  scene.ground = false;
+  const auto engine = MakeEngine(EngineKind::kMujoco, m, scene);
+  const auto w = engine->MakeWorld();
+  BodyState s;
+  s.position = Vec3(0.3, -0.2, 1.0);
+  s.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+  s.angular_velocity = Vec3(0.0, 0.0, 2.0);  // about world z: not a body axis here
+  w->SetState(Body::kSphere, s);
+  EXPECT_LT((w->GetState(Body::kSphere).angular_velocity - s.angular_velocity).norm(), 1e-12);
+  Kinematics k;
+  w->GetKinematics(Body::kSphere, k);
+  EXPECT_LT((k.angular_velocity - s.angular_velocity).norm(), 1e-12);
+  EXPECT_LT((k.rotation - s.orientation.toRotationMatrix()).norm(), 1e-12);
+  // one step without forces (the sphere's inertia is isotropic: no precession)
+  // turns the body by h w about world z
+  w->Step();
+  const BodyState after = w->GetState(Body::kSphere);
+  const Eigen::Quaterniond turn = after.orientation * s.orientation.inverse();
+  const Eigen::AngleAxisd aa(turn);
+  EXPECT_NEAR(aa.angle(), 2.0 * scene.dt, 1e-12);
+  EXPECT_LT((aa.axis() - Vec3(0, 0, 1)).norm(), 1e-9);
+  EXPECT_LT((after.angular_velocity - s.angular_velocity).norm(), 1e-12);
+  EXPECT_LT((after.position - s.position).norm(), 1e-15);
+}
+
+TEST(Mujoco, ForceAtPointGivesTorqueAboutTheCentreOfMass) {
+  // a force at an offset point turns the body by r x f over one step: the
+  // change of world angular velocity is I^-1 (r x f) h (isotropic sphere)
+  const model::Model m = model::Compile(model::RobotSpec{});
+  Scene scene;
+  scene.gravity = false;
+  scene.ground = false;
+  const auto engine = MakeEngine(EngineKind::kMujoco, m, scene);
+  const auto w = engine->MakeWorld();
+  BodyState s;
+  s.position = Vec3(0, 0, 1);
+  s.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.1, Vec3(0, 1, 0)));
+  w->SetState(Body::kSphere, s);
+  const Vec3 f(0, 2.0, 0), r(0.05, 0, 0);
+  w->AddForceAtPoint(Body::kSphere, f, s.position + r);
+  w->Step();
+  const BodyState after = w->GetState(Body::kSphere);
+  const double h = scene.dt;
+  EXPECT_LT((after.linear_velocity - f / m.sphere_mass * h).norm(), 1e-12);
+  const Vec3 expected_w = m.sphere_inertia.inverse() * r.cross(f) * h;
+  EXPECT_LT((after.angular_velocity - expected_w).norm(), 1e-9);
+  // and the force lasts one step only
+  w->Step();
+  EXPECT_LT((w->GetState(Body::kSphere).linear_velocity - after.linear_velocity).norm(), 1e-15);
+}
+
+// ---- determinism
+std::string Trajectory(const model::Model& m, const control::Controller& c) {
+  EpisodeSettings s = With(EngineKind::kMujoco);
+  s.duration = 3.0;
+  s.record_stride = 1;
+  std::vector<Sample> traj;
+  const EpisodeResult r = RunEpisode(m, c, s, &traj);
+  EXPECT_TRUE(r.healthy()) << r.reason;
+  return formats::TrajectoryCsv(traj);
+}
+
+TEST(Mujoco, SameInputsGiveBitIdenticalTrajectoriesOnAnyThread) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  control::Controller c1 = control::ResolveController("demo");
+  control::Controller c2 = c1;
+  c2.permutation = {0, 2, 3, 1};
+  const std::string serial1 = Trajectory(m, c1);
+  const std::string serial2 = Trajectory(m, c2);
+  EXPECT_TRUE(Trajectory(m, c1) == serial1);
+  EXPECT_FALSE(serial1 == serial2);  // a different input does change it
+  std::string par[4];
+  {
+    std::thread t0([&] { par[0] = Trajectory(m, c1); });
+    std::thread t1([&] { par[1] = Trajectory(m, c2); });
+    std::thread t2([&] { par[2] = Trajectory(m, c1); });
+    std::thread t3([&] { par[3] = Trajectory(m, c2); });
+    t0.join();
+    t1.join();
+    t2.join();
+    t3.join();
+  }
+  EXPECT_TRUE(par[0] == serial1);
+  EXPECT_TRUE(par[1] == serial2);
+  EXPECT_TRUE(par[2] == serial1);
+  EXPECT_TRUE(par[3] == serial2);
+}
+
+void ExpectSame(const EpisodeResult& a, const EpisodeResult& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_EQ(a.yaw_deg, b.yaw_deg);
+  EXPECT_EQ(a.max_hop_m, b.max_hop_m);
+  EXPECT_EQ(a.solver_warnings, b.solver_warnings);
+  EXPECT_EQ(a.frame_contact_fraction, b.frame_contact_fraction);
+  EXPECT_EQ(a.sphere_frame_fraction, b.sphere_frame_fraction);
+  EXPECT_EQ(a.frame_final.position, b.frame_final.position);
+  EXPECT_EQ(a.frame_final.orientation.coeffs(), b.frame_final.orientation.coeffs());
+  EXPECT_EQ(a.sphere_final.position, b.sphere_final.position);
+  EXPECT_EQ(a.sphere_final.angular_velocity, b.sphere_final.angular_velocity);
+}
+
+TEST(Mujoco, ClonedSettledStartIsBitIdenticalToSettlingAgain) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const control::Controller demo = control::ResolveController("demo");
+  EpisodeSettings s = With(EngineKind::kMujoco);
+  const Start start(m, s);
+  const EpisodeResult a = RunEpisode(start, demo);
+  const EpisodeResult b = RunEpisode(m, demo, s);
+  ASSERT_TRUE(a.healthy()) << a.reason;
+  ExpectSame(a, b);
+  ExpectSame(RunEpisode(start, demo), a);  // the start is not changed by an episode
+  // and with a frame held, a perturbed sphere and no gravity
+  s.frame_fixed = true;
+  s.gravity = false;
+  s.sphere_velocity = Vec3(0.1, 0, 0.05);
+  const Start held(m, s);
+  ExpectSame(RunEpisode(held, demo), RunEpisode(m, demo, s));
+}
+
+// ---- contacts and health
+TEST(Mujoco, DemoControllerIsHealthyAndMovesTheRobot) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const control::Controller demo = control::ResolveController("demo");
+  const EpisodeResult ode = RunEpisode(m, demo, With(EngineKind::kOde));
+  const EpisodeResult r = RunEpisode(m, demo, With(EngineKind::kMujoco));
+  ASSERT_TRUE(r.healthy()) << r.reason;
+  std::printf(
+      "demo: distance ODE %.4f m, MuJoCo %.4f m; airborne %.3f / %.3f; frame contact %.3f / "
+      "%.3f; warnings %ld / %ld\n",
+      ode.distance_m, r.distance_m, ode.airborne_fraction, r.airborne_fraction,
+      ode.frame_contact_fraction, r.frame_contact_fraction, ode.solver_warnings, r.solver_warnings);
+  EXPECT_GT(r.distance_m, 0.05);  // > 5 cm in 7.5 s, as for ODE
+  EXPECT_GT(r.airborne_fraction, 0.0);
+  EXPECT_GT(r.frame_contact_fraction, 0.5);
+  EXPECT_NEAR(r.airborne_fraction + r.frame_contact_fraction, 1.0, 1e-12);
+  EXPECT_EQ(r.solver_warnings, 0);
+}
+
+TEST(Mujoco, ContactStatsCountAndMeasureThePoints) {
+  // a frame lying on its base at rest: three vertex contacts with the ground,
+  // as deep as the spec's stiffness says (weight / 3 / kp), less the
+  // mapping's rigid residual share d
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const auto engine = MakeEngine(EngineKind::kMujoco, m, Scene{});
+  const auto w = engine->MakeWorld();
+  BodyState frame;
+  frame.position = Vec3(0, 0, m.equilibrium.frame_height);
+  w->SetState(Body::kFrame, frame);
+  BodyState sphere;
+  sphere.position = Vec3(0, 0, 5.0);  // far away, falling: no contact
+  w->SetState(Body::kSphere, sphere);
+  ContactStats c;
+  for (int i = 0; i < 2000; ++i) {
+    c = w->Step();
+    BodyState s = w->GetState(Body::kSphere);
+    s.position = sphere.position;
+    s.linear_velocity.setZero();
+    w->SetState(Body::kSphere, s);
+  }
+  EXPECT_EQ(c.frame_ground, 3);
+  EXPECT_EQ(c.sphere_ground, 0);
+  EXPECT_EQ(c.sphere_frame, 0);
+  const double load = m.frame_mass * m.spec.simulation.gravity / 3;
+  const double depth = load / m.spec.contact.stiffness;
+  EXPECT_NEAR(c.max_depth, depth, 0.03 * depth);
+  EXPECT_EQ(w->solver_warnings(), 0);
+  // the sphere dropped onto the frame: sphere-frame contacts
+  sphere.position = Vec3(0, 0, m.equilibrium.frame_height + 0.5);
+  w->SetState(Body::kSphere, sphere);
+  int sphere_frame = 0;
+  for (int i = 0; i < 600 && sphere_frame == 0; ++i) sphere_frame = w->Step().sphere_frame;
+  EXPECT_GT(sphere_frame, 0);
+}
+
+TEST(Mujoco, BlowUpIsDetectedAndNeverScores) {
+  // absurd contact stiffness, and absurd springs at the largest step
+  model::RobotSpec stiff_contact;
+  stiff_contact.contact.stiffness = 1e9;
+  model::RobotSpec stiff_spring;
+  stiff_spring.spring.stiffness = 5e6;
+  stiff_spring.simulation.dt = 0.02;
+  for (const model::RobotSpec& spec : {stiff_contact, stiff_spring}) {
+    const model::Model m = model::Compile(spec);
+    const EpisodeResult r =
+        RunEpisode(m, control::ResolveController("demo"), With(EngineKind::kMujoco));
+    EXPECT_FALSE(r.healthy());
+    EXPECT_FALSE(r.reason.empty());
+    EXPECT_EQ(r.distance_m, 0.0);
+    EXPECT_EQ(r.speed_m_per_min, 0.0);
+    EXPECT_TRUE(std::isfinite(r.failed_at_s));
+    std::printf("blow-up: %s (%s)\n", ToString(r.status), r.reason.c_str());
+  }
+}
+
+TEST(Mujoco, BadNumberResetReadsAsNonFiniteAndIsCounted) {
+  // MuJoCo resets its data to the initial state after a bad qvel (> 1e10 or
+  // NaN) and goes on: the world must not look healthy at the origin
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const auto engine = MakeEngine(EngineKind::kMujoco, m, Scene{});
+  const auto w = engine->MakeWorld();
+  BodyState s;
+  s.position = Vec3(0, 0, 1);
+  s.linear_velocity = Vec3(1e11, 0, 0);
+  w->SetState(Body::kSphere, s);
+  EXPECT_EQ(w->solver_warnings(), 0);
+  w->Step();
+  EXPECT_GE(w->solver_warnings(), 1);
+  for (Body b : {Body::kFrame, Body::kSphere}) {
+    Kinematics k;
+    w->GetKinematics(b, k);
+    EXPECT_FALSE(std::isfinite(k.position.sum() + k.linear_velocity.sum()));
+  }
+  // and stays so, through a copy too
+  w->Step();
+  EXPECT_FALSE(std::isfinite(w->Clone()->GetState(Body::kSphere).position.sum()));
+}
+
+#endif  // TETRABOT_HAVE_MUJOCO
+
+}  // namespace
+}  // namespace tetrabot::sim
