@@ -1,11 +1,15 @@
 // Episode benchmarks: the project's episode loop against the same episode
-// written as a bare ODE loop (bare_ode_episode.cc).
+// written as a bare ODE loop (bare_ode_episode.cc) and, where the build has
+// MuJoCo, as a bare MuJoCo loop (bare_mujoco_episode.cc).
 //
 //   BM_ProjectEpisode            RunEpisode, settle = false: 7500 steps from t = 0
 //   BM_BareOdeEpisode            the same 7500 steps, plain ODE C API
 //   BM_ProjectEpisodeWithSettle  RunEpisode with default settings (1 s settle + 7.5 s)
+//   BM_ProjectMujocoEpisode      RunEpisode, settle = false, engine MuJoCo
+//   BM_BareMujocoEpisode         the same 7500 steps, plain MuJoCo C API
 //
-// All three include building and destroying the ODE world, as RunEpisode does.
+// All include building and destroying the ODE world or the MuJoCo model and
+// data, as RunEpisode does.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -20,6 +24,11 @@
 // code; the frame's horizontal distance (m), or -1 if the state blew up.
 double BareOdeEpisodeDistance(const tetrabot::model::Model& model,
                               const tetrabot::control::Controller& controller);
+#ifdef TETRABOT_HAVE_MUJOCO
+// bare_mujoco_episode.cc: the same with MuJoCo
+double BareMujocoEpisodeDistance(const tetrabot::model::Model& model,
+                                 const tetrabot::control::Controller& controller);
+#endif
 
 namespace {
 
@@ -76,35 +85,41 @@ void BM_ProjectEpisodeWithSettle(benchmark::State& state) {
   RunProject(state, tetrabot::sim::EpisodeSettings{});
 }
 
-void BM_BareOdeEpisode(benchmark::State& state) {
+using BareEpisode = double (*)(const tetrabot::model::Model&, const tetrabot::control::Controller&);
+
+// Times `bare` after checking once that it walks the project's walk with
+// `engine` (bit-identical, or the benchmark fails).
+void RunBare(benchmark::State& state, BareEpisode bare_episode, tetrabot::sim::EngineKind engine,
+             const char* name, bool& compared, bool& agree) {
   const tetrabot::model::Model& model = DefaultModel();
   const tetrabot::control::Controller& controller = Demo();
-  const tetrabot::sim::EpisodeSettings settings = NoSettle();
+  tetrabot::sim::EpisodeSettings settings = NoSettle();
+  settings.engine = engine;
   const double steps = std::llround(settings.duration / model.spec.simulation.dt);
 
   // once: the bare loop must walk the project's walk
-  static bool compared = false;
-  static bool agree = false;
   if (!compared) {
     compared = true;
     const double project = tetrabot::sim::RunEpisode(model, controller, settings).distance_m;
-    const double bare = BareOdeEpisodeDistance(model, controller);
+    const double bare = bare_episode(model, controller);
     const bool identical = std::memcmp(&project, &bare, sizeof(double)) == 0;
-    agree = std::abs(project - bare) <= 1e-6;
-    std::fprintf(stderr, "distance: project %.17g m, bare ODE %.17g m, difference %.3g m (%s)\n",
-                 project, bare, bare - project,
+    // ODE: within 1e-6 m, as this check always allowed; MuJoCo: bit-identical
+    agree =
+        engine == tetrabot::sim::EngineKind::kOde ? std::abs(project - bare) <= 1e-6 : identical;
+    std::fprintf(stderr, "distance: project %.17g m, bare %s %.17g m, difference %.3g m (%s)\n",
+                 project, name, bare, bare - project,
                  identical ? "bit-identical" : (agree ? "within 1e-6 m" : "DIFFERENT"));
   }
   if (!agree) {
-    state.SkipWithError("bare ODE distance differs from the project's by more than 1e-6 m");
+    state.SkipWithError("the bare loop's distance differs from the project's");
     return;
   }
 
   double distance = 0;
   for (auto _ : state) {
-    distance = BareOdeEpisodeDistance(model, controller);
+    distance = bare_episode(model, controller);
     if (!(distance > 0.0)) {
-      state.SkipWithError("bare ODE episode blew up or did not move");
+      state.SkipWithError("bare episode blew up or did not move");
       break;
     }
     benchmark::DoNotOptimize(distance);
@@ -112,8 +127,31 @@ void BM_BareOdeEpisode(benchmark::State& state) {
   SetCounters(state, steps, distance);
 }
 
+void BM_BareOdeEpisode(benchmark::State& state) {
+  static bool compared = false, agree = false;
+  RunBare(state, &BareOdeEpisodeDistance, tetrabot::sim::EngineKind::kOde, "ODE", compared, agree);
+}
+
+#ifdef TETRABOT_HAVE_MUJOCO
+void BM_ProjectMujocoEpisode(benchmark::State& state) {
+  tetrabot::sim::EpisodeSettings s = NoSettle();
+  s.engine = tetrabot::sim::EngineKind::kMujoco;
+  RunProject(state, s);
+}
+
+void BM_BareMujocoEpisode(benchmark::State& state) {
+  static bool compared = false, agree = false;
+  RunBare(state, &BareMujocoEpisodeDistance, tetrabot::sim::EngineKind::kMujoco, "MuJoCo", compared,
+          agree);
+}
+#endif
+
 }  // namespace
 
 BENCHMARK(BM_ProjectEpisode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BareOdeEpisode)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProjectEpisodeWithSettle)->Unit(benchmark::kMillisecond);
+#ifdef TETRABOT_HAVE_MUJOCO
+BENCHMARK(BM_ProjectMujocoEpisode)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BareMujocoEpisode)->Unit(benchmark::kMillisecond);
+#endif
