@@ -426,6 +426,46 @@ TEST(Mujoco, ContactStatsCountAndMeasureThePoints) {
   EXPECT_GT(sphere_frame, 0);
 }
 
+TEST(Mujoco, FrictionHoldsBelowTheConeAndSlidesAboveIt) {
+  // the frame alone on its base vertices, pushed horizontally at its centre
+  // of mass: 3 N (under mu N = 5 * 7.6 N, under the 8.9 N that would tip it)
+  // holds it as ODE's hard friction does (a viscous friction of kd per point
+  // would slide at 3 N / 24 N*s/m = 0.12 m/s); with mu = 0.02 the same push
+  // slides it at nearly (3 N - mu m g) / m
+  for (double mu : {5.0, 0.02}) {
+    model::RobotSpec spec;
+    spec.contact.mu = spec.contact.mu2 = mu;
+    const model::Model m = model::Compile(spec);
+    double moved[2];
+    for (EngineKind e : {EngineKind::kOde, EngineKind::kMujoco}) {
+      const auto engine = MakeEngine(e, m, Scene{});
+      const auto w = engine->MakeWorld();
+      BodyState frame;
+      frame.position = Vec3(0, 0, m.equilibrium.frame_height);
+      w->SetState(Body::kFrame, frame);
+      BodyState sphere;
+      sphere.position = Vec3(2, 0, 5);  // far away: falls, touches nothing
+      w->SetState(Body::kSphere, sphere);
+      for (int i = 0; i < 1000; ++i) {  // 1 s
+        w->AddForceAtPoint(Body::kFrame, Vec3(3.0, 0, 0), w->GetState(Body::kFrame).position);
+        w->Step();
+      }
+      moved[static_cast<int>(e)] = w->GetState(Body::kFrame).position.x();
+    }
+    std::printf("friction mu %g: 3 N push for 1 s moves the frame %.3g m (ODE), %.3g m (MuJoCo)\n",
+                mu, moved[0], moved[1]);
+    if (mu > 1) {
+      // what moves is the frame tilting on its soft contacts (0.2 mm), the same in both
+      EXPECT_LT(std::abs(moved[1]), 1e-3);
+      EXPECT_NEAR(moved[1], moved[0], 2e-5);
+    } else {
+      const double a = (3.0 - mu * m.frame_mass * m.spec.simulation.gravity) / m.frame_mass;
+      EXPECT_NEAR(moved[1], a / 2, 0.05 * a / 2);
+      EXPECT_NEAR(moved[1], moved[0], 0.05 * a / 2);
+    }
+  }
+}
+
 TEST(Mujoco, BlowUpIsDetectedAndNeverScores) {
   // absurd contact stiffness, and absurd springs at the largest step
   model::RobotSpec stiff_contact;

@@ -42,9 +42,13 @@
 //    new velocity), ODE's integrator; it evaluates the springs' forces, which
 //    the episode computes once per step, at the state they were computed
 //    for (RK4 would hold them for four stages at other states), one
-//    evaluation per step. Solver Newton, cone elliptic: the pyramidal
-//    default was about 6 times slower here and let the robot sink about
-//    30 mm at rest.
+//    evaluation per step. Solver Newton (exact to the tolerance in a few
+//    iterations at this size), cone elliptic: the mapping above is derived
+//    for the elliptic cone's rows. MuJoCo's pyramidal default regularises
+//    its rows otherwise (each edge's diagApprox (1 + mu^2) A~, one R shared
+//    by the edges): with the same parameters the settled sphere hung 26.7 mm
+//    below the frame's centre instead of ODE's and the statics' 21.4 mm and
+//    the demo gait went 0.24 m instead of 0.69 m (measured at 1 ms).
 //  - scene.frame_fixed: the frame is a mocap body (no joint), at the pose
 //    SetState last gave it: exactly still, with no constraint to drift or
 //    solve, as ODE's fixed joint holds it (up to that joint's error). Forces

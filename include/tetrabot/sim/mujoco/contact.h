@@ -29,7 +29,12 @@
 // (1 - d)/(d impratio) <= kFrictionLeak) makes the friction rows nearly hard,
 // so an applied tangential acceleration leaks through only by that share.
 // d is clamped to [kMinImpedance, kMaxImpedance] (MuJoCo clamps to [1e-4,
-// 0.9999] anyway): at the default contact and 1 ms, d is 0.006 to 0.02.
+// 0.9999] anyway): at the default contact and 1 ms, d is 0.006 (sphere -
+// ground), 0.010 (frame - ground) and 0.016 (sphere - frame), so the frame
+// rests 1 % less deep than in ODE (a test checks the depth). For comparison,
+// MuJoCo's usual d = 0.9 with the same k_s and b_s measured a tenth of ODE's
+// depth (0.13 mm instead of 1.27 mm per vertex, as (1 - d) says), the
+// settled frame 3.2 mm higher and the demo gait 0.85 m instead of 0.69 m.
 #pragma once
 
 #include <algorithm>
@@ -39,8 +44,10 @@
 namespace tetrabot::sim::mujoco {
 
 inline constexpr double kMinImpedance = 1e-4;  // MuJoCo's mjMINIMP
-inline constexpr double kMaxImpedance =
-    0.5;  // beyond it the friction rows overshoot (dt b_s/d > 2 at 1)
+// With d clamped at kMaxImpedance (dt b_s > 0.5) the friction rows' dt b_s/d
+// exceeds 1 and overshoots, unstable beyond 2 (dt kd A~ > 1; the default kd
+// gives dt kd A~ <= 0.32 at the largest dt, 0.02 s).
+inline constexpr double kMaxImpedance = 0.5;
 inline constexpr double kFrictionLeak = 1e-3;  // R_f / A~ at the smallest impedance
 
 // One contact pair's parameters: solref = (-stiffness, -damping), solimp =
