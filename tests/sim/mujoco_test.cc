@@ -88,6 +88,28 @@ TEST(MujocoContact, MappingGivesOdesSpringDamperPerUnitEffectiveMass) {
   EXPECT_NEAR((1 - d) / (d * mujoco::FrictionImpRatio(d)), mujoco::kFrictionLeak, 1e-15);
 }
 
+TEST(MujocoContact, DefaultRobotsPairs) {
+  // the default robot at 1 ms: d = dt kd A~ per pair, the friction leak at the smallest
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const mujoco::Contacts c = mujoco::ContactsFor(m, 0.001);
+  const double af = 1 / m.frame_mass, as = 1 / m.sphere_mass;
+  EXPECT_NEAR(c.frame_ground.impedance, 0.001 * 8 * af, 1e-15);
+  EXPECT_NEAR(c.sphere_ground.impedance, 0.001 * 8 * as, 1e-15);
+  EXPECT_NEAR(c.sphere_frame.impedance, 0.001 * 8 * (af + as), 1e-15);
+  EXPECT_NEAR(c.sphere_frame.stiffness, 2000 * (af + as), 1e-9);
+  const double d = c.sphere_ground.impedance;
+  EXPECT_NEAR((1 - d) / (d * c.impratio), mujoco::kFrictionLeak, 1e-15);
+  std::printf(
+      "MuJoCo contact at 1 ms: frame-ground solref (%.6g, %.6g) d %.4g; sphere-ground "
+      "(%.6g, %.6g) d %.4g; sphere-frame (%.6g, %.6g) d %.4g; impratio %.4g\n",
+      -c.frame_ground.stiffness, -c.frame_ground.damping, c.frame_ground.impedance,
+      -c.sphere_ground.stiffness, -c.sphere_ground.damping, c.sphere_ground.impedance,
+      -c.sphere_frame.stiffness, -c.sphere_frame.damping, c.sphere_frame.impedance, c.impratio);
+  // the frame held: its A~ is 0, the sphere-frame pair the sphere's alone
+  const mujoco::Contacts held = mujoco::ContactsFor(m, 0.001, true);
+  EXPECT_EQ(held.sphere_frame.impedance, held.sphere_ground.impedance);
+}
+
 // ---- rest: the sphere's sag in the frame, both engines and the statics
 TEST(Mujoco, SagAgreesWithOdeAndTheStaticSolution) {
   // as Episode.SagMatchesTheStaticSolution: the sphere started centred, the

@@ -180,7 +180,7 @@ std::string Mjcf(const model::Model& model, const Scene& scene) {
 
 class MujocoEngine final : public Engine {
  public:
-  MujocoEngine(const model::Model& model, const Scene& scene) : model_(model), scene_(scene) {
+  MujocoEngine(const model::Model& model, const Scene& scene) : scene_(scene) {
     InstallHandlersOnce();
     const std::string xml = Mjcf(model, scene);
     // loaded from MuJoCo's virtual file system: no file on disk
@@ -237,7 +237,6 @@ class MujocoEngine final : public Engine {
   int dof(Body b) const { return dof_[static_cast<int>(b)]; }
 
  private:
-  const model::Model& model_;
   Scene scene_;
   std::unique_ptr<mjModel, ModelDeleter> m_;
   int ground_geom_ = -1;

@@ -76,4 +76,29 @@ inline double FrictionImpRatio(double smallest_impedance) {
   return (1.0 - smallest_impedance) / (smallest_impedance * kFrictionLeak);
 }
 
+// The three pairs' parameters for `model` at time step dt (s), with A~ =
+// 1/m for a free body (MuJoCo's body_invweight0 of a free body whose centre
+// of mass is its origin, to rounding; the engine reads body_invweight0 from
+// the compiled model) and 0 for the held frame (a mocap body), and the
+// impratio of the pairs in use: what `robot show` can print. Throws nothing.
+struct Contacts {
+  SoftContact frame_ground;  // unused with the frame held
+  SoftContact sphere_ground;
+  SoftContact sphere_frame;
+  double impratio = 1;
+};
+inline Contacts ContactsFor(const model::Model& model, double dt, bool frame_fixed = false) {
+  const model::ContactSpec& c = model.spec.contact;
+  const double frame = frame_fixed ? 0.0 : 1.0 / model.frame_mass;
+  const double sphere = 1.0 / model.sphere_mass;
+  Contacts out;
+  out.frame_ground = ContactFor(c, frame, dt);
+  out.sphere_ground = ContactFor(c, sphere, dt);
+  out.sphere_frame = ContactFor(c, frame + sphere, dt);
+  double smallest = std::min(out.sphere_ground.impedance, out.sphere_frame.impedance);
+  if (!frame_fixed) smallest = std::min(smallest, out.frame_ground.impedance);
+  out.impratio = FrictionImpRatio(smallest);
+  return out;
+}
+
 }  // namespace tetrabot::sim::mujoco
