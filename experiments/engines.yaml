@@ -11,7 +11,7 @@ kind: engines
 title: How much do the results depend on the engine
 robot: default
 settings:
-  runs: {best_of: optimisers}   # every run's fittest gait, in the run's episode
+  run_controllers: {best_of: optimisers}   # every run's fittest controller, in its episode
 scales:
   paper: {}
   quick: {}

@@ -41,6 +41,9 @@ add_dependencies(tetrabot_cli_tests tetrabot_cli)
 if(TETRABOT_MPI)
   target_compile_definitions(tetrabot_cli_tests PRIVATE TETRABOT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+if(TETRABOT_MUJOCO)
+  target_compile_definitions(tetrabot_cli_tests PRIVATE TETRABOT_HAVE_MUJOCO)
+endif()
 gtest_discover_tests(tetrabot_cli_tests DISCOVERY_TIMEOUT 60)
 
 # the viewer's pages (links tetrabot_viewer, so it is apart from tetrabot_tests,

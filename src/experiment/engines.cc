@@ -1,6 +1,6 @@
 // Experiment kind "engines": how much the results depend on the physics
 // engine. The fittest gait of every run of an optimisers experiment is
-// re-evaluated, on the run's own robot and episode, in every engine; the
+// re-evaluated, on its robot and in its runs' episode, in every engine; the
 // evolving engine's episode must give the recorded fitness exactly (a check
 // of the record), and each other engine is compared with it.
 #include <algorithm>
@@ -60,9 +60,9 @@ double Median(std::vector<double> x) {
 
 records::EnginesResult RunEngines(Context& c) {
   const Experiment& e = c.experiment;
-  const ControllerRef ref = e.Controller("runs");
+  const ControllerRef ref = e.Controller("run_controllers");
   if (ref.best_of.empty() || ref.sines != 0) {
-    throw io::InputError(e.file + ": settings.runs: expected {best_of: EXPERIMENT}, the "
+    throw io::InputError(e.file + ": settings.run_controllers: expected {best_of: EXPERIMENT}, the "
                          "optimisers experiment whose every run's fittest gait is re-evaluated");
   }
   // every engine, built: the record is the same in every build that runs it
@@ -80,7 +80,7 @@ records::EnginesResult RunEngines(Context& c) {
   const records::ExperimentResult opt =
       records::ParseExperimentResult(io::ReadTextFile(result_file), result_file);
   if (opt.kind != Kind::kOptimisers) {
-    throw io::InputError(e.file + ": settings.runs: '" + ref.best_of +
+    throw io::InputError(e.file + ": settings.run_controllers: '" + ref.best_of +
                          "' is not an optimisers experiment (" + result_file + ")");
   }
   const std::string prov_file = (source / "provenance.json").string();
@@ -96,18 +96,13 @@ records::EnginesResult RunEngines(Context& c) {
   }
   for (sim::EngineKind k : engines) out.engines.push_back(sim::ToString(k));
 
-  // each run's robot and fittest controller, as the run wrote them
-  struct Gait {
-    model::Model model;
-    control::Controller controller;
-  };
+  // the optimisers' robot and each run's fittest controller
+  const model::Model robot =
+      model::Compile(model::ResolveRobotSpec(opt.robot), result_file + ": robot " + opt.robot);
   const std::vector<records::OptimiserRun>& runs = opt.optimisers->runs;
-  std::vector<Gait> gaits;
+  std::vector<control::Controller> gaits;
   for (const records::OptimiserRun& r : runs) {
-    const fs::path best = source / r.best;
-    const fs::path robot = best.parent_path() / "robot.yaml";
-    gaits.push_back({model::Compile(model::LoadRobotSpec(robot.string()), robot.string()),
-                     control::LoadController(best.string())});
+    gaits.push_back(control::LoadController((source / r.best).string()));
   }
   const int n = static_cast<int>(gaits.size());
   const int m = static_cast<int>(engines.size());
@@ -119,7 +114,7 @@ records::EnginesResult RunEngines(Context& c) {
     sim::EpisodeSettings s;
     s.engine = engines[t % m];
     s.duration = out.duration_s;
-    episodes[t] = sim::RunEpisode(gaits[t / m].model, gaits[t / m].controller, s);
+    episodes[t] = sim::RunEpisode(robot, gaits[t / m], s);
     c.board.Set("episodes", std::to_string(done.fetch_add(1) + 1) + "/" + std::to_string(n * m));
   });
   c.board.Done("episodes");

@@ -304,6 +304,58 @@ void Robot(Document& d, const records::RobotResult& j) {
   d.Table({"quantity", "value"}, rows);
 }
 
+void Engines(Document& d, const records::EnginesResult& j) {
+  d.Paragraph("The fittest gait of every optimiser run, evolved in " + j.evolved_in +
+              ", re-evaluated in its " + Fmt(j.duration_s, 1) +
+              " s episode in every engine. " +
+              (j.reproduces_records
+                   ? "The evolving engine gives every run's recorded fitness to the bit."
+                   : "The evolving engine does NOT give every run's recorded fitness: the "
+                     "records and this build disagree."));
+  std::vector<std::string> header{"run", "recorded (cm)"};
+  for (const std::string& e : j.engines) header.push_back(e + " (cm)");
+  for (size_t k = 1; k < j.engines.size(); ++k) header.push_back(j.engines[k] + " / " + j.engines[0]);
+  std::vector<std::vector<std::string>> rows;
+  for (const records::EngineGait& g : j.gaits) {
+    std::vector<std::string> r{g.run, Fmt(g.recorded_cm, 2)};
+    for (const records::EngineEpisode& e : g.engines) {
+      r.push_back(e.healthy ? Fmt(e.distance_cm, 2) : "unhealthy");
+    }
+    for (size_t k = 1; k < g.engines.size(); ++k) {
+      const bool both = g.engines[0].healthy && g.engines[k].healthy && g.engines[0].distance_cm > 0;
+      r.push_back(both ? Fmt(g.engines[k].distance_cm / g.engines[0].distance_cm, 2) : "");
+    }
+    rows.push_back(r);
+  }
+  d.Table(header, rows);
+  for (const records::EngineAgreement& a : j.agreement) {
+    d.Paragraph(a.engine + " against " + j.evolved_in + " over the " + std::to_string(a.healthy) +
+                " gaits healthy in both: Spearman rank correlation of distance " +
+                Fmt(a.spearman, 2) + "; distance ratio median " + Fmt(a.median_ratio, 2) +
+                " (range " + Fmt(a.min_ratio, 2) + "–" + Fmt(a.max_ratio, 2) + "); " +
+                Pct(a.share_at_least_half) + " of the gaits keep at least half their distance.");
+    io::Plot p;
+    p.title = "Distance of the fittest gaits: " + a.engine + " against " + j.evolved_in;
+    p.x_label = j.evolved_in + " distance (cm)";
+    p.y_label = a.engine + " distance (cm)";
+    p.equal_axes = true;
+    const size_t k = static_cast<size_t>(
+        std::find(j.engines.begin(), j.engines.end(), a.engine) - j.engines.begin());
+    io::PlotSeries gaits{"gaits", {}, {}, "", true};
+    double top = 0;
+    for (const records::EngineGait& g : j.gaits) {
+      if (!g.engines[0].healthy || !g.engines[k].healthy) continue;
+      gaits.x.push_back(g.engines[0].distance_cm);
+      gaits.y.push_back(g.engines[k].distance_cm);
+      top = std::max({top, g.engines[0].distance_cm, g.engines[k].distance_cm});
+    }
+    p.series.push_back(gaits);
+    p.series.push_back({"equal distance", {0, top}, {0, top}, "#888888", false});
+    d.Figure("figures/engines-" + a.engine + ".svg", io::ToSvg(p),
+             "Each point a run's fittest gait; on the grey line both engines agree.");
+  }
+}
+
 }  // namespace
 
 Results LoadResults(const std::string& dir) {
@@ -420,6 +472,7 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       if (j.prototype_gait) PrototypeGait(d, *j.prototype_gait);
       if (j.surfaces) Surfaces(d, *j.surfaces);
       if (j.robot_result) Robot(d, *j.robot_result);
+      if (j.engines) Engines(d, *j.engines);
     }
   }
   return d;

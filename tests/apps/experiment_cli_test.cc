@@ -210,12 +210,19 @@ TEST_F(ExperimentCliTest, InterruptedExperimentsResumeToTheSameResult) {
 }
 
 // Every shipped experiment at the tiny scale, then the report: every claim of
-// the paper has its row, the figures exist, the page needs no network.
+// the paper has its row, the figures exist, the page needs no network. The
+// engines experiment needs every engine: it runs where MuJoCo is built.
+#ifdef TETRABOT_HAVE_MUJOCO
+constexpr bool kEngines = true;
+#else
+constexpr bool kEngines = false;
+#endif
 TEST_F(ExperimentCliTest, EveryShippedExperimentRunsAndTheReportHasEveryClaim) {
   std::vector<std::string> args{"experiment"};
   for (const char* n : {"surfaces", "best-gait", "prototype-gait", "robot", "optimisers"}) {
     args.push_back(Experiments(n));
   }
+  if (kEngines) args.push_back(Experiments("engines"));
   std::vector<std::string> a1 = args;
   a1.insert(a1.end(), {"--out", "one", "--scale", "tiny", "--quiet", "--threads", "1"});
   RunResult r = Run(a1);
@@ -226,7 +233,7 @@ TEST_F(ExperimentCliTest, EveryShippedExperimentRunsAndTheReportHasEveryClaim) {
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   // the results do not depend on the thread count
   const auto one = Results(dir_ / "one");
-  EXPECT_EQ(one.size(), 5u + 6u * 2u);
+  EXPECT_EQ(one.size(), (kEngines ? 6u : 5u) + 6u * 2u);
   EXPECT_EQ(one, Results(dir_ / "two"));
 
   r = Run({"report", "one"});
@@ -255,7 +262,15 @@ TEST_F(ExperimentCliTest, EveryShippedExperimentRunsAndTheReportHasEveryClaim) {
   size_t svgs = 0;
   for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
     ++svgs;
-  EXPECT_EQ(svgs, 5u);  // optimisers n = 2, 4, 8, best-gait path, prototype paths
+  // optimisers n = 2, 4, 8, best-gait path, prototype paths, engines
+  EXPECT_EQ(svgs, kEngines ? 6u : 5u);
+  if (kEngines) {
+    EXPECT_NE(md.find("`engines`"), std::string::npos);
+    EXPECT_TRUE(fs::exists(dir_ / "one/figures/engines-mujoco.svg"));
+    // the evolving engine reproduces every run's recorded fitness
+    EXPECT_NE(md.find("gives every run's recorded fitness to the bit"), std::string::npos) << md;
+    EXPECT_NE(md.find("Spearman rank correlation of distance"), std::string::npos);
+  }
   for (const char* fetch : {"src=\"http", "href=\"http", "@import", "url(http"}) {
     EXPECT_EQ(html.find(fetch), std::string::npos) << fetch;
   }
