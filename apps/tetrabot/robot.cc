@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/spec_io.h"
+#include "tetrabot/sim/mujoco/contact.h"
 #include "tetrabot/sim/ode/contact.h"
 
 namespace tetrabot::cli {
@@ -22,6 +23,10 @@ int Show(const std::string& robot, bool json) {
   const model::Model m = model::Compile(spec, robot);
   const model::Equilibrium& eq = m.equilibrium;
   const sim::ode::SoftContact ec = sim::ode::ContactSoftness(spec.contact, spec.simulation.dt);
+  const sim::mujoco::Contacts mc = sim::mujoco::ContactsFor(m, spec.simulation.dt);
+  const auto mujoco_pair = [](const sim::mujoco::SoftContact& p) {
+    return nlohmann::ordered_json{{"solref", {-p.stiffness, -p.damping}}, {"impedance", p.impedance}};
+  };
   if (json) {
     nlohmann::ordered_json j;
     j["name"] = spec.name;
@@ -51,6 +56,10 @@ int Show(const std::string& robot, bool json) {
                         {"eq4_sphere_hz", m.eq4_sphere_hz},
                         {"eq4_frame_hz", m.eq4_frame_hz}};
     j["contact"] = {{"erp", ec.erp}, {"cfm", ec.cfm}, {"dt_s", spec.simulation.dt}};
+    j["contact"]["mujoco"] = {{"frame_ground", mujoco_pair(mc.frame_ground)},
+                              {"sphere_ground", mujoco_pair(mc.sphere_ground)},
+                              {"sphere_frame", mujoco_pair(mc.sphere_frame)},
+                              {"impratio", mc.impratio}};
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -73,10 +82,17 @@ int Show(const std::string& robot, bool json) {
       spec.actuator.disk_radius, spec.actuator.disk_offset, spec.actuator.max_speed,
       spec.actuator.max_acceleration, spec.actuator.angle_min, spec.actuator.angle_max);
   std::printf(
-      "contact   mu %.3g / %.3g, kp %.4g N/m, kd %.4g N s/m -> ERP %.4f, CFM %.4g at dt "
-      "%.3g ms\n\n",
-      spec.contact.mu, spec.contact.mu2, spec.contact.stiffness, spec.contact.damping, ec.erp,
-      ec.cfm, spec.simulation.dt * 1e3);
+      "contact   mu %.3g / %.3g, kp %.4g N/m, kd %.4g N s/m per point at dt %.3g ms\n"
+      "          ODE: ERP %.4f, CFM %.4g\n",
+      spec.contact.mu, spec.contact.mu2, spec.contact.stiffness, spec.contact.damping,
+      spec.simulation.dt * 1e3, ec.erp, ec.cfm);
+  std::printf(
+      "          MuJoCo: solref (-k, -b) frame-ground (%.4g, %.4g), sphere-ground (%.4g, %.4g), "
+      "sphere-frame (%.4g, %.4g); impedance %.4f / %.4f / %.4f; impratio %.3g\n\n",
+      -mc.frame_ground.stiffness, -mc.frame_ground.damping, -mc.sphere_ground.stiffness,
+      -mc.sphere_ground.damping, -mc.sphere_frame.stiffness, -mc.sphere_frame.damping,
+      mc.frame_ground.impedance, mc.sphere_ground.impedance, mc.sphere_frame.impedance,
+      mc.impratio);
   std::printf("static equilibrium (frame at rest on three vertices, motors at 0)\n");
   std::printf("  sphere sag            %.2f mm below the centroid\n", eq.sag * 1e3);
   std::printf("  spring tensions       top %.3f N, base %.3f %.3f %.3f N\n", eq.spring_tension[0],

@@ -152,6 +152,35 @@ TEST_F(CliTest, SimulateDemoIsHealthyAndMoves) {
   EXPECT_TRUE(Listing().empty());
 }
 
+// --engine: the JSON names it; an unknown engine is one line listing the
+// engines (exit 2), and nothing is written. With MuJoCo built, its episode is
+// bit-identical in two processes and is not ODE's.
+TEST_F(CliTest, SimulateChoosesTheEngine) {
+  const std::string ode = SimulateJson({"--engine", "ode"});
+  EXPECT_EQ(JsonRaw(ode, "engine"), "\"ode\"") << ode;
+  EXPECT_EQ(SimulateJson({}), ode) << "ODE is the default";
+  RunResult r = Run({"simulate", "--controller", "demo", "--engine", "bullet", "--replay",
+                     "a.replay.json"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("--engine: 'bullet' is not allowed, allowed ode, mujoco"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(Listing().empty());
+#ifdef TETRABOT_HAVE_MUJOCO
+  const std::string mujoco = SimulateJson({"--engine", "mujoco"});
+  EXPECT_EQ(JsonRaw(mujoco, "engine"), "\"mujoco\"") << mujoco;
+  EXPECT_EQ(JsonRaw(mujoco, "healthy"), "true") << mujoco;
+  EXPECT_GT(JsonNumber(mujoco, "distance_cm"), 10.0) << mujoco;
+  EXPECT_NE(JsonNumber(mujoco, "distance_cm"), JsonNumber(ode, "distance_cm"));
+  EXPECT_EQ(SimulateJson({"--engine", "mujoco"}), mujoco) << "another process, the same bits";
+#else
+  r = Run({"simulate", "--controller", "demo", "--engine", "mujoco"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("libmujoco-dev"), std::string::npos) << r.err;
+#endif
+}
+
 TEST_F(CliTest, PaperLiteralServoDoesNotMove) {
   // the paper's literal 1.130 rad/s servo cannot excite the resonance
   const std::string json = SimulateJson({"--robot", "paper-literal-servo"});
