@@ -100,6 +100,7 @@ int Run(const SimulateOptions& o) {
     ro.controller = o.controller;
     ro.engine = engine;
     ro.title = o.controller + " on " + o.robot;
+    if (engine != sim::EngineKind::kOde) ro.title += " in " + o.engine;
     if (controller.permutation != control::kIdentityPermutation) {
       ro.title += ", motors " + PermutationText(controller.permutation);
     }

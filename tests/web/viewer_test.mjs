@@ -32,7 +32,7 @@ cli('view', 'a.replay.json', '-o', 'a.html');
 cli('view', '--compare', 'a.replay.json', 'b.replay.json', '-o', 'compare.html');
 // a replay from a future tetrabot: the CLI refuses it, so its page is made by hand
 const page = fs.readFileSync(path.join(work, 'a.html'), 'utf8');
-const newer = page.replace('"version":[1,0]', '"version":[2,0]');
+const newer = page.replace('"version":[1,1]', '"version":[2,0]');
 check(newer !== page, 'the page holds the replay version to edit');
 fs.writeFileSync(path.join(work, 'newer.html'), newer);
 

@@ -142,7 +142,7 @@ export class Viewer {
     this.rows = this.replays.map((r, i) => {
       const row = el('div', { class: 'tv-robot' });
       const name = el('div', {}, el('span', { class: 'tv-swatch', style: `background:${hex(ACCENTS[i % ACCENTS.length])}` }),
-        [r.controller, r.robot && r.robot !== 'default' ? `on ${r.robot}` : ''].filter(Boolean).join(' ') || `replay ${i + 1}`);
+        [r.controller, r.robot && r.robot !== 'default' ? `on ${r.robot}` : '', r.engine ? `(${r.engine})` : ''].filter(Boolean).join(' ') || `replay ${i + 1}`);
       const stats = el('div');
       row.append(name, stats);
       if (r.status !== 'ok') row.append(el('div', { class: 'tv-warn' }, `numerically unhealthy: ${r.reason}`));
