@@ -99,6 +99,7 @@ add_library(tetrabot
   src/analysis/rolling.cc
   src/analysis/resonance.cc
   src/analysis/power.cc
+  src/analysis/engines.cc
   src/analysis/gait.cc
   src/io/svg.cc
   src/experiment/spec.cc
@@ -200,6 +201,7 @@ add_executable(tetrabot_cli
   apps/tetrabot/analyze_rolling.cc
   apps/tetrabot/analyze_resonance.cc
   apps/tetrabot/analyze_power.cc
+  apps/tetrabot/analyze_engines.cc
   apps/tetrabot/view.cc
   apps/tetrabot/experiment.cc
   apps/tetrabot/report.cc

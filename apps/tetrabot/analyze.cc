@@ -254,6 +254,7 @@ void AddAnalyze(CLI::App& app, Action& action) {
   AddAnalyzeRolling(analyze, action);
   AddAnalyzeResonance(analyze, action);
   AddAnalyzePower(analyze, action);
+  AddAnalyzeEngines(analyze, action);
 }
 
 }  // namespace tetrabot::cli

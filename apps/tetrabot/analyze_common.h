@@ -46,10 +46,10 @@ inline void CheckOut(const std::string& dir) {
   }
 }
 
-
 // Subcommands of `analyze` in their own files.
 void AddAnalyzeRolling(CLI::App* analyze, Action& action);
 void AddAnalyzeResonance(CLI::App* analyze, Action& action);
 void AddAnalyzePower(CLI::App* analyze, Action& action);
+void AddAnalyzeEngines(CLI::App* analyze, Action& action);
 
 }  // namespace tetrabot::cli
