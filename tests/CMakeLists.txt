@@ -20,6 +20,7 @@ add_executable(tetrabot_tests
   analysis/rolling_test.cc
   analysis/resonance_test.cc
   analysis/power_test.cc
+  analysis/engines_test.cc
   analysis/gait_test.cc
   io/svg_test.cc
   records/record_test.cc

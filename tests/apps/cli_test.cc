@@ -518,6 +518,91 @@ TEST_F(CliTest, AnalyzePowerOutWritesCsvAndSvgOnlyInsideTheDirectory) {
   EXPECT_NE(svg.find("not moving"), std::string::npos);
 }
 
+// ---------------------------------------------------------------- analyze engines
+
+TEST_F(CliTest, AnalyzeEnginesJsonHasEveryPartWithUnits) {
+  const RunResult r = Run({"analyze", "engines", "--random", "4", "--duration", "3", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(Listing(), std::set<std::string>{}) << "nothing is written without --out";
+  for (const char* key :
+       {"engines", "pairs", "duration_s", "statics", "sag_m", "model_sag_m", "sag_difference_m",
+        "vertical_hz", "linearised_hz", "controllers", "distance_m", "heading_deg",
+        "airborne_fraction", "max_hop_m", "random", "distances_m", "unhealthy"}) {
+    EXPECT_NE(r.out.find(std::string("\"") + key + "\""), std::string::npos) << key;
+  }
+  EXPECT_EQ(JsonRaw(r.out, "controller"), "\"demo\"");  // always the first
+  EXPECT_EQ(JsonNumber(r.out, "count"), 4);
+  EXPECT_EQ(JsonNumber(r.out, "seed"), 1);
+  EXPECT_DOUBLE_EQ(JsonNumber(r.out, "duration_s"), 3.0);
+  const double sag = JsonNumber(r.out, "sag_m"), model_sag = JsonNumber(r.out, "model_sag_m");
+  EXPECT_NEAR(sag, model_sag, 0.02 * model_sag);  // the first engine: ODE
+  EXPECT_NEAR(JsonNumber(r.out, "vertical_hz"), JsonNumber(r.out, "linearised_hz"), 0.1);
+}
+
+TEST_F(CliTest, AnalyzeEnginesOdeAloneHasNoPairsAndTablesWithUnits) {
+  const RunResult r = Run({"analyze", "engines", "--engines", "ode", "--random", "3", "--duration",
+                           "2", "--controllers", "demo,demo"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  for (const char* s :
+       {"static sag", "sag (mm)", "measured (Hz)", "linearised model (Hz)", "distance (m)",
+        "heading (deg)", "airborne (%)", "highest hop (mm)", "3 random genomes", "no pairs"}) {
+    EXPECT_NE(r.out.find(s), std::string::npos) << "'" << s << "' missing in:\n" << r.out;
+  }
+  const std::string demo = "demo (2 sines per motor)";
+  const auto first = r.out.find(demo);
+  ASSERT_NE(first, std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(demo, first + 1), std::string::npos) << "demo is listed once";
+}
+
+TEST_F(CliTest, AnalyzeEnginesOutWritesCsvAndFiguresOnlyInsideTheDirectory) {
+  const RunResult r = Run({"analyze", "engines", "--engines", "ode", "--random", "4", "--duration",
+                           "2", "--json", "--out", "figs/engines"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(Listing(), std::set<std::string>{"figs"});
+  std::set<std::string> written;
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "figs")) {
+    if (e.is_regular_file()) written.insert(fs::relative(e.path(), dir_).string());
+  }
+  EXPECT_EQ(written,
+            (std::set<std::string>{"figs/engines/engines.csv", "figs/engines/controllers.svg"}));
+  const std::string csv = ReadFile(dir_ / "figs/engines/engines.csv");
+  EXPECT_EQ(csv.rfind("genome,ode_distance_m,gene0,", 0), 0u) << csv;
+  EXPECT_EQ(CountLines(csv), 1 + 4);
+  EXPECT_NE(csv.find("\n3,"), std::string::npos) << csv;
+  const std::string svg = ReadFile(dir_ / "figs/engines/controllers.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("demo"), std::string::npos);
+}
+
+TEST_F(CliTest, AnalyzeEnginesBadArgumentsAreOneLineExitTwo) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"--random", "-1"}, "[0, 100000]"},
+      {{"--random", "100001"}, "[0, 100000]"},
+      {{"--duration", "0"}, "(0, 600] s"},
+      {{"--duration", "601"}, "(0, 600] s"},
+      {{"--engines", "bullet"}, "allowed ode, mujoco"},
+      {{"--engines", "ode,ode"}, "--engines"},
+      {{"--controllers", "nonexistent.json"}, "--controllers"},
+      {{"--threads", "-1"}, "--threads"},
+      {{"--sines", "0"}, "[1, 64]"},
+      {{"--robot", "nonexistent.yaml"}, "nonexistent.yaml"},
+  };
+  for (const auto& [extra, expected] : cases) {
+    std::vector<std::string> args{"analyze", "engines", "--out", "figs"};  // fails first
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << extra.front() << "\n" << Describe(r);
+    EXPECT_EQ(r.out, "");
+    ExpectOneLine(r.err);
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    if (extra.front() != "--robot") {
+      EXPECT_NE(r.err.find(extra.front()), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(Listing(), std::set<std::string>{}) << "bad input must write nothing";
+  }
+}
+
 // ---------------------------------------------------------------- analyze resonance
 
 TEST_F(CliTest, AnalyzeResonanceDemoJson) {
