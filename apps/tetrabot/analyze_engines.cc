@@ -28,7 +28,7 @@ struct EnginesArgs {
   std::vector<std::string> engines;  // empty: every built engine
   std::vector<std::string> controllers;
   int random = analysis::EnginesOptions{}.random;
-  std::uint64_t seed = analysis::EnginesOptions{}.seed;
+  long long seed = static_cast<long long>(analysis::EnginesOptions{}.seed);
   int sines = analysis::EnginesOptions{}.sines_per_motor;
   int threads = 0;
   double duration = analysis::EnginesOptions{}.duration;
@@ -58,7 +58,11 @@ int Engines(const EnginesArgs& a) {
   CheckOut(a.out);
   analysis::EnginesOptions o;
   o.random = a.random;
-  o.seed = a.seed;
+  if (a.seed < 0) {
+    throw io::InputError("--seed: " + std::to_string(a.seed) +
+                         " is out of range, allowed [0, 9223372036854775807]");
+  }
+  o.seed = static_cast<std::uint64_t>(a.seed);
   o.sines_per_motor = a.sines;
   o.threads = a.threads;
   o.duration = a.duration;

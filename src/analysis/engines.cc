@@ -57,10 +57,18 @@ EngineStatics MeasureStatics(const model::Model& model, sim::EngineKind engine) 
   const ModesResult modes = AnalyzeModes(model, mo);
   const MeasuredMode& vertical = modes.measured.at(0);  // frame fixed, along z
   st.vertical_hz = vertical.frequency_hz > 0 ? vertical.frequency_hz : kNaN;
-  st.linearised_hz = !modes.fixed_frame.empty() ? vertical.predicted_hz : kNaN;
-  if (!(vertical.frequency_hz > 0)) {
-    // no measurement to be near: the linearised vertical translation (the lowest mode)
-    st.linearised_hz = modes.fixed_frame.empty() ? kNaN : modes.fixed_frame.front().frequency_hz;
+  // the linearised mode that is the sphere's vertical translation (not merely the
+  // nearest to the measurement, which an engine far off could make another mode)
+  st.linearised_hz = kNaN;
+  for (const Mode& mode : modes.fixed_frame) {
+    if (!mode.parts.empty() && mode.parts.front().motion == Motion::kSphereTranslation &&
+        mode.parts.front().axes == "z") {
+      st.linearised_hz = mode.frequency_hz;
+      break;
+    }
+  }
+  if (std::isnan(st.linearised_hz) && vertical.predicted_hz > 0) {
+    st.linearised_hz = vertical.predicted_hz;  // no pure vertical mode: the nearest one
   }
   st.vertical_note = vertical.excitation;
   return st;

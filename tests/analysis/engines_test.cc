@@ -242,5 +242,22 @@ TEST(CompareEngines, IdenticalForOneAndTwoThreadsAndFromTheSeed) {
   EXPECT_EQ(none.random_unhealthy, std::vector<int>{0});
 }
 
+TEST(CompareEngines, AnEngineThisBuildLacksIsRefused) {
+  if (sim::EngineBuilt(sim::EngineKind::kMujoco)) GTEST_SKIP() << "MuJoCo is built";
+  const model::Model m = model::Compile(model::RobotSpec{});
+  EnginesOptions o = Small({sim::EngineKind::kOde, sim::EngineKind::kMujoco});
+  ExpectInputError([&] { CheckEnginesOptions(o); }, {"--engines", "'mujoco'"});
+  EXPECT_THROW(CompareEngines(m, Demo(), o), sim::EngineUnavailable);
+}
+
+TEST(CompareEngines, AControllerWhoseGenomeDoesNotMatchThrows) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  control::Controller bad = control::ZeroController(2);
+  bad.genome.pop_back();
+  EnginesOptions o = Small({sim::EngineKind::kOde});
+  o.random = 0;
+  EXPECT_THROW(CompareEngines(m, {{"bad", bad}}, o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tetrabot::analysis

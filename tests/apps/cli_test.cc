@@ -585,6 +585,7 @@ TEST_F(CliTest, AnalyzeEnginesBadArgumentsAreOneLineExitTwo) {
       {{"--engines", "ode,ode"}, "--engines"},
       {{"--controllers", "nonexistent.json"}, "--controllers"},
       {{"--threads", "-1"}, "--threads"},
+      {{"--seed", "-1"}, "[0, 9223372036854775807]"},
       {{"--sines", "0"}, "[1, 64]"},
       {{"--robot", "nonexistent.yaml"}, "nonexistent.yaml"},
   };
@@ -654,6 +655,7 @@ TEST_F(CliTest, AnalyzeResonanceBadSweepBoundsNameTheOption) {
       {{"--sweep-offset", "-4"}, "--sweep-offset"},
       {{"--duration", "1"}, "--duration"},
       {{"--threads", "-1"}, "--threads"},
+      {{"--seed", "-1"}, "[0, 9223372036854775807]"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> args{"analyze", "resonance", "demo", "--out", "figs"};

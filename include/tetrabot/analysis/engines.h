@@ -85,7 +85,8 @@ struct EngineStatics {
   double sag_residual_speed_m_per_s = 0;  // m/s, the sphere's speed at the end (0: at rest)
   // AnalyzeModes' first measured mode: the sphere's vertical free vibration
   double vertical_hz = 0;     // Hz, measured in this engine; NaN when unhealthy
-  double linearised_hz = 0;   // Hz, the linearised frame-fixed mode nearest to it
+  double linearised_hz = 0;   // Hz, the linearised frame-fixed vertical sphere translation
+                              // (the mode nearest to vertical_hz if none is along z alone)
   std::string vertical_note;  // AnalyzeModes' excitation text (the reason when unhealthy)
 };
 
