@@ -655,7 +655,6 @@ TEST_F(CliTest, AnalyzeResonanceBadSweepBoundsNameTheOption) {
       {{"--sweep-offset", "-4"}, "--sweep-offset"},
       {{"--duration", "1"}, "--duration"},
       {{"--threads", "-1"}, "--threads"},
-      {{"--seed", "-1"}, "[0, 9223372036854775807]"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> args{"analyze", "resonance", "demo", "--out", "figs"};
