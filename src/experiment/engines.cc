@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "kinds.h"
+#include "tetrabot/analysis/engines.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
@@ -20,41 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// average ranks (ties share the mean of their ranks)
-std::vector<double> Ranks(const std::vector<double>& x) {
-  std::vector<size_t> order(x.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return x[a] < x[b]; });
-  std::vector<double> rank(x.size());
-  for (size_t i = 0; i < order.size();) {
-    size_t j = i;
-    while (j + 1 < order.size() && x[order[j + 1]] == x[order[i]]) ++j;
-    for (size_t k = i; k <= j; ++k) rank[order[k]] = 0.5 * static_cast<double>(i + j) + 1;
-    i = j + 1;
-  }
-  return rank;
-}
-
-// Spearman's rank correlation: Pearson's of the ranks; 0 when either is constant
-double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
-  const std::vector<double> ra = Ranks(a), rb = Ranks(b);
-  const double n = static_cast<double>(a.size());
-  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / n;
-  const double mb = std::accumulate(rb.begin(), rb.end(), 0.0) / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < ra.size(); ++i) {
-    sab += (ra[i] - ma) * (rb[i] - mb);
-    saa += (ra[i] - ma) * (ra[i] - ma);
-    sbb += (rb[i] - mb) * (rb[i] - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
-}
-
-double Median(std::vector<double> x) {
-  std::sort(x.begin(), x.end());
-  const size_t n = x.size();
-  return n % 2 == 1 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
 
 }  // namespace
 
@@ -145,9 +111,11 @@ records::EnginesResult RunEngines(Context& c) {
       }
     }
     a.healthy = static_cast<int>(ref_d.size());
-    a.spearman = ref_d.size() >= 2 ? Spearman(ref_d, other_d) : 0.0;
+    // undefined (fewer than two gaits, or one engine's distances all equal): absent
+    const double rho = analysis::Spearman(ref_d, other_d);
+    if (std::isfinite(rho)) a.spearman = rho;
     if (!ratio.empty()) {
-      a.median_ratio = Median(ratio);
+      a.median_ratio = analysis::Percentile(ratio, 0.5);
       a.min_ratio = *std::min_element(ratio.begin(), ratio.end());
       a.max_ratio = *std::max_element(ratio.begin(), ratio.end());
       a.share_at_least_half =

@@ -599,7 +599,8 @@ const Table<EngineAgreement>& EngineAgreementFields() {
   static const Table<R> t{
       Member("engine", "", "the engine", &R::engine),
       Member("healthy", "1", "gaits healthy in both engines", &R::healthy),
-      Member("spearman", "1", "rank correlation of distance", &R::spearman),
+      io::OptionalMember("spearman", "1", "rank correlation of distance (absent: undefined)",
+                         &R::spearman),
       Member("median_ratio", "1", "median distance ratio, this engine over the evolving one",
              &R::median_ratio),
       Member("min_ratio", "1", "smallest ratio", &R::min_ratio),

@@ -331,7 +331,8 @@ void Engines(Document& d, const records::EnginesResult& j) {
   for (const records::EngineAgreement& a : j.agreement) {
     d.Paragraph(a.engine + " against " + j.evolved_in + " over the " + std::to_string(a.healthy) +
                 " gaits healthy in both: Spearman rank correlation of distance " +
-                Fmt(a.spearman, 2) + "; distance ratio median " + Fmt(a.median_ratio, 2) +
+                (a.spearman ? Fmt(*a.spearman, 2) : std::string("undefined")) +
+                "; distance ratio median " + Fmt(a.median_ratio, 2) +
                 " (range " + Fmt(a.min_ratio, 2) + "–" + Fmt(a.max_ratio, 2) + "); " +
                 Pct(a.share_at_least_half) + " of the gaits keep at least half their distance.");
     io::Plot p;

@@ -208,7 +208,8 @@ struct EngineGait {
 struct EngineAgreement {
   std::string engine;
   int healthy = 0;                  // gaits healthy in both
-  double spearman = 0;              // rank correlation of distance over those gaits
+  std::optional<double> spearman;   // rank correlation of distance over those gaits; absent
+                                    // when undefined (under two gaits, or constant distances)
   double median_ratio = 0;          // of distance, this engine over the evolving one
   double min_ratio = 0, max_ratio = 0;
   double share_at_least_half = 0;   // share of gaits keeping at least half their distance
