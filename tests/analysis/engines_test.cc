@@ -242,13 +242,15 @@ TEST(CompareEngines, IdenticalForOneAndTwoThreadsAndFromTheSeed) {
   EXPECT_EQ(none.random_unhealthy, std::vector<int>{0});
 }
 
+// only a build without MuJoCo lacks an engine
+#ifndef TETRABOT_HAVE_MUJOCO
 TEST(CompareEngines, AnEngineThisBuildLacksIsRefused) {
-  if (sim::EngineBuilt(sim::EngineKind::kMujoco)) GTEST_SKIP() << "MuJoCo is built";
   const model::Model m = model::Compile(model::RobotSpec{});
   EnginesOptions o = Small({sim::EngineKind::kOde, sim::EngineKind::kMujoco});
   ExpectInputError([&] { CheckEnginesOptions(o); }, {"--engines", "'mujoco'"});
   EXPECT_THROW(CompareEngines(m, Demo(), o), sim::EngineUnavailable);
 }
+#endif
 
 TEST(CompareEngines, AControllerWhoseGenomeDoesNotMatchThrows) {
   const model::Model m = model::Compile(model::RobotSpec{});

@@ -1,5 +1,7 @@
-// Tests that an episode is a pure function of its inputs: bit-identical
-// trajectories twice in one process and from concurrent threads.
+// Tests that an episode is a pure function of its inputs, in every engine
+// this build has: bit-identical trajectories twice in one process and from
+// concurrent threads (and in two processes: the CLI test
+// SimulateChoosesTheEngine).
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -7,20 +9,25 @@
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/sim/episode.h"
 #include "tetrabot/formats/trajectory.h"
+#include "engines.h"
 
 namespace tetrabot::sim {
 namespace {
 
-std::string Trajectory(const model::Model& m, const control::Controller& c) {
-  EpisodeSettings s;
-  s.record_stride = 1;
-  std::vector<Sample> traj;
-  const EpisodeResult r = RunEpisode(m, c, s, &traj);
-  EXPECT_TRUE(r.healthy()) << r.reason;
-  return formats::TrajectoryCsv(traj);
-}
+class Determinism : public ::testing::TestWithParam<EngineKind> {
+ protected:
+  std::string Trajectory(const model::Model& m, const control::Controller& c) const {
+    EpisodeSettings s;
+    s.engine = GetParam();
+    s.record_stride = 1;
+    std::vector<Sample> traj;
+    const EpisodeResult r = RunEpisode(m, c, s, &traj);
+    EXPECT_TRUE(r.healthy()) << r.reason;
+    return formats::TrajectoryCsv(traj);
+  }
+};
 
-TEST(Determinism, SameInputsGiveBitIdenticalTrajectories) {
+TEST_P(Determinism, SameInputsGiveBitIdenticalTrajectories) {
   const model::Model m = model::Compile(model::RobotSpec{});
   const control::Controller c = control::ResolveController("demo");
   const std::string a = Trajectory(m, c);
@@ -33,7 +40,7 @@ TEST(Determinism, SameInputsGiveBitIdenticalTrajectories) {
   EXPECT_FALSE(Trajectory(m, other) == a);
 }
 
-TEST(Determinism, ConcurrentThreadsGiveTheSameTrajectories) {
+TEST_P(Determinism, ConcurrentThreadsGiveTheSameTrajectories) {
   const model::Model m = model::Compile(model::RobotSpec{});
   control::Controller c1 = control::ResolveController("demo");
   control::Controller c2 = c1;
@@ -56,6 +63,9 @@ TEST(Determinism, ConcurrentThreadsGiveTheSameTrajectories) {
   EXPECT_TRUE(par[2] == serial1);
   EXPECT_TRUE(par[3] == serial2);
 }
+
+INSTANTIATE_TEST_SUITE_P(Engines, Determinism, ::testing::ValuesIn(testing::BuiltEngines()),
+                         testing::EngineName());
 
 }  // namespace
 }  // namespace tetrabot::sim

@@ -11,24 +11,12 @@
 #include "tetrabot/model/paper.h"
 #include "tetrabot/sim/episode.h"
 #include "tetrabot/sim/ode/contact.h"
+#include "engines.h"
 
 namespace tetrabot::sim {
 namespace {
 
-// Frequency (Hz) of a sampled oscillation from its upward zero crossings,
-// linearly interpolated, about the signal's mean.
-double ZeroCrossingFrequency(const std::vector<double>& t, const std::vector<double>& x) {
-  double mean = 0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
-  std::vector<double> crossings;
-  for (size_t i = 1; i < x.size(); ++i) {
-    const double a = x[i - 1] - mean, b = x[i] - mean;
-    if (a < 0 && b >= 0) crossings.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
-  }
-  if (crossings.size() < 3) return 0.0;
-  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
-}
+using testing::ZeroCrossingFrequency;
 
 // The vertical sag of the sphere, solved here from the geometry alone: the top
 // spring along z, three base springs whose directions from the centred sphere
@@ -92,9 +80,12 @@ TEST(Episode, SagMatchesTheStaticSolution) {
   EXPECT_NEAR(r.sphere_final.linear_velocity.norm(), 0.0, 1e-4);  // it did come to rest
 }
 
-TEST(Episode, FreeVibrationMatchesLinearisedFourSpringModel) {
+class FreeVibration : public ::testing::TestWithParam<EngineKind> {};
+
+TEST_P(FreeVibration, MatchesLinearisedFourSpringModel) {
   // gravity and ground off, frame held: a small displacement of the sphere
-  // oscillates at sqrt(K/m), K = k (4/3 + 8/3 (1 - L0/L)) (derived in the README)
+  // oscillates at sqrt(K/m), K = k (4/3 + 8/3 (1 - L0/L)) (derived in the
+  // README), within 2 % in every engine
   model::RobotSpec spec;
   spec.spring.damping = 0.0;
   const model::Model m = model::Compile(spec);
@@ -105,6 +96,7 @@ TEST(Episode, FreeVibrationMatchesLinearisedFourSpringModel) {
   for (const model::Vec3& dir :
        {model::Vec3(1, 0, 0), model::Vec3(0, 0, 1), model::Vec3(0, 1, 0)}) {
     EpisodeSettings s;
+    s.engine = GetParam();
     s.gravity = false;
     s.ground = false;
     s.frame_fixed = true;
@@ -125,6 +117,9 @@ TEST(Episode, FreeVibrationMatchesLinearisedFourSpringModel) {
   // and the paper's equation (4) assumes 4k: a different, higher number
   EXPECT_GT(m.eq4_sphere_hz, 1.2 * expected_hz);
 }
+
+INSTANTIATE_TEST_SUITE_P(Engines, FreeVibration, ::testing::ValuesIn(testing::BuiltEngines()),
+                         testing::EngineName());
 
 TEST(OdeContact, SoftnessGivesTableOneAtOneMillisecondAndTheSameContactAtAnyStep) {
   const model::ContactSpec c;

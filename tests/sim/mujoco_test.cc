@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
-#include <thread>
 
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/formats/trajectory.h"
@@ -33,21 +32,6 @@ TEST(Mujoco, UnavailableSaysHowToGetIt) {
 }
 
 #else
-
-// Frequency (Hz) of a sampled oscillation from its upward zero crossings about
-// its mean, linearly interpolated (as in episode_test.cc).
-double ZeroCrossingFrequency(const std::vector<double>& t, const std::vector<double>& x) {
-  double mean = 0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
-  std::vector<double> crossings;
-  for (size_t i = 1; i < x.size(); ++i) {
-    const double a = x[i - 1] - mean, b = x[i] - mean;
-    if (a < 0 && b >= 0) crossings.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
-  }
-  if (crossings.size() < 3) return 0.0;
-  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
-}
 
 EpisodeSettings With(EngineKind e) {
   EpisodeSettings s;
@@ -164,41 +148,6 @@ TEST(Mujoco, SettledRobotRestsOnThreeVerticesWithTheSagOfOde) {
   EXPECT_NEAR(sag[1], m.equilibrium.sag, 0.0005);
 }
 
-// ---- free vibration, frame held
-TEST(Mujoco, FreeVibrationMatchesLinearisedFourSpringModel) {
-  model::RobotSpec spec;
-  spec.spring.damping = 0.0;
-  const model::Model m = model::Compile(spec);
-  const double k = spec.spring.stiffness, l0 = spec.spring.rest_length;
-  const double len = m.centroid_to_vertex - spec.actuator.disk_offset - spec.actuator.disk_radius;
-  const double stiffness = k * (4.0 / 3.0 + 8.0 / 3.0 * (1.0 - l0 / len));
-  const double expected_hz = std::sqrt(stiffness / spec.sphere.mass) / (2 * std::numbers::pi);
-  for (const model::Vec3& dir :
-       {model::Vec3(1, 0, 0), model::Vec3(0, 0, 1), model::Vec3(0, 1, 0)}) {
-    EpisodeSettings s = With(EngineKind::kMujoco);
-    s.gravity = false;
-    s.ground = false;
-    s.frame_fixed = true;
-    s.settle = false;
-    s.duration = 3.0;
-    s.sphere_offset = 0.001 * dir;
-    s.record_stride = 1;
-    std::vector<Sample> traj;
-    const EpisodeResult r = RunEpisode(m, control::ZeroController(1), s, &traj);
-    ASSERT_TRUE(r.healthy()) << r.reason;
-    std::vector<double> t, x;
-    for (const Sample& smp : traj) {
-      t.push_back(smp.t);
-      x.push_back(smp.sphere.position.dot(dir));
-    }
-    const double hz = ZeroCrossingFrequency(t, x);
-    std::printf("free vibration along (%g %g %g): %.4f Hz, linearised %.4f Hz\n", dir.x(), dir.y(),
-                dir.z(), hz, expected_hz);
-    EXPECT_NEAR(hz, expected_hz, 0.02 * expected_hz) << dir.transpose();
-  }
-}
-
-// ---- free fall: semi-implicit Euler's discrete closed form
 TEST(Mujoco, FreeFallFollowsTheIntegratorsClosedFormInBothEngines) {
   // no ground, no springs (the world alone, the bodies apart): both fall
   // freely. Semi-implicit Euler: v_n = -g n h, z_n = z_0 - g h^2 n (n + 1) / 2,
@@ -323,77 +272,9 @@ TEST(Mujoco, ForceAtPointGivesTorqueAboutTheCentreOfMass) {
   EXPECT_LT((w->GetState(Body::kSphere).linear_velocity - after.linear_velocity).norm(), 1e-15);
 }
 
-// ---- determinism
-std::string Trajectory(const model::Model& m, const control::Controller& c) {
-  EpisodeSettings s = With(EngineKind::kMujoco);
-  s.duration = 3.0;
-  s.record_stride = 1;
-  std::vector<Sample> traj;
-  const EpisodeResult r = RunEpisode(m, c, s, &traj);
-  EXPECT_TRUE(r.healthy()) << r.reason;
-  return formats::TrajectoryCsv(traj);
-}
+// Determinism and the shared settled start are tested in every engine
+// (determinism_test.cc, start_test.cc), the free vibration in episode_test.cc.
 
-TEST(Mujoco, SameInputsGiveBitIdenticalTrajectoriesOnAnyThread) {
-  const model::Model m = model::Compile(model::RobotSpec{});
-  control::Controller c1 = control::ResolveController("demo");
-  control::Controller c2 = c1;
-  c2.permutation = {0, 2, 3, 1};
-  const std::string serial1 = Trajectory(m, c1);
-  const std::string serial2 = Trajectory(m, c2);
-  EXPECT_TRUE(Trajectory(m, c1) == serial1);
-  EXPECT_FALSE(serial1 == serial2);  // a different input does change it
-  std::string par[4];
-  {
-    std::thread t0([&] { par[0] = Trajectory(m, c1); });
-    std::thread t1([&] { par[1] = Trajectory(m, c2); });
-    std::thread t2([&] { par[2] = Trajectory(m, c1); });
-    std::thread t3([&] { par[3] = Trajectory(m, c2); });
-    t0.join();
-    t1.join();
-    t2.join();
-    t3.join();
-  }
-  EXPECT_TRUE(par[0] == serial1);
-  EXPECT_TRUE(par[1] == serial2);
-  EXPECT_TRUE(par[2] == serial1);
-  EXPECT_TRUE(par[3] == serial2);
-}
-
-void ExpectSame(const EpisodeResult& a, const EpisodeResult& b) {
-  EXPECT_EQ(a.status, b.status);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_EQ(a.distance_m, b.distance_m);
-  EXPECT_EQ(a.yaw_deg, b.yaw_deg);
-  EXPECT_EQ(a.max_hop_m, b.max_hop_m);
-  EXPECT_EQ(a.solver_warnings, b.solver_warnings);
-  EXPECT_EQ(a.frame_contact_fraction, b.frame_contact_fraction);
-  EXPECT_EQ(a.sphere_frame_fraction, b.sphere_frame_fraction);
-  EXPECT_EQ(a.frame_final.position, b.frame_final.position);
-  EXPECT_EQ(a.frame_final.orientation.coeffs(), b.frame_final.orientation.coeffs());
-  EXPECT_EQ(a.sphere_final.position, b.sphere_final.position);
-  EXPECT_EQ(a.sphere_final.angular_velocity, b.sphere_final.angular_velocity);
-}
-
-TEST(Mujoco, ClonedSettledStartIsBitIdenticalToSettlingAgain) {
-  const model::Model m = model::Compile(model::RobotSpec{});
-  const control::Controller demo = control::ResolveController("demo");
-  EpisodeSettings s = With(EngineKind::kMujoco);
-  const Start start(m, s);
-  const EpisodeResult a = RunEpisode(start, demo);
-  const EpisodeResult b = RunEpisode(m, demo, s);
-  ASSERT_TRUE(a.healthy()) << a.reason;
-  ExpectSame(a, b);
-  ExpectSame(RunEpisode(start, demo), a);  // the start is not changed by an episode
-  // and with a frame held, a perturbed sphere and no gravity
-  s.frame_fixed = true;
-  s.gravity = false;
-  s.sphere_velocity = Vec3(0.1, 0, 0.05);
-  const Start held(m, s);
-  ExpectSame(RunEpisode(held, demo), RunEpisode(m, demo, s));
-}
-
-// ---- contacts and health
 TEST(Mujoco, DemoControllerIsHealthyAndMovesTheRobot) {
   const model::Model m = model::Compile(model::RobotSpec{});
   const control::Controller demo = control::ResolveController("demo");

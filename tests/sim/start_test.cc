@@ -11,17 +11,10 @@
 #include "tetrabot/formats/trajectory.h"
 #include "tetrabot/optimise/rng.h"
 #include "tetrabot/sim/episode.h"
+#include "engines.h"
 
 namespace tetrabot::sim {
 namespace {
-
-std::vector<EngineKind> BuiltEngines() {
-  std::vector<EngineKind> out;
-  for (std::size_t i = 0; i < kEngineNames.size(); ++i) {
-    if (EngineBuilt(static_cast<EngineKind>(i))) out.push_back(static_cast<EngineKind>(i));
-  }
-  return out;
-}
 
 // every number of a result and its trajectory, as exact bits
 std::string Fingerprint(const EpisodeResult& r, const std::vector<Sample>& traj) {
@@ -135,8 +128,8 @@ TEST_P(StartTest, ThreadsShareOneStart) {
   for (std::size_t i = 0; i < cs.size(); ++i) EXPECT_EQ(par[i], serial[i]) << i;
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, StartTest, ::testing::ValuesIn(BuiltEngines()),
-                         [](const auto& info) { return std::string(ToString(info.param)); });
+INSTANTIATE_TEST_SUITE_P(Engines, StartTest, ::testing::ValuesIn(testing::BuiltEngines()),
+                         testing::EngineName());
 
 }  // namespace
 }  // namespace tetrabot::sim
