@@ -22,7 +22,7 @@ namespace {
 struct SimulateOptions {
   std::string robot = "default";
   std::string controller;
-  std::string engine = sim::ToString(sim::EngineKind::kOde);
+  std::optional<std::string> engine;  // else the controller file's (best.json), else ODE
   double duration = paper::kEpisodeDurationS;  // s
   std::optional<double> dt;                    // the spec's when not given
   std::string trajectory;
@@ -79,7 +79,21 @@ int Run(const SimulateOptions& o) {
     }
     CheckWritable(o.replay);
   }
-  const sim::EngineKind engine = sim::ParseEngine(o.engine, "--engine");
+  // a best.json says the engine its fitness came from: its replay uses that
+  // engine unless --engine says otherwise (the text and JSON name it)
+  std::string engine_name = sim::ToString(sim::EngineKind::kOde);
+  std::string engine_from = "--engine";
+  if (o.engine) {
+    engine_name = *o.engine;
+  } else if (std::filesystem::is_regular_file(o.controller)) {
+    const io::Json file = io::Json::parse(io::ReadTextFile(o.controller), nullptr, false);
+    if (file.is_object() && file.contains("episode") && file["episode"].is_object() &&
+        file["episode"].contains("engine") && file["episode"]["engine"].is_string()) {
+      engine_name = file["episode"]["engine"].get<std::string>();
+      engine_from = o.controller + ": field 'episode.engine'";
+    }
+  }
+  const sim::EngineKind engine = sim::ParseEngine(engine_name, engine_from);
   const model::Model model = model::Compile(spec, o.robot);
 
   sim::EpisodeSettings settings;
@@ -100,7 +114,7 @@ int Run(const SimulateOptions& o) {
     ro.controller = o.controller;
     ro.engine = engine;
     ro.title = o.controller + " on " + o.robot;
-    if (engine != sim::EngineKind::kOde) ro.title += " in " + o.engine;
+    if (engine != sim::EngineKind::kOde) ro.title += " in " + engine_name;
     if (controller.permutation != control::kIdentityPermutation) {
       ro.title += ", motors " + PermutationText(controller.permutation);
     }
@@ -121,7 +135,7 @@ int Run(const SimulateOptions& o) {
     io::Json j;
     j["robot"] = o.robot;
     j["controller"] = o.controller;
-    j["engine"] = o.engine;
+    j["engine"] = engine_name;
     j["permutation"] = controller.permutation;
     j["sines_per_motor"] = controller.sines_per_motor;
     j.update(io::Write(r, records::EpisodeFields()));
@@ -136,7 +150,7 @@ int Run(const SimulateOptions& o) {
     std::printf("controller  %s, %d sines per motor, permutation %s\n", o.controller.c_str(),
                 controller.sines_per_motor, PermutationText(controller.permutation).c_str());
     std::printf("episode     %.3f s from rest, dt = %.3g ms, %d steps, engine %s\n", r.duration_s,
-                r.dt_s * 1e3, r.steps, o.engine.c_str());
+                r.dt_s * 1e3, r.steps, engine_name.c_str());
     if (r.healthy()) {
       std::printf("status      healthy\n");
       std::printf("distance    %.2f cm\n", r.distance_m * 100.0);
@@ -150,7 +164,7 @@ int Run(const SimulateOptions& o) {
       std::printf("max hop     %.2f cm\n", r.max_hop_m * 100.0);
       if (r.solver_warnings > 0) {
         std::printf("solver      %ld recoverable %s warnings (e.g. ODE's LCP internal error)\n",
-                    r.solver_warnings, o.engine.c_str());
+                    r.solver_warnings, engine_name.c_str());
       }
     } else {
       std::printf("status      UNHEALTHY (%s): %s\n", sim::ToString(r.status), r.reason.c_str());
@@ -182,8 +196,9 @@ void AddSimulate(CLI::App& app, Action& action) {
   sub->add_option("--duration", opts->duration, "simulated time after t = 0, s")
       ->capture_default_str();
   sub->add_option("--dt", opts->dt, "time step, s (default: the spec's simulation.dt)");
-  sub->add_option("--engine", opts->engine, "physics engine: ode (the paper's) or mujoco")
-      ->capture_default_str();
+  sub->add_option("--engine", opts->engine,
+                  "physics engine: ode (the paper's) or mujoco; default: the controller "
+                  "file's (an evolve run's best.json), else ode");
   sub->add_option("--trajectory", opts->trajectory, "write the trajectory as CSV to this file");
   sub->add_option("--trajectory-stride", opts->stride, "record every N-th step")
       ->capture_default_str();

@@ -17,12 +17,8 @@
 #include "tetrabot/sim/episode.h"
 
 namespace tetrabot::experiment {
-namespace {
 
 namespace fs = std::filesystem;
-
-
-}  // namespace
 
 records::EnginesResult RunEngines(Context& c) {
   const Experiment& e = c.experiment;

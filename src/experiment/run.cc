@@ -240,6 +240,21 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
                          " in " + out + " (run experiments/" + d +
                          ".yaml into the same --out first, or give both files)");
       }
+      // gaits evolved in one engine are not another engine's results: the
+      // engines kind alone compares across engines, on purpose
+      const fs::path dep_prov = fs::path(out) / d / "provenance.json";
+      if (!given && e.kind != Kind::kEngines && fs::exists(dep_prov)) {
+        const sim::EngineKind dep =
+            records::ParseProvenance(io::ReadTextFile(dep_prov.string()), dep_prov.string())
+                .engine;
+        if (dep != options.engine) {
+          throw InputError(std::string("--engine: ") + sim::ToString(options.engine) + ", but " +
+                           e.file + " takes its controllers from " + d + " in " + out +
+                           ", which ran in " + sim::ToString(dep) +
+                           " (give the same --engine, or compare engines with "
+                           "experiments/engines.yaml)");
+        }
+      }
     }
     const fs::path dir = fs::path(out) / e.name;
     if (fs::exists(dir) && !IsEmptyDir(dir)) {

@@ -9,11 +9,16 @@ Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
     : sines_(sines_per_motor),
       bounds_(control::Bounds(model->spec.genome, sines_per_motor)),
       engine_(settings.engine) {
-  // the start keeps a reference to the model, which the function keeps alive
-  auto start = std::make_shared<const sim::Start>(*model, settings);
-  fitness_ = [model = std::move(model), start = std::move(start),
-              n = sines_per_motor](const Genome& g) {
-    const sim::EpisodeResult r = sim::RunEpisode(*start, control::Controller{n, g});
+  // the start refers to the model: one object owns both, the model first
+  struct Settled {
+    Settled(std::shared_ptr<const model::Model> m, const sim::EpisodeSettings& s)
+        : model(std::move(m)), start(*model, s) {}
+    std::shared_ptr<const model::Model> model;
+    sim::Start start;
+  };
+  auto settled = std::make_shared<const Settled>(std::move(model), settings);
+  fitness_ = [settled = std::move(settled), n = sines_per_motor](const Genome& g) {
+    const sim::EpisodeResult r = sim::RunEpisode(settled->start, control::Controller{n, g});
     if (!r.healthy()) return Evaluation{kUnhealthyFitness, false};
     return Evaluation{r.distance_m, true};
   };

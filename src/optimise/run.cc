@@ -48,8 +48,8 @@ class Run {
     Checkpoint c = ReadCheckpoint(path);
     // fitness of two engines is never mixed in one run
     if (c.engine != config_.engine) {
-      throw InputError(path + ": field 'engine': the checkpoint's fitness is '" +
-                       sim::ToString(c.engine) + "''s, the run's config says '" +
+      throw InputError(path + ": field 'engine': the checkpoint's fitness is of '" +
+                       sim::ToString(c.engine) + "', the run's config says '" +
                        sim::ToString(config_.engine) + "'");
     }
     try {

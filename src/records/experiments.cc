@@ -535,6 +535,9 @@ Provenance ParseProvenance(const std::string& text, const std::string& file) {
     if (j.contains("engine")) io::Where{file, "engine"}.Fail("unknown field in version 1");
     j["engine"] = sim::ToString(sim::EngineKind::kOde);
     j["version"] = kProvenanceVersion;
+  } else if (version != kProvenanceVersion) {
+    io::Where{file, "version"}.Fail("this program reads 1 and " +
+                                    std::to_string(kProvenanceVersion));
   }
   return io::Read<Provenance>(j, ProvenanceFields(), {file, ""});
 }
@@ -699,9 +702,24 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
     case experiment::Kind::kRobot:
       r.robot_result = io::Read<RobotResult>(j, RobotFields(), w);
       break;
-    case experiment::Kind::kEngines:
+    case experiment::Kind::kEngines: {
       r.engines = io::Read<EnginesResult>(j, EnginesFields(), w);
+      // every gait has one episode per engine, and each agreement names one
+      const EnginesResult& e = *r.engines;
+      for (const EngineGait& g : e.gaits) {
+        if (g.engines.size() != e.engines.size()) {
+          Where{file, "gaits"}.Fail("run '" + g.run + "' has " + std::to_string(g.engines.size()) +
+                                    " episodes for " + std::to_string(e.engines.size()) +
+                                    " engines");
+        }
+      }
+      for (const EngineAgreement& a : e.agreement) {
+        if (std::find(e.engines.begin() + 1, e.engines.end(), a.engine) == e.engines.end()) {
+          Where{file, "agreement"}.Fail("'" + a.engine + "' is not one of the compared engines");
+        }
+      }
       break;
+    }
   }
   return r;
 }

@@ -439,7 +439,10 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       commit += "; resumed " + r.utc +
                 (r.source_commit == p.source_commit ? "" : " at " + r.source_commit);
     }
-    prov.push_back({name, j.scale, sim::ToString(p.engine), "`" + p.command + "`", commit,
+    // the engines kind runs every engine, whatever the session's engine
+    const std::string engine =
+        j.kind == experiment::Kind::kEngines ? "every" : sim::ToString(p.engine);
+    prov.push_back({name, j.scale, engine, "`" + p.command + "`", commit,
                     p.started_utc, WallTime(t)});
   }
   d.Paragraph(

@@ -53,6 +53,7 @@ Document RunReport(const std::string& dir) {
        {"seed", std::to_string(config.seed)},
        {"robot", spec.name},
        {"episode", Fmt(config.duration, 1) + " s"},
+       {"engine", sim::ToString(config.engine)},
        {"state", !result ? "running or killed (no result.json)"
                          : std::string(optimise::kStopReasonNames(result->reason)) +
                                (result->finished ? "" : " (resumable)")},
@@ -146,8 +147,7 @@ Document RunReport(const std::string& dir) {
 
   // its episode: path, gait and the 3D replay
   {
-    sim::EpisodeSettings s;
-    s.duration = config.duration;
+    sim::EpisodeSettings s = optimise::EpisodeSettingsOf(config);
     s.record_stride = 1;
     std::vector<sim::Sample> samples;
     const sim::EpisodeResult r = sim::RunEpisode(m, best, s, &samples);
@@ -176,6 +176,7 @@ Document RunReport(const std::string& dir) {
     ro.title = "best of " + name;
     ro.robot = dir + "/robot.yaml";
     ro.controller = dir + "/best.json";
+    ro.engine = config.engine;
     const std::string replay = formats::ReplayJson(m, samples, r, ro);
     d.Heading(2, "3D replay");
     d.Html(viewer::EmbedHtml({replay}, "replay"),

@@ -368,6 +368,43 @@ TEST_F(CliTest, EvolveResumeWithAnotherEngineIsRefusedAndTheRunUntouched) {
   EXPECT_FALSE(fs::exists(dir_ / "new"));
 }
 
+// A MuJoCo run's best.json names its engine, and simulate replays it there
+// to its recorded fitness exactly; --engine ode evaluates it in ODE instead.
+#ifdef TETRABOT_HAVE_MUJOCO
+TEST_F(CliTest, AMujocoRunsBestReplaysInMujocoToItsFitness) {
+  Write("evolve.yaml", SmallEvolveConfig(2));
+  RunResult r = Run({"evolve", "--config", "evolve.yaml", "--engine", "mujoco", "--out", "run",
+                     "--quiet", "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("engine      mujoco"), std::string::npos) << r.out;
+  EXPECT_NE(ReadFile(dir_ / "run/config.yaml").find("\nengine: mujoco "), std::string::npos);
+  EXPECT_NE(ReadFile(dir_ / "run/result.json").find("\"engine\": \"mujoco\""), std::string::npos);
+  const std::string best = ReadFile(dir_ / "run/best.json");
+  EXPECT_NE(best.find("\"engine\": \"mujoco\""), std::string::npos) << best;
+  const double fitness_cm = JsonNumber(best, "fitness_cm");
+  const auto simulate = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"simulate", "--controller", "run/best.json", "--duration", "2",
+                                  "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult s = Run(args);
+    EXPECT_EQ(s.exit_code, 0) << Describe(s);
+    return s.out;
+  };
+  const std::string in_mujoco = simulate({});
+  EXPECT_EQ(JsonRaw(in_mujoco, "engine"), "\"mujoco\"") << in_mujoco;
+  EXPECT_EQ(JsonNumber(in_mujoco, "distance_cm"), fitness_cm);
+  const std::string in_ode = simulate({"--engine", "ode"});
+  EXPECT_EQ(JsonRaw(in_ode, "engine"), "\"ode\"");
+  EXPECT_NE(JsonNumber(in_ode, "distance_cm"), fitness_cm);
+  // and the run resumes in MuJoCo only
+  r = Run({"evolve", "--resume", "run", "--engine", "ode", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("--engine: 'ode' differs from the resumed run's 'mujoco'"),
+            std::string::npos)
+      << r.err;
+}
+#endif
+
 TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
   Write("evolve.yaml", SmallEvolveConfig(16));
   RunResult whole =

@@ -270,6 +270,12 @@ TEST_F(ExperimentCliTest, EveryShippedExperimentRunsAndTheReportHasEveryClaim) {
     // the evolving engine reproduces every run's recorded fitness
     EXPECT_NE(md.find("gives every run's recorded fitness to the bit"), std::string::npos) << md;
     EXPECT_NE(md.find("Spearman rank correlation of distance"), std::string::npos);
+    // gaits evolved in ODE are not taken as MuJoCo's: a best_of across
+    // engines is refused (only the engines kind compares engines)
+    const RunResult across = Run({"experiment", Experiments("best-gait"), "--out", "one",
+                                  "--scale", "tiny", "--engine", "mujoco", "--quiet"});
+    EXPECT_EQ(across.exit_code, 2) << Describe(across);
+    EXPECT_NE(across.err.find("which ran in ode"), std::string::npos) << across.err;
   }
   for (const char* fetch : {"src=\"http", "href=\"http", "@import", "url(http"}) {
     EXPECT_EQ(html.find(fetch), std::string::npos) << fetch;

@@ -197,6 +197,11 @@ TEST(ExperimentRecord, AVersion1ProvenanceIsOdesAndAnUnknownEngineIsRefused) {
   EXPECT_NE(ErrorOf([&] { ParseProvenance(v2, "p.json"); }).find("field 'engine'"),
             std::string::npos);
   EXPECT_EQ(ParseProvenance(ToJson(p), "p.json").engine, sim::EngineKind::kOde);
+  // a version this program does not read
+  std::string v3 = ToJson(p);
+  v3.replace(v3.find("\"version\": 2"), 12, "\"version\": 3");
+  EXPECT_NE(ErrorOf([&] { ParseProvenance(v3, "p.json"); }).find("p.json: field 'version'"),
+            std::string::npos);
 }
 
 // provenance.json and timing.json too, the hand-amended ones of the paper

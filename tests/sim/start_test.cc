@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <thread>
 
 #include "tetrabot/control/controller_io.h"
@@ -127,6 +128,64 @@ TEST_P(StartTest, ThreadsShareOneStart) {
   for (auto& t : threads) t.join();
   for (std::size_t i = 0; i < cs.size(); ++i) EXPECT_EQ(par[i], serial[i]) << i;
 }
+
+// A world's copy, made mid-episode with a force added and not yet stepped,
+// steps as its original does, bit for bit, while contacts come and go.
+class WorldTest : public ::testing::TestWithParam<EngineKind> {};
+
+TEST_P(WorldTest, ACopyStepsAsItsOriginal) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const std::unique_ptr<const Engine> engine = MakeEngine(GetParam(), m, Scene{});
+  std::unique_ptr<World> a = engine->MakeWorld();
+  BodyState frame, sphere;
+  frame.position = Vec3(0, 0, m.equilibrium.frame_height + 0.01);  // dropped from 1 cm
+  sphere.position = frame.position + m.equilibrium.sphere_offset;
+  a->SetState(Body::kFrame, frame);
+  a->SetState(Body::kSphere, sphere);
+  // a sideways push at a vertex and a vertical shake of the sphere: the
+  // frame rocks and slides, the sphere strikes the tubes
+  const auto push = [&](World& w, int k) {
+    Kinematics f;
+    w.GetKinematics(Body::kFrame, f);
+    const Vec3 vertex = f.position + f.rotation * m.vertices[1];
+    w.AddForceAtPoint(Body::kFrame, Vec3(3.0 * std::sin(0.02 * k), 1.0, 0), vertex);
+    w.AddForceAtPoint(Body::kSphere, Vec3(0, 0, 40.0 * std::sin(0.05 * k)), f.position);
+  };
+  int contacts = 0;
+  for (int k = 0; k < 300; ++k) {
+    push(*a, k);
+    const ContactStats c = a->Step();
+    contacts += c.frame_ground + c.sphere_frame;
+  }
+  push(*a, 300);  // pending when copied
+  const std::unique_ptr<World> b = a->Clone();
+  for (int k = 301; k < 900; ++k) {
+    const ContactStats ca = a->Step();
+    const ContactStats cb = b->Step();
+    ASSERT_EQ(ca.frame_ground, cb.frame_ground) << k;
+    ASSERT_EQ(ca.sphere_frame, cb.sphere_frame) << k;
+    ASSERT_EQ(ca.max_depth, cb.max_depth) << k;
+    push(*a, k);
+    push(*b, k);
+  }
+  EXPECT_GT(contacts, 0);
+  for (Body body : {Body::kFrame, Body::kSphere}) {
+    const BodyState x = a->GetState(body), y = b->GetState(body);
+    EXPECT_EQ(x.position, y.position);
+    EXPECT_EQ(x.orientation.coeffs(), y.orientation.coeffs());
+    EXPECT_EQ(x.linear_velocity, y.linear_velocity);
+    EXPECT_EQ(x.angular_velocity, y.angular_velocity);
+  }
+  EXPECT_EQ(a->solver_warnings(), b->solver_warnings());
+  // the comparison can fail: a world pushed otherwise is elsewhere
+  b->AddForceAtPoint(Body::kSphere, Vec3(5, 0, 0), a->GetState(Body::kSphere).position);
+  a->Step();
+  b->Step();
+  EXPECT_NE(a->GetState(Body::kSphere).position, b->GetState(Body::kSphere).position);
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, WorldTest, ::testing::ValuesIn(testing::BuiltEngines()),
+                         testing::EngineName());
 
 INSTANTIATE_TEST_SUITE_P(Engines, StartTest, ::testing::ValuesIn(testing::BuiltEngines()),
                          testing::EngineName());

@@ -336,7 +336,14 @@ class MujocoWorld final : public World {
     // MuJoCo's own counters: zeroed before each step, as mj_resetData (after
     // a bad number) zeroes them too; the world keeps the total
     for (mjWarningStat& w : d->warning) w.number = 0;
-    mj_step(m_, d);
+    try {
+      mj_step(m_, d);
+    } catch (const std::runtime_error&) {
+      // mju_error inside the step (ThrowingError): the state is lost, which
+      // the episode reads as non-finite (below), never as an exception
+      blown_up_ = true;
+      ++warnings_;
+    }
     mju_zero(d->xfrc_applied, 6 * m_->nbody);
     force_ = {};
     long raised = 0;

@@ -220,9 +220,11 @@ class OdeWorld final : public World {
   // geom goes to the front of its space's list, and the list's order is the
   // order of the collision pairs, so of the contact joints, which the step's
   // solver sums in order: the copy's list is put in the original's order.
-  // Nothing else of an ODE world carries over a step: forces are cleared and
-  // contact joints emptied after each (a test steps a copy and its original
-  // side by side).
+  // Forces added and not yet stepped are copied too. Nothing else of an ODE
+  // world carries over a step: contact joints are emptied after each (a test,
+  // WorldTest.ACopyStepsAsItsOriginal, steps a copy and its original side by
+  // side). dSpaceGetGeom caches its last answer in the space: reading the
+  // list is a write, so copies of one world are made one at a time.
   std::unique_ptr<World> Clone() const override {
     auto copy = std::make_unique<OdeWorld>(engine_);
     if (fixed_ != nullptr) {
@@ -235,7 +237,12 @@ class OdeWorld final : public World {
                   sizeof(dQuaternion));
       std::memcpy(const_cast<dReal*>(dBodyGetRotation(to)), dBodyGetRotation(from),
                   sizeof(dMatrix3));
+      const dReal* f = dBodyGetForce(from);
+      const dReal* t = dBodyGetTorque(from);
+      dBodySetForce(to, f[0], f[1], f[2]);
+      dBodySetTorque(to, t[0], t[1], t[2]);
     }
+    const std::lock_guard<std::mutex> lock(clone_mutex_);
     // dSpaceAdd puts a geom at the front: adding the original's last first
     // leaves the copy's list in the original's order
     const int n = dSpaceGetNumGeoms(space_.get());
@@ -347,6 +354,7 @@ class OdeWorld final : public World {
   dGeomID sphere_geom_ = nullptr;
   dGeomID ground_ = nullptr;
   std::vector<dGeomID> geoms_;  // every geom, in the order made
+  mutable std::mutex clone_mutex_;  // Clone walks the space's list, which caches
   dJointID fixed_ = nullptr;
   BodyState fixed_at_;  // the frame's state when the fixed joint was last set
   dSurfaceParameters surface_{};
