@@ -260,13 +260,13 @@ int Engines(const EnginesArgs& a) {
       }
       healthy.push_back(std::to_string(ok.size()));
       unhealthy.push_back(std::to_string(r.random_unhealthy[e]));
-      median.push_back(Num(analysis::Percentile(ok, 0.5), "%.3f"));
-      p90.push_back(Num(analysis::Percentile(ok, 0.9), "%.3f"));
+      median.push_back(Num(1e3 * analysis::Percentile(ok, 0.5), "%.2f"));
+      p90.push_back(Num(1e3 * analysis::Percentile(ok, 0.9), "%.2f"));
     }
     Row("healthy (1)", healthy);
     Row("unhealthy (1)", unhealthy);
-    Row("median distance (m)", median);
-    Row("90th percentile of distance (m)", p90);
+    Row("median distance (mm)", median);
+    Row("90th percentile of distance (mm)", p90);
     if (!r.pairs.empty()) {
       std::printf("  between engines, over the genomes healthy in both:\n");
       Row("", pair_names);
@@ -274,13 +274,13 @@ int Engines(const EnginesArgs& a) {
       for (const analysis::RandomPair& q : r.random_pairs) {
         both.push_back(std::to_string(q.healthy_both));
         rho.push_back(Num(q.spearman, "%.3f"));
-        md.push_back(Num(q.median_abs_difference_m, "%.3f"));
-        pd.push_back(Num(q.p90_abs_difference_m, "%.3f"));
+        md.push_back(Num(1e3 * q.median_abs_difference_m, "%.3f"));
+        pd.push_back(Num(1e3 * q.p90_abs_difference_m, "%.3f"));
       }
       Row("healthy in both (1)", both);
       Row("Spearman rank correlation (1)", rho);
-      Row("median |difference| (m)", md);
-      Row("90th percentile |difference| (m)", pd);
+      Row("median |difference| (mm)", md);
+      Row("90th percentile |difference| (mm)", pd);
     } else {
       std::printf("  (one engine: no pairs to compare)\n");
     }
