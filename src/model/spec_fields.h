@@ -65,7 +65,7 @@ void VisitSpecFields(V& v, Spec& s) {
   v.Field("contact.max_contacts", s.contact.max_contacts, Range{1, 16}, "1",
           "assumption: contact points per geom pair");
 
-  v.Section("simulation", "time stepping (ODE dWorldStep, fixed step)");
+  v.Section("simulation", "time stepping (a fixed step, in every engine)");
   v.Field("simulation.dt", s.simulation.dt, Range{0, kMaxTimeStep, true}, "s",
           "assumption: 1 ms, the step Table I's contact values refer to");
   v.Field("simulation.gravity", s.simulation.gravity, Range{0, 100}, "m/s^2", "standard gravity");
