@@ -24,6 +24,7 @@ add_executable(tetrabot_tests
   analysis/engines_test.cc
   analysis/gait_test.cc
   io/svg_test.cc
+  io/json_test.cc
   records/record_test.cc
 )
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)

@@ -9,6 +9,7 @@
 #include "tetrabot/formats/replay.h"
 #include "tetrabot/formats/trajectory.h"
 #include "tetrabot/io/error.h"
+#include "tetrabot/io/json.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/number.h"
 #include "tetrabot/model/paper.h"
@@ -86,7 +87,8 @@ int Run(const SimulateOptions& o) {
   if (o.engine) {
     engine_name = *o.engine;
   } else if (std::filesystem::is_regular_file(o.controller)) {
-    const io::Json file = io::Json::parse(io::ReadTextFile(o.controller), nullptr, false);
+    // (read whole and checked by ResolveController above)
+    const io::Json file = io::ParseJson<io::Json>(io::ReadTextFile(o.controller), o.controller);
     if (file.is_object() && file.contains("episode") && file["episode"].is_object() &&
         file["episode"].contains("engine") && file["episode"]["engine"].is_string()) {
       engine_name = file["episode"]["engine"].get<std::string>();

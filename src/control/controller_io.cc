@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tetrabot/io/error.h"
+#include "tetrabot/io/json.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/scenarios/scenarios.h"
 
@@ -45,7 +46,7 @@ int Integer(const json& j, const std::string& source, const std::string& path, i
 Controller ParseController(const std::string& text, const std::string& source) {
   json root;
   try {
-    root = json::parse(text);
+    root = io::ParseJson(text, source);
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     const auto at = what.find("parse error");

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <set>
 
+#include "../io/yaml_fields.h"
 #include "tetrabot/experiment/experiment.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
@@ -147,6 +148,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& path,
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
   if (!root.IsMap()) throw InputError(path + ": expected a map of keys (an experiment file)");
+  io::yaml::RefuseDuplicateKeys(root, path);
   const std::set<std::string> allowed{"format",      "version", "name",     "kind",  "title",
                                       "description", "robot",   "settings", "scales"};
   for (const auto& kv : root) {

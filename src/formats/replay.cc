@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tetrabot/io/error.h"
+#include "tetrabot/io/json.h"
 #include "tetrabot/io/number.h"
 
 namespace tetrabot::formats {
@@ -366,7 +367,7 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
   const Reader rd(source);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text);
+    j = io::ParseJson(text, source);
   } catch (const nlohmann::json::parse_error&) {
     throw io::InputError(source + ": not a tetrabot replay (not JSON)");
   }

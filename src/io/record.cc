@@ -1,11 +1,13 @@
 #include "tetrabot/io/record.h"
 
+#include "tetrabot/io/json.h"
+
 namespace tetrabot::io {
 
 Json ParseRecordFile(const std::string& text, const std::string& file, const std::string& format) {
   Json j;
   try {
-    j = Json::parse(text);
+    j = ParseJson<Json>(text, file);
   } catch (const Json::exception& e) {
     throw InputError(file + ": malformed: " + std::string(e.what()));
   }

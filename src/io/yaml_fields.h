@@ -196,6 +196,26 @@ struct Writer {
 };
 
 // Parses text to a YAML map; malformed YAML is an InputError with line and column.
+// Refuses a key written twice in any map under `node` (yaml-cpp keeps both
+// pairs and answers node["k"] with the first, dropping the other silently):
+// "SOURCE:LINE: key 'k' appears twice (in 'a.b')".
+inline void RefuseDuplicateKeys(const YAML::Node& node, const std::string& source,
+                                const std::string& path = "") {
+  if (node.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : node) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      if (!keys.insert(k).second) {
+        throw InputError(At(source, kv.first) + ": key '" + k + "' appears twice" +
+                         (path.empty() ? std::string() : " (in '" + path + "')"));
+      }
+      RefuseDuplicateKeys(kv.second, source, path.empty() ? k : path + "." + k);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) RefuseDuplicateKeys(item, source, path + "[]");
+  }
+}
+
 inline YAML::Node LoadMap(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
@@ -205,6 +225,7 @@ inline YAML::Node LoadMap(const std::string& text, const std::string& source) {
                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
   }
   if (!root.IsMap()) throw InputError(source + ": malformed file: expected a YAML map");
+  RefuseDuplicateKeys(root, source);
   return root;
 }
 

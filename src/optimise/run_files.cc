@@ -8,6 +8,7 @@
 #include "tetrabot/records/run.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
+#include "tetrabot/io/json.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/number.h"
 
@@ -191,7 +192,7 @@ std::string CheckpointJson(const Checkpoint& c) {
 Checkpoint ReadCheckpoint(const std::string& path) {
   json j;
   try {
-    j = json::parse(io::ReadTextFile(path));
+    j = io::ParseJson(io::ReadTextFile(path), path);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
   }

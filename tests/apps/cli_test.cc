@@ -181,6 +181,75 @@ TEST_F(CliTest, SimulateChoosesTheEngine) {
 #endif
 }
 
+// A key written twice is refused in every kind of file the tool reads, in
+// one line naming the file, the key and where it is (exit 2); the reader
+// never keeps one of the two values silently.
+TEST_F(CliTest, ADuplicatedKeyIsRefusedInEveryFile) {
+  struct Case {
+    std::string file, text;
+    std::vector<std::string> args;
+    std::string must;
+  };
+  std::string controller = DemoController();
+  controller.replace(controller.find("\"format\""), 0, "\"version\": 1, ");
+  const std::vector<Case> cases{
+      {"r.yaml", "extends: default\nspring:\n  stiffness: 360\n  stiffness: 36\n",
+       {"simulate", "--robot", "r.yaml", "--controller", "demo"},
+       "r.yaml:4: key 'stiffness' appears twice (in 'spring')"},
+      {"e.yaml", "format: tetrabot-evolve\nversion: 3\nextends: default\nseed: 1\nseed: 2\n",
+       {"evolve", "--config", "e.yaml", "--out", "run", "--quiet"},
+       "e.yaml:5: key 'seed' appears twice"},
+      {"x.yaml",
+       "format: tetrabot-experiment\nversion: 1\nname: x\nname: y\nkind: robot\n",
+       {"experiment", "x.yaml", "--out", "out", "--quiet"},
+       "x.yaml:4: key 'name' appears twice"},
+      {"c.json", controller,
+       {"simulate", "--controller", "c.json"},
+       "c.json: key 'version' appears twice"},
+  };
+  for (const Case& c : cases) {
+    Write(c.file, c.text);
+    const RunResult r = Run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    ExpectOneLine(r.err);
+    EXPECT_NE(r.err.find(c.must), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "run")) << c.file;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << c.file;
+  }
+  // files the tool wrote, then edited: a replay, a checkpoint, a result record
+  const auto twice = [&](const std::string& file, const std::string& key) {
+    std::string text = ReadFile(dir_ / file);
+    const size_t at = text.find('{') + 1;
+    const size_t value = text.find("\"" + key + "\"");
+    const size_t end = text.find_first_of(",}", text.find(':', value));
+    text.insert(at, text.substr(value, end - value) + ",");
+    Write(file, text);
+  };
+  RunResult r = Run({"simulate", "--controller", "demo", "--duration", "0.5", "--replay", "a.json"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  twice("a.json", "title");
+  r = Run({"view", "a.json", "-o", "page.html"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("a.json: key 'title' appears twice"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "page.html"));
+  Write("small.yaml",
+        "format: tetrabot-evolve\nversion: 3\nextends: default\nsines_per_motor: 1\n"
+        "duration: 1.0\nga:\n  population: 8\n  survivors: 4\ncache_capacity: 16\n"
+        "stop:\n  max_generations: 1\n");
+  r = Run({"evolve", "--config", "small.yaml", "--out", "ok", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  twice("ok/checkpoint.json", "elapsed_s");
+  r = Run({"evolve", "--resume", "ok", "--max-generations", "2", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("checkpoint.json: key 'elapsed_s' appears twice"), std::string::npos)
+      << r.err;
+  twice("ok/result.json", "generations");
+  r = Run({"report", "ok"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("result.json: key 'generations' appears twice"), std::string::npos)
+      << r.err;
+}
+
 TEST_F(CliTest, PaperLiteralServoDoesNotMove) {
   // the paper's literal 1.130 rad/s servo cannot excite the resonance
   const std::string json = SimulateJson({"--robot", "paper-literal-servo"});
