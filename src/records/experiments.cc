@@ -103,26 +103,12 @@ const Table<OptimiserRun>& RunFields() {
   const auto climber = [](const R& r) { return r.algorithm == optimise::Algorithm::kHillClimb; };
   static const Table<R> t{
       Member("id", "", "run directory under runs/", &R::id),
-      Custom<R>(
-          "algorithm", "", "the evolve config's algorithm",
-          [](const R& r) { return Json(optimise::kAlgorithmNames(r.algorithm)); },
-          [](R& r, const Json& j, const Where& w) {
-            const auto a =
-                optimise::kAlgorithmNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
-            if (!a) w.Fail("not an algorithm, allowed " + optimise::kAlgorithmNames.List());
-            r.algorithm = *a;
-          }),
+      io::NamedMember<R>("algorithm", "the evolve config's algorithm", &R::algorithm,
+                         optimise::kAlgorithmNames, "not an algorithm"),
       Member("sines", "1", "sines per motor", &R::sines),
       Member("seed", "1", "the run's seed", &R::seed),
-      Custom<R>(
-          "reason", "", "why the run stopped",
-          [](const R& r) { return Json(optimise::kStopReasonNames(r.reason)); },
-          [](R& r, const Json& j, const Where& w) {
-            const auto reason =
-                optimise::kStopReasonNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
-            if (!reason) w.Fail("not a stop reason, allowed " + optimise::kStopReasonNames.List());
-            r.reason = *reason;
-          }),
+      io::NamedMember<R>("reason", "why the run stopped", &R::reason, optimise::kStopReasonNames,
+                         "not a stop reason"),
       Member("generations", "1", "generations (GA) or steps (hill climber)", &R::generations),
       Member("evaluations", "1", "fitness evaluations, cache hits included", &R::evaluations),
       Member("simulations", "1", "episodes simulated", &R::simulations),
@@ -480,14 +466,8 @@ const Table<Provenance>& ProvenanceFields() {
                      [](const R&) { return Json(kProvenanceFormat); }),
       io::Derived<R>("version", "", "2", [](const R&) { return Json(kProvenanceVersion); }),
       Member("command", "", "the command line that began it", &R::command),
-      io::Custom<R>(
-          "engine", "", "the physics engine of every episode",
-          [](const R& r) { return Json(sim::ToString(r.engine)); },
-          [](R& r, const Json& j, const io::Where& w) {
-            const auto e = sim::kEngineNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
-            if (!e) w.Fail("not allowed, allowed " + sim::kEngineNames.List());
-            r.engine = *e;
-          }),
+      io::NamedMember<R>("engine", "the physics engine of every episode", &R::engine,
+                         sim::kEngineNames),
       Member("file", "", "the experiment file", &R::file),
       Member("scale", "", "the scale", &R::scale),
       Member("tetrabot_version", "", "the program's version", &R::tetrabot_version),
@@ -642,14 +622,7 @@ const Table<ExperimentResult>& HeaderFields() {
                      [](const R&) { return Json(kExperimentResultFormat); }),
       io::Derived<R>("version", "", "1", [](const R&) { return Json(kExperimentResultVersion); }),
       Member("experiment", "", "its name", &R::experiment),
-      Custom<R>(
-          "kind", "", "what it does", [](const R& r) { return Json(experiment::ToString(r.kind)); },
-          [](R& r, const Json& j, const Where& w) {
-            const auto k =
-                experiment::kKindNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
-            if (!k) w.Fail("not a kind, allowed " + experiment::kKindNames.List());
-            r.kind = *k;
-          }),
+      io::NamedMember<R>("kind", "what it does", &R::kind, experiment::kKindNames, "not a kind"),
       Member("title", "", "for the report", &R::title),
       Member("description", "", "for the report", &R::description),
       Member("scale", "", "the scale it ran at", &R::scale),

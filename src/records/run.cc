@@ -20,28 +20,15 @@ const io::Table<optimise::EvaluationCounts>& CountsFields() {
   return t;
 }
 
-// a field holding an enum by the name in its table
-template <class R, class E, class Names>
-io::Field<R> Named(std::string name, std::string meaning, E R::*m, const Names& names) {
-  return io::Custom<R>(
-      std::move(name), "", std::move(meaning),
-      [m, &names](const R& r) { return Json(names(r.*m)); },
-      [m, &names](R& r, const Json& j, const Where& w) {
-        const auto e = names.Parse(io::detail::FromJsonValue<std::string>(j, w));
-        if (!e) w.Fail("not allowed, allowed " + names.List());
-        r.*m = *e;
-      });
-}
-
 }  // namespace
 
 const io::Table<RunResultRecord>& RunResultFields() {
   using R = RunResultRecord;
   static const io::Table<R> t{
-      Named<R>("reason", "why the run stopped", &R::reason, optimise::kStopReasonNames),
+      io::NamedMember<R>("reason", "why the run stopped", &R::reason, optimise::kStopReasonNames),
       io::Member("finished", "", "false only when interrupted", &R::finished),
-      Named<R>("algorithm", "the optimiser", &R::algorithm, optimise::kAlgorithmNames),
-      Named<R>("engine", "the physics engine", &R::engine, sim::kEngineNames),
+      io::NamedMember<R>("algorithm", "the optimiser", &R::algorithm, optimise::kAlgorithmNames),
+      io::NamedMember<R>("engine", "the physics engine", &R::engine, sim::kEngineNames),
       io::Member("generations", "1", "generations or steps", &R::generations),
       io::Nested<R, optimise::EvaluationCounts>("counts", "evaluation counts", &R::counts,
                                                 CountsFields),

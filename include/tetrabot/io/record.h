@@ -176,6 +176,20 @@ Field<R> Custom(std::string name, std::string unit, std::string meaning,
       scalar};
 }
 
+// An enum member written as its name in `names` (a NameTable, which must
+// outlive the table); a name not in it is refused "<refusal>, allowed a, b".
+template <class R, class E, class Names>
+Field<R> NamedMember(std::string name, std::string meaning, E R::*m, const Names& names,
+                     std::string refusal = "not allowed") {
+  return Custom<R>(
+      std::move(name), "", std::move(meaning), [m, &names](const R& r) { return Json(names(r.*m)); },
+      [m, &names, refusal](R& r, const Json& j, const Where& w) {
+        const auto e = names.Parse(detail::FromJsonValue<std::string>(j, w));
+        if (!e) w.Fail(refusal + ", allowed " + names.List());
+        r.*m = *e;
+      });
+}
+
 // A std::optional member: written when it holds a value, read when the file
 // has it.
 template <class R, class T>
