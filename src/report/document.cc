@@ -54,7 +54,7 @@ h1{font-size:1.7em;border-bottom:2px solid #ddd;padding-bottom:.2em}
 h2{font-size:1.35em;margin-top:2em;border-bottom:1px solid #eee}
 h3{font-size:1.1em;margin-top:1.5em}
 table{border-collapse:collapse;margin:.8em 0;font-size:.92em}
-th,td{border:1px solid #ccc;padding:.3em .6em;text-align:left;vertical-align:top}
+th,td{border:1px solid #ccc;padding:.3em .6em;text-align:left;vertical-align:top;overflow-wrap:anywhere}
 th{background:#f3f3f3}
 tr:nth-child(even) td{background:#fafafa}
 code,pre{font-family:ui-monospace,SFMono-Regular,Menlo,monospace;font-size:.9em;background:#f5f5f5}

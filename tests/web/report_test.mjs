@@ -6,7 +6,8 @@
 // scene that is not blank, and scrubbed to the last frame shows the robot
 // where the replay (and `simulate`) end it; its four figures are inline SVG
 // drawn at a real size. The experiments' report has the claims table (one row
-// per claim), every figure drawn, and nothing wider than a 1280 px window.
+// per claim), every figure drawn, and nothing wider than a 1280 px window,
+// nor than an 800 px one.
 // Usage: node report_test.mjs --build BUILD_DIR --cli tetrabot --chromium /usr/bin/chromium
 //        [--experiments DIR] (default: the source tree's experiments/)
 import { execFileSync } from 'node:child_process';
@@ -79,6 +80,7 @@ const layout = (p) => p.evaluate(() => {
   };
 });
 const VIEWPORT = { width: 1280, height: 800 };
+const NARROW = { width: 800, height: 800 };
 
 const browser = await launch(args.build, args.chromium);
 try {
@@ -175,6 +177,13 @@ try {
       `experiments report: every inline SVG is drawn at a real size (${sizes.join(', ')})`);
     check(l.scrollWidth <= l.innerWidth + 1 && l.wide.length === 0,
       `experiments report: nothing wider than the ${l.innerWidth} px window (page ${l.scrollWidth} px${l.wide.length ? '; ' + l.wide.join(', ') : ''})`);
+    // fonts differ between machines (a table 1 % too wide failed on one with
+    // other fonts): the tables must wrap, so a much narrower window fits too
+    await p.setViewportSize(NARROW);
+    await p.waitForTimeout(100);
+    const n = await layout(p);
+    check(n.scrollWidth <= n.innerWidth + 1 && n.wide.length === 0,
+      `experiments report: nothing wider than a ${n.innerWidth} px window either (page ${n.scrollWidth} px${n.wide.length ? '; ' + n.wide.join(', ') : ''})`);
     const viewer = await p.evaluate(() => window.tetrabotViewer === undefined && document.querySelector('canvas') === null);
     check(viewer, 'experiments report: no viewer on the page');
 
