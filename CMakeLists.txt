@@ -110,6 +110,33 @@ add_library(tetrabot
   src/experiment/robot.cc
   src/experiment/engines.cc
 )
+# ---- the native engine: its kernel is compiled without floating-point
+# contraction (no fused multiply-add), so that a SIMD lane gives exactly a
+# scalar episode's bits; the batch loop is built once portable and, on
+# x86-64, once for AVX2, chosen at run time (src/sim/native/dispatch.cc)
+option(TETRABOT_NATIVE_ARCH "Build the native engine for this host's instruction set (-march=native)" OFF)
+set(_native_flags -ffp-contract=off -Wno-psabi)
+if(TETRABOT_NATIVE_ARCH)
+  list(APPEND _native_flags -march=native)
+endif()
+target_sources(tetrabot PRIVATE src/sim/native/native_engine.cc src/sim/native/dispatch.cc)
+set_source_files_properties(src/sim/native/native_engine.cc PROPERTIES COMPILE_OPTIONS "${_native_flags}")
+add_library(tetrabot_native_portable OBJECT src/sim/native/batch.cc)
+target_compile_definitions(tetrabot_native_portable PRIVATE TETRABOT_NATIVE_ISA=portable)
+target_compile_options(tetrabot_native_portable PRIVATE ${_native_flags})
+set(_native_objects tetrabot_native_portable)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  add_library(tetrabot_native_avx2 OBJECT src/sim/native/batch.cc)
+  target_compile_definitions(tetrabot_native_avx2 PRIVATE TETRABOT_NATIVE_ISA=avx2)
+  target_compile_options(tetrabot_native_avx2 PRIVATE ${_native_flags} -mavx2)
+  list(APPEND _native_objects tetrabot_native_avx2)
+  target_compile_definitions(tetrabot PRIVATE TETRABOT_NATIVE_AVX2)
+endif()
+foreach(_o IN LISTS _native_objects)
+  set_target_properties(${_o} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(${_o} PRIVATE tetrabot_warnings)
+  target_sources(tetrabot PRIVATE $<TARGET_OBJECTS:${_o}>)
+endforeach()
 add_dependencies(tetrabot tetrabot_build_info)
 add_library(tetrabot::tetrabot ALIAS tetrabot)
 if(TETRABOT_MPI)

@@ -2,6 +2,7 @@
 #include <array>
 
 #include "engines.h"
+#include "episode_parts.h"
 #include "tetrabot/io/error.h"
 
 namespace tetrabot::sim {
@@ -24,11 +25,16 @@ constexpr std::array<Entry, kEngineNames.size()> kEngines{{
      "this build has no MuJoCo: install Debian's libmujoco-dev (scripts/setup does) and "
      "rebuild (scripts/build)"},
 #endif
+    {&MakeNativeEngine, ""},
 }};
 
 const Entry& At(EngineKind kind) { return kEngines.at(static_cast<std::size_t>(kind)); }
 
 }  // namespace
+
+std::unique_ptr<const detail::EpisodeKernel> Engine::MakeKernel(const EpisodeSettings&) const {
+  return nullptr;
+}
 
 bool EngineBuilt(EngineKind kind) { return At(kind).make != nullptr; }
 

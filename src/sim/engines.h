@@ -1,5 +1,5 @@
 // The engines' factories, for the registry in engine.cc only. Each is defined
-// in its engine's folder (src/sim/ode/, src/sim/mujoco/), the only code that
+// in its engine's folder (src/sim/ode/, src/sim/mujoco/, src/sim/native/), the only code that
 // includes that engine's headers.
 #pragma once
 
@@ -13,5 +13,6 @@ std::unique_ptr<const Engine> MakeOdeEngine(const model::Model& model, const Sce
 #ifdef TETRABOT_HAVE_MUJOCO
 std::unique_ptr<const Engine> MakeMujocoEngine(const model::Model& model, const Scene& scene);
 #endif
+std::unique_ptr<const Engine> MakeNativeEngine(const model::Model& model, const Scene& scene);
 
 }  // namespace tetrabot::sim

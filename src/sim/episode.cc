@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "episode_parts.h"
 #include "tetrabot/sim/servo.h"
 
 namespace tetrabot::sim {
@@ -13,6 +14,68 @@ constexpr double kRadToDeg = 180 / std::numbers::pi;
 }  // namespace
 
 namespace detail {
+
+bool CheckHealth(const model::HealthSpec& h, const Kinematics& frame, const Kinematics& sphere,
+                 double max_depth, double t, Status& status, std::string& reason) {
+  const Kinematics* bodies[2] = {&frame, &sphere};
+  const char* names[2] = {"frame", "sphere"};
+  char what[160];
+  auto fail = [&](Status s) {
+    char full[224];
+    std::snprintf(full, sizeof full, "%s at t = %.4f s", what, t);
+    status = s;
+    reason = full;
+    return false;
+  };
+  for (int b = 0; b < 2; ++b) {
+    const Kinematics& k = *bodies[b];
+    const double sum =
+        k.position.sum() + k.rotation.sum() + k.linear_velocity.sum() + k.angular_velocity.sum();
+    if (!std::isfinite(sum)) {
+      std::snprintf(what, sizeof what, "state of the %s is not finite", names[b]);
+      return fail(Status::kNonFinite);
+    }
+    // squared norms: no square root on the healthy path
+    if (k.linear_velocity.squaredNorm() > h.max_speed * h.max_speed) {
+      const double v = k.linear_velocity.norm();
+      std::snprintf(what, sizeof what, "speed of the %s %.4g m/s exceeds health.max_speed %.4g",
+                    names[b], v, h.max_speed);
+      return fail(Status::kSpeed);
+    }
+    if (k.angular_velocity.squaredNorm() > h.max_angular_speed * h.max_angular_speed) {
+      const double w = k.angular_velocity.norm();
+      std::snprintf(what, sizeof what,
+                    "angular speed of the %s %.4g rad/s exceeds health.max_angular_speed %.4g",
+                    names[b], w, h.max_angular_speed);
+      return fail(Status::kAngularSpeed);
+    }
+  }
+  if (max_depth > h.max_penetration) {
+    std::snprintf(what, sizeof what, "contact depth %.4g m exceeds health.max_penetration %.4g",
+                  max_depth, h.max_penetration);
+    return fail(Status::kPenetration);
+  }
+  return true;
+}
+
+double Yaw(const Mat3& r) { return std::atan2(r(1, 0), r(0, 0)); }
+
+void Score(EpisodeResult& r, const Tally& tally, double start_yaw, const Mat3& final_rotation) {
+  const int k = r.steps;
+  const Vec3 travel = r.frame_final.position - r.start_position;
+  r.distance_m = std::hypot(travel.x(), travel.y());
+  r.speed_m_per_min = r.duration_s > 0 ? r.distance_m / r.duration_s * 60.0 : 0.0;
+  r.heading_deg = std::atan2(travel.y(), travel.x()) * kRadToDeg;
+  double yaw = (Yaw(final_rotation) - start_yaw) * kRadToDeg;
+  r.yaw_deg = std::remainder(yaw, 360.0);
+  r.max_hop_m = std::max(0.0, tally.max_hop);
+  if (k > 0) {
+    r.frame_contact_fraction = double(tally.frame_contact_steps) / k;
+    r.airborne_fraction = double(tally.airborne_steps) / k;
+    r.sphere_ground_fraction = double(tally.sphere_ground_steps) / k;
+    r.sphere_frame_fraction = double(tally.sphere_frame_steps) / k;
+  }
+}
 
 // Everything one episode changes: the world, servos and counters. Copying a
 // stepper (Copy) copies its world exactly: how episodes share a settled start.
@@ -123,46 +186,12 @@ class Stepper {
   }
 
   bool CheckHealth(double t) {
-    const model::HealthSpec& h = m_.spec.health;
-    const Kinematics* bodies[2] = {&frame_, &sphere_};
-    const char* names[2] = {"frame", "sphere"};
-    char what[160];
-    for (int b = 0; b < 2; ++b) {
-      const Kinematics& k = *bodies[b];
-      const double sum =
-          k.position.sum() + k.rotation.sum() + k.linear_velocity.sum() + k.angular_velocity.sum();
-      if (!std::isfinite(sum)) {
-        std::snprintf(what, sizeof what, "state of the %s is not finite", names[b]);
-        return Fail(Status::kNonFinite, t, what);
-      }
-      // squared norms: no square root on the healthy path
-      if (k.linear_velocity.squaredNorm() > h.max_speed * h.max_speed) {
-        const double v = k.linear_velocity.norm();
-        std::snprintf(what, sizeof what, "speed of the %s %.4g m/s exceeds health.max_speed %.4g",
-                      names[b], v, h.max_speed);
-        return Fail(Status::kSpeed, t, what);
-      }
-      if (k.angular_velocity.squaredNorm() > h.max_angular_speed * h.max_angular_speed) {
-        const double w = k.angular_velocity.norm();
-        std::snprintf(what, sizeof what,
-                      "angular speed of the %s %.4g rad/s exceeds health.max_angular_speed %.4g",
-                      names[b], w, h.max_angular_speed);
-        return Fail(Status::kAngularSpeed, t, what);
-      }
+    std::string reason;
+    if (detail::CheckHealth(m_.spec.health, frame_, sphere_, last_contacts_.max_depth, t, status_,
+                            reason)) {
+      return true;
     }
-    if (last_contacts_.max_depth > h.max_penetration) {
-      std::snprintf(what, sizeof what, "contact depth %.4g m exceeds health.max_penetration %.4g",
-                    last_contacts_.max_depth, h.max_penetration);
-      return Fail(Status::kPenetration, t, what);
-    }
-    return true;
-  }
-
-  bool Fail(Status s, double t, const char* what) {
-    char full[224];
-    std::snprintf(full, sizeof full, "%s at t = %.4f s", what, t);
-    status_ = s;
-    reason_ = full;
+    reason_ = std::move(reason);
     failed_at_ = t;
     return false;
   }
@@ -215,8 +244,7 @@ class Stepper {
 namespace {
 
 using detail::Stepper;
-
-double Yaw(const Mat3& r) { return std::atan2(r(1, 0), r(0, 0)); }
+using detail::Yaw;
 
 // the time step of `settings`, checked with the duration
 double CheckedStep(const model::Model& model, const EpisodeSettings& settings) {
@@ -332,19 +360,9 @@ EpisodeResult Drive(Stepper& stepper, const control::Controller& controller,
     stepper.Prepare(k * dt, true);  // the final instant's motors and springs (never stepped)
     stepper.Record(k * dt, *trajectory);
   }
-  const Vec3 travel = r.frame_final.position - r.start_position;
-  r.distance_m = std::hypot(travel.x(), travel.y());
-  r.speed_m_per_min = r.duration_s > 0 ? r.distance_m / r.duration_s * 60.0 : 0.0;
-  r.heading_deg = std::atan2(travel.y(), travel.x()) * kRadToDeg;
-  double yaw = (Yaw(stepper.frame().rotation) - start_yaw) * kRadToDeg;
-  r.yaw_deg = std::remainder(yaw, 360.0);
-  r.max_hop_m = std::max(0.0, max_hop);
-  if (k > 0) {
-    r.frame_contact_fraction = double(frame_contact_steps) / k;
-    r.airborne_fraction = double(airborne_steps) / k;
-    r.sphere_ground_fraction = double(sphere_ground_steps) / k;
-    r.sphere_frame_fraction = double(sphere_frame_steps) / k;
-  }
+  detail::Score(r,
+                {frame_contact_steps, airborne_steps, sphere_ground_steps, sphere_frame_steps, max_hop},
+                start_yaw, stepper.frame().rotation);
   return r;
 }
 
@@ -353,16 +371,44 @@ EpisodeResult Drive(Stepper& stepper, const control::Controller& controller,
 Start::Start(const model::Model& model, const EpisodeSettings& settings)
     : model_(model), settings_(settings) {
   engine_ = EngineFor(model, settings, CheckedStep(model, settings));
-  settled_ = Settle(model, *engine_, settings);
+  kernel_ = engine_->MakeKernel(settings);
+  if (kernel_ == nullptr) settled_ = Settle(model, *engine_, settings);
 }
 
 Start::~Start() = default;
 
+int Start::lanes() const { return kernel_ != nullptr ? kernel_->lanes() : 1; }
+
 EpisodeResult RunEpisode(const Start& start, const control::Controller& controller,
                          std::vector<Sample>* trajectory) {
   CheckController(controller);
-  const std::unique_ptr<Stepper> stepper = start.settled().Copy();
+  if (const detail::EpisodeKernel* k = start.kernel()) return k->Run(controller, trajectory);
+  const std::unique_ptr<Stepper> stepper = start.settled()->Copy();
   return Drive(*stepper, controller, start.settings(), trajectory);
+}
+
+std::vector<EpisodeResult> RunEpisodes(const Start& start,
+                                       const std::vector<control::Controller>& controllers) {
+  for (const control::Controller& c : controllers) CheckController(c);
+  std::vector<EpisodeResult> out(controllers.size());
+  const detail::EpisodeKernel* k = start.kernel();
+  if (k == nullptr) {
+    for (std::size_t i = 0; i < controllers.size(); ++i) out[i] = RunEpisode(start, controllers[i]);
+    return out;
+  }
+  // batches of one sines_per_motor, in order
+  std::size_t i = 0;
+  while (i < controllers.size()) {
+    std::vector<const control::Controller*> batch;
+    const std::size_t first = i;
+    const int lanes = k->lanes();
+    while (i < controllers.size() && static_cast<int>(batch.size()) < lanes &&
+           controllers[i].sines_per_motor == controllers[first].sines_per_motor) {
+      batch.push_back(&controllers[i++]);
+    }
+    k->RunBatch(batch.data(), static_cast<int>(batch.size()), &out[first]);
+  }
+  return out;
 }
 
 EpisodeResult RunEpisode(const model::Model& model, const control::Controller& controller,
@@ -370,6 +416,7 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
   CheckController(controller);
   const std::unique_ptr<const Engine> engine =
       EngineFor(model, settings, CheckedStep(model, settings));
+  if (const auto kernel = engine->MakeKernel(settings)) return kernel->Run(controller, trajectory);
   const std::unique_ptr<Stepper> stepper = Settle(model, *engine, settings);
   return Drive(*stepper, controller, settings, trajectory);
 }

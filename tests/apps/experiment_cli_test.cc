@@ -262,11 +262,13 @@ TEST_F(ExperimentCliTest, EveryShippedExperimentRunsAndTheReportHasEveryClaim) {
   size_t svgs = 0;
   for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
     ++svgs;
-  // optimisers n = 2, 4, 8, best-gait path, prototype paths, engines
-  EXPECT_EQ(svgs, kEngines ? 6u : 5u);
+  // optimisers n = 2, 4, 8, best-gait path, prototype paths, and one per
+  // engine against ODE (mujoco, native)
+  EXPECT_EQ(svgs, kEngines ? 7u : 5u);
   if (kEngines) {
     EXPECT_NE(md.find("`engines`"), std::string::npos);
     EXPECT_TRUE(fs::exists(dir_ / "one/figures/engines-mujoco.svg"));
+    EXPECT_TRUE(fs::exists(dir_ / "one/figures/engines-native.svg"));
     // the evolving engine reproduces every run's recorded fitness
     EXPECT_NE(md.find("gives every run's recorded fitness to the bit"), std::string::npos) << md;
     EXPECT_NE(md.find("Spearman rank correlation of distance"), std::string::npos);

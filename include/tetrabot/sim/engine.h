@@ -25,8 +25,9 @@ using model::Mat3;
 using model::Vec3;
 
 // The physics engines. ODE is the default: it is the paper's engine (II.C).
-enum class EngineKind : int { kOde = 0, kMujoco = 1 };
-inline constexpr NameTable<EngineKind, 2> kEngineNames{{"ode", "mujoco"}};
+// Native is this project's own, written for this robot alone (src/sim/native/).
+enum class EngineKind : int { kOde = 0, kMujoco = 1, kNative = 2 };
+inline constexpr NameTable<EngineKind, 3> kEngineNames{{"ode", "mujoco", "native"}};
 inline const char* ToString(EngineKind e) { return kEngineNames(e); }
 
 enum class Body : int { kFrame = 0, kSphere = 1 };
@@ -84,6 +85,11 @@ class World {
   virtual std::unique_ptr<World> Clone() const = 0;
 };
 
+struct EpisodeSettings;
+namespace detail {
+class EpisodeKernel;
+}
+
 class Engine {
  public:
   virtual ~Engine() = default;
@@ -91,6 +97,12 @@ class Engine {
   virtual const Scene& scene() const = 0;
   // A new world: both bodies at the origin, at rest. Thread-safe.
   virtual std::unique_ptr<World> MakeWorld() const = 0;
+  // An engine that runs whole episodes itself, its loop fused with its
+  // physics (the native engine, for SIMD batches), gives that loop with the
+  // robot settled for `settings` (of this engine's scene); nullptr for the
+  // others, whose worlds sim/episode.cc's loop drives. Thread-safe.
+  virtual std::unique_ptr<const detail::EpisodeKernel> MakeKernel(
+      const EpisodeSettings& settings) const;
 };
 
 // Asking for an engine this build does not have.

@@ -93,7 +93,8 @@ struct EpisodeResult {
 
 namespace detail {
 class Stepper;
-}
+class EpisodeKernel;
+}  // namespace detail
 
 // The robot at t = 0 for (model, settings): the engine built once, the
 // robot settled (settings.settle: the spec's settle_time with the motors at
@@ -114,19 +115,33 @@ class Start {
   const model::Model& model() const { return model_; }
   const EpisodeSettings& settings() const { return settings_; }
   const Engine& engine() const { return *engine_; }
-  const detail::Stepper& settled() const { return *settled_; }
+  // the settled stepper of an engine driven by the generic loop (else null)
+  const detail::Stepper* settled() const { return settled_.get(); }
+  // the settled loop of an engine with its own (the native engine; else null)
+  const detail::EpisodeKernel* kernel() const { return kernel_.get(); }
+  // episodes RunEpisodes runs side by side (SIMD lanes; 1 for a generic engine)
+  int lanes() const;
 
  private:
   const model::Model& model_;
   EpisodeSettings settings_;
   std::unique_ptr<const Engine> engine_;
   std::unique_ptr<detail::Stepper> settled_;
+  std::unique_ptr<const detail::EpisodeKernel> kernel_;
 };
 
 // Runs one episode from `start` for its settings' duration, driven by
 // `controller`; otherwise as RunEpisode below. Thread-safe.
 EpisodeResult RunEpisode(const Start& start, const control::Controller& controller,
                          std::vector<Sample>* trajectory = nullptr);
+
+// Runs one episode from `start` for each controller, results[i] for
+// controllers[i], each bit-identical to RunEpisode(start, controllers[i]) (a
+// test): an engine with its own loop (the native engine) runs them
+// start.lanes() at a time in SIMD lanes, the others one after another. Throws
+// what RunEpisode throws, before simulating anything.
+std::vector<EpisodeResult> RunEpisodes(const Start& start,
+                                       const std::vector<control::Controller>& controllers);
 
 // Runs one episode: settle (settings.settle: the spec's settle_time with the
 // motors at 0), then drive for settings.duration. `trajectory`, if given, is

@@ -2,7 +2,7 @@
 format: tetrabot-evolve
 version: 3
 algorithm: ga                     # one of ga, hillclimb; paper II.C: GA, hill climber to compare
-engine: ode                       # one of ode, mujoco; physics engine; the paper's is ODE (a run never mixes two)
+engine: ode                       # one of ode, mujoco, native; physics engine; the paper's is ODE (a run never mixes two)
 sines_per_motor: 2                # 1; paper: n = 2 (2, 4, 8 in the optimiser comparison)
 seed: 1                           # 1; random generator seed
 duration: 7.5                     # s; paper II.C: 7.5 s from rest

@@ -1,0 +1,223 @@
+// The native episode loop over lanes: set points, servos, springs, a
+// physics step, health and the episode's tallies, for K episodes at once
+// (T a vector of K doubles) or one (T = double: the scalar path, which also
+// records). Lanes never interact: a lane's numbers are, bit for bit, those
+// of the same genome alone. A lane that fails its health check is stopped
+// by a mask (its outcome kept, its state no longer tallied); the loop ends
+// early once every lane has stopped.
+//
+// Included only by the native engine's sources (see lanes.h).
+#pragma once
+
+#include "kernel.h"
+
+namespace tetrabot::sim::native::TETRABOT_NATIVE_ISA {
+namespace {
+
+inline constexpr int kMaxDriveSines = 64;
+
+template <class T>
+inline void Load(Body<T>& b, const BodyArray& a) {
+  b.p = {Splat(a[0], T{}), Splat(a[1], T{}), Splat(a[2], T{})};
+  b.qw = Splat(a[3], T{});
+  b.qx = Splat(a[4], T{});
+  b.qy = Splat(a[5], T{});
+  b.qz = Splat(a[6], T{});
+  b.v = {Splat(a[7], T{}), Splat(a[8], T{}), Splat(a[9], T{})};
+  b.w = {Splat(a[10], T{}), Splat(a[11], T{}), Splat(a[12], T{})};
+}
+
+template <class T>
+inline BodyArray LaneOf(const Body<T>& b, int i) {
+  return {Get(b.p.x, i),  Get(b.p.y, i),  Get(b.p.z, i),  Get(b.qw, i),  Get(b.qx, i),
+          Get(b.qy, i),   Get(b.qz, i),   Get(b.v.x, i),  Get(b.v.y, i), Get(b.v.z, i),
+          Get(b.w.x, i),  Get(b.w.y, i),  Get(b.w.z, i)};
+}
+
+template <class T>
+inline void LoadState(State<T>& s, const StartState& a) {
+  Load(s.frame, a.frame);
+  Load(s.sphere, a.sphere);
+  for (int i = 0; i < kVertices; ++i) {
+    s.angle[i] = Splat(a.angle[i], T{});
+    s.speed[i] = Splat(a.speed[i], T{});
+    s.setpoint[i] = Splat(a.setpoint[i], T{});
+  }
+  for (int c = 0; c < kCandidates; ++c) {
+    s.lambda[c][0] = Splat(a.lambda[c][0], T{});
+    s.lambda[c][1] = Splat(a.lambda[c][1], T{});
+  }
+}
+
+// height of the lowest vertex sphere above the ground (m)
+template <class T>
+inline T LowestClearance(const Params& P, const State<T>& s, const R3<T>& rf) {
+  T lowest = s.frame.p.z + (rf.m[6] * Splat(P.vertex[0][0], T{}) +
+                            rf.m[7] * Splat(P.vertex[0][1], T{}) +
+                            rf.m[8] * Splat(P.vertex[0][2], T{}));
+  for (int i = 1; i < kVertices; ++i) {
+    const T z = s.frame.p.z + (rf.m[6] * Splat(P.vertex[i][0], T{}) +
+                               rf.m[7] * Splat(P.vertex[i][1], T{}) +
+                               rf.m[8] * Splat(P.vertex[i][2], T{}));
+    lowest = Select(z < lowest, z, lowest);
+  }
+  return lowest - Splat(P.vertex_radius, T{});
+}
+
+// a cheap test that flags every unhealthy lane (and perhaps a few healthy
+// ones at a limit's edge, which the episode's own check then clears)
+template <class T>
+inline MaskOf<T> Suspect(const Health& h, const State<T>& s, const Stats<T>& stats) {
+  const Body<T>* bodies[2] = {&s.frame, &s.sphere};
+  T sum = Splat(0.0, T{});
+  MaskOf<T> bad = sum != sum;  // all false
+  const T ms2 = Splat(h.max_speed * h.max_speed * (1 - 1e-9), T{});
+  const T mw2 = Splat(h.max_angular_speed * h.max_angular_speed * (1 - 1e-9), T{});
+  for (const Body<T>* b : bodies) {
+    sum = sum + (b->p.x + b->p.y + b->p.z + b->qw + b->qx + b->qy + b->qz + b->v.x + b->v.y +
+                 b->v.z + b->w.x + b->w.y + b->w.z);
+    bad = Or(bad, Dot(b->v, b->v) > ms2);
+    bad = Or(bad, Dot(b->w, b->w) > mw2);
+  }
+  bad = Or(bad, Not((sum - sum) == Splat(0.0, T{})));
+  bad = Or(bad, stats.max_depth > Splat(h.max_penetration * (1 - 1e-9), T{}));
+  return bad;
+}
+
+// the set point of every motor at time t, equation (5)
+template <class T>
+inline void SetPoints(int sines, const T (*a)[kMaxDriveSines], const T (*b)[kMaxDriveSines],
+                      const T (*c)[kMaxDriveSines], const T (*d)[kMaxDriveSines], double t,
+                      T* out) {
+  const T tt = Splat(t, T{});
+  for (int m = 0; m < kVertices; ++m) {
+    T x = Splat(0.0, T{});
+    for (int j = 0; j < sines; ++j) {
+      T sn, cs;
+      SinCos(c[m][j] * tt + d[m][j], sn, cs);
+      x = x + (a[m][j] + b[m][j] * sn);
+    }
+    out[m] = x;
+  }
+}
+
+template <class T>
+inline void Record(const State<T>& s, const SpringOut<T>& springs, const Stats<T>& last, double t,
+                   Recorder recorder, void* context) {
+  Snapshot snap;
+  snap.t = t;
+  snap.frame = LaneOf(s.frame, 0);
+  snap.sphere = LaneOf(s.sphere, 0);
+  for (int i = 0; i < kVertices; ++i) {
+    snap.angle[i] = Get(s.angle[i], 0);
+    snap.setpoint[i] = Get(s.setpoint[i], 0);
+    snap.length[i] = Get(springs.length[i], 0);
+    snap.tension[i] = Get(springs.tension[i], 0);
+    snap.torque[i] = Get(springs.torque[i], 0);
+    snap.speed[i] = Get(s.speed[i], 0);
+  }
+  snap.frame_contacts = static_cast<int>(Get(last.frame_ground, 0));
+  snap.sphere_contacts = static_cast<int>(Get(last.sphere_ground, 0));
+  recorder(context, snap);
+}
+
+// Runs `count` episodes (count <= lanes of T; spare lanes repeat lane 0's
+// genome and are discarded) from `start`, healthy at t = 0, for spec.steps
+// steps; out[i] for genomes[i]. `recorder` (T = double only) receives
+// every record_stride-th instant and the last when it falls on the stride.
+template <class T>
+inline void Drive(const Params& P, const DriveSpec& spec, const StartState& start,
+                  const LaneGenome* genomes, int count,
+                  LaneOutcome* out, Recorder recorder, void* context) {
+  constexpr int K = LanesOf<T>();
+  const int n = spec.sines_per_motor;
+  T ga[kVertices][kMaxDriveSines], gb[kVertices][kMaxDriveSines], gc[kVertices][kMaxDriveSines],
+      gd[kVertices][kMaxDriveSines];
+  for (int m = 0; m < kVertices; ++m) {
+    for (int j = 0; j < n; ++j) {
+      for (int lane = 0; lane < K; ++lane) {
+        const LaneGenome& g = genomes[lane < count ? lane : 0];
+        const double* base = g.genes + (g.permutation[m] * n + j) * 4;
+        Set(ga[m][j], lane, base[0]);
+        Set(gb[m][j], lane, base[1]);
+        Set(gc[m][j], lane, base[2]);
+        Set(gd[m][j], lane, base[3]);
+      }
+    }
+  }
+  State<T> s;
+  LoadState(s, start);
+  const T zero = Splat(0.0, T{}), one = Splat(1.0, T{});
+  Stats<T> last{Splat(start.contacts[0], T{}), Splat(start.contacts[1], T{}),
+                Splat(start.contacts[2], T{}), Splat(start.contacts[3], T{})};
+  MaskOf<T> running = zero == zero;
+  int stopped = 0;
+  T frame_contact = zero, airborne = zero, sphere_ground = zero, sphere_frame = zero;
+  T max_hop = LowestClearance(P, s, Rotation(s.frame));
+  const bool record = recorder != nullptr && spec.record_stride > 0;
+  int k = 0;
+  for (; k < spec.steps && stopped < K; ++k) {
+    const double t = k * P.dt;
+    SetPoints(n, ga, gb, gc, gd, t, s.setpoint);
+    for (int m = 0; m < kVertices; ++m) StepServo(P, s.setpoint[m], s.angle[m], s.speed[m]);
+    const R3<T> rf = Rotation(s.frame), rs = Rotation(s.sphere);
+    Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;
+    SpringOut<T> springs;
+    Springs(P, s, rf, rs, wf, ws, record ? &springs : nullptr);
+    if (record && k % spec.record_stride == 0) Record(s, springs, last, t, recorder, context);
+    PhysicsStep(P, s, rf, wf, ws, last);
+    const MaskOf<T> suspect = And(running, Suspect(spec.health, s, last));
+    if (Any(suspect)) {
+      for (int lane = 0; lane < K; ++lane) {
+        if (!GetMask(suspect, lane)) continue;
+        LaneOutcome o;
+        const BodyArray f = LaneOf(s.frame, lane), sp = LaneOf(s.sphere, lane);
+        if (!CheckLane(spec.health, f, sp, Get(last.max_depth, lane), t + P.dt, o)) continue;
+        if (lane < count) {
+          o.steps = k + 1;
+          o.frame = f;
+          o.sphere = sp;
+          out[lane] = o;
+        }
+        if constexpr (K == 1) {
+          running = false;
+        } else {
+          running[lane] = 0;
+        }
+        ++stopped;
+      }
+    }
+    frame_contact = Select(And(running, last.frame_ground > zero), frame_contact + one, frame_contact);
+    airborne = Select(And(running, last.frame_ground == zero), airborne + one, airborne);
+    sphere_ground = Select(And(running, last.sphere_ground > zero), sphere_ground + one, sphere_ground);
+    sphere_frame = Select(And(running, last.sphere_frame > zero), sphere_frame + one, sphere_frame);
+    const T hop = LowestClearance(P, s, Rotation(s.frame));
+    max_hop = Select(And(running, hop > max_hop), hop, max_hop);
+  }
+  for (int lane = 0; lane < count; ++lane) {
+    if (!GetMask(running, lane)) continue;
+    LaneOutcome& o = out[lane];
+    o = LaneOutcome{};
+    o.steps = k;
+    o.frame = LaneOf(s.frame, lane);
+    o.sphere = LaneOf(s.sphere, lane);
+    o.frame_contact_steps = Get(frame_contact, lane);
+    o.airborne_steps = Get(airborne, lane);
+    o.sphere_ground_steps = Get(sphere_ground, lane);
+    o.sphere_frame_steps = Get(sphere_frame, lane);
+    o.max_hop = Get(max_hop, lane);
+  }
+  // the final instant's motors and springs (never stepped), when it falls on the stride
+  if (record && K == 1 && GetMask(running, 0) && k % spec.record_stride == 0) {
+    SetPoints(n, ga, gb, gc, gd, k * P.dt, s.setpoint);
+    for (int m = 0; m < kVertices; ++m) StepServo(P, s.setpoint[m], s.angle[m], s.speed[m]);
+    const R3<T> rf = Rotation(s.frame), rs = Rotation(s.sphere);
+    Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;
+    SpringOut<T> springs;
+    Springs(P, s, rf, rs, wf, ws, &springs);
+    Record(s, springs, last, k * P.dt, recorder, context);
+  }
+}
+
+}  // namespace
+}  // namespace tetrabot::sim::native::TETRABOT_NATIVE_ISA

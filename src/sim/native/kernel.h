@@ -1,0 +1,528 @@
+// The native engine's kernel: this one robot's physics, written once over a
+// lane type T (lanes.h: a double for one episode, a vector for K). Two rigid
+// bodies with isotropic inertia, four springs, four servos, penalty contact
+// with Coulomb friction, and the episode loop (set points, servos, springs,
+// step, health, tallies), which is fused with the physics so that a batch
+// runs K episodes in one pass.
+//
+// The step (semi-implicit, "symplectic", Euler, as ODE's dWorldStep):
+//  1. forces: springs (the servo-moved mount points, model::SpringEndsAt's
+//     geometry), gravity, and each contact's normal force, the spec's
+//     penalty kp depth - kd (approach speed), never pulling;
+//  2. velocities: v += dt F/m, w += dt tau/I (isotropic inertia: no
+//     gyroscopic term);
+//  3. friction: impulses at the contacts by projected Gauss-Seidel
+//     (kFrictionPasses passes, warm-started from the last step's), each the
+//     one that stops the contact point's sliding, cut to the Coulomb disk
+//     |P_t| <= mu P_n: a contact sticks exactly while the force it needs is
+//     inside mu N, and slides with friction mu N otherwise;
+//  4. positions: x += dt v, q += dt/2 (0, w) q, normalised.
+// Semi-implicit Euler is symplectic: a spring system's energy oscillates
+// within O(dt) of its true value instead of drifting (a test bounds it over
+// 10 s), at one force evaluation per step, which is why it is used; at the
+// spec's 1 ms the stiffest term (a contact, about 90 rad/s on a vertex) is
+// far inside its stability limit of 2/dt.
+//
+// Included only by the native engine's sources (see lanes.h).
+#pragma once
+
+#include "lanes.h"
+#include "params.h"
+
+namespace tetrabot::sim::native::TETRABOT_NATIVE_ISA {
+namespace {
+
+// ---------------------------------------------------------------- vectors
+template <class T>
+struct V3 {
+  T x, y, z;
+};
+template <class T>
+inline V3<T> operator+(const V3<T>& a, const V3<T>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class T>
+inline V3<T> operator-(const V3<T>& a, const V3<T>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class T>
+inline V3<T> operator*(const V3<T>& a, T s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+template <class T>
+inline T Dot(const V3<T>& a, const V3<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+inline V3<T> Cross(const V3<T>& a, const V3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class T, class M>
+inline V3<T> SelectV(M m, const V3<T>& a, const V3<T>& b) {
+  return {Select(m, a.x, b.x), Select(m, a.y, b.y), Select(m, a.z, b.z)};
+}
+template <class T>
+inline V3<T> SplatV(const std::array<double, 3>& c) {
+  return {Splat(c[0], T{}), Splat(c[1], T{}), Splat(c[2], T{})};
+}
+
+// rotation matrix, row-major, of a unit quaternion
+template <class T>
+struct R3 {
+  T m[9];
+  V3<T> operator*(const V3<T>& v) const {
+    return {m[0] * v.x + m[1] * v.y + m[2] * v.z, m[3] * v.x + m[4] * v.y + m[5] * v.z,
+            m[6] * v.x + m[7] * v.y + m[8] * v.z};
+  }
+  // times a constant vector of the body frame
+  V3<T> Times(const std::array<double, 3>& v) const {
+    return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
+            m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
+  }
+};
+
+template <class T>
+struct Body {
+  V3<T> p, v, w;     // m, m/s, rad/s (world)
+  T qw, qx, qy, qz;  // body to world, unit
+};
+
+template <class T>
+inline R3<T> Rotation(const Body<T>& b) {
+  const T w = b.qw, x = b.qx, y = b.qy, z = b.qz;
+  const T one = Splat(1.0, T{}), two = Splat(2.0, T{});
+  R3<T> r;
+  r.m[0] = one - two * (y * y + z * z);
+  r.m[1] = two * (x * y - w * z);
+  r.m[2] = two * (x * z + w * y);
+  r.m[3] = two * (x * y + w * z);
+  r.m[4] = one - two * (x * x + z * z);
+  r.m[5] = two * (y * z - w * x);
+  r.m[6] = two * (x * z - w * y);
+  r.m[7] = two * (y * z + w * x);
+  r.m[8] = one - two * (x * x + y * y);
+  return r;
+}
+
+// ---------------------------------------------------------------- sine and cosine
+// fdlibm's kernels (k_sin.c, k_cos.c) after a Cody-Waite reduction by pi/2
+// in three parts: within an ulp or so of std::sin and std::cos for |x| up
+// to 1e5 (a test), with the same operations in every lane.
+template <class T>
+inline void SinCos(T x, T& s, T& c) {
+  const T magic = Splat(6755399441055744.0, T{});  // 1.5 * 2^52: rounds to an integer
+  const T n = (x * Splat(0.636619772367581343076, T{}) + magic) - magic;
+  const T r = ((x - n * Splat(1.57079632673412561417e+00, T{})) -
+               n * Splat(6.07710050630396597660e-11, T{})) -
+              n * Splat(2.02226624871116645580e-21, T{});
+  const T z = r * r;
+  const T ps = Splat(8.33333333332248946124e-03, T{}) +
+               z * (Splat(-1.98412698298579493134e-04, T{}) +
+                    z * (Splat(2.75573137070700676789e-06, T{}) +
+                         z * (Splat(-2.50507602534068634195e-08, T{}) +
+                              z * Splat(1.58969099521155010221e-10, T{}))));
+  const T sr = r + r * z * (Splat(-1.66666666666666324348e-01, T{}) + z * ps);
+  const T pc = z * (Splat(4.16666666666666019037e-02, T{}) +
+                    z * (Splat(-1.38888888888741095749e-03, T{}) +
+                         z * (Splat(2.48015872894767294178e-05, T{}) +
+                              z * (Splat(-2.75573143513906633035e-07, T{}) +
+                                   z * (Splat(2.08757232129817482790e-09, T{}) +
+                                        z * Splat(-1.13596475577881948265e-11, T{}))))));
+  const T hz = Splat(0.5, T{}) * z;
+  const T w = Splat(1.0, T{}) - hz;
+  const T cr = w + (((Splat(1.0, T{}) - w) - hz) + z * pc);
+  // the quadrant n mod 4, from n's low bits: (n + magic) holds n in its low
+  // mantissa bits, exactly
+  T q4 = n - Splat(4.0, T{}) * ((n * Splat(0.25, T{}) + magic) - magic);  // in {-2..2}
+  q4 = Select(q4 < Splat(0.0, T{}), q4 + Splat(4.0, T{}), q4);          // in {0..3}
+  const auto odd = Or(q4 == Splat(1.0, T{}), q4 == Splat(3.0, T{}));
+  const T sin_base = Select(odd, cr, sr);
+  const T cos_base = Select(odd, sr, cr);
+  s = Select(q4 >= Splat(2.0, T{}), -sin_base, sin_base);
+  c = Select(Or(q4 == Splat(1.0, T{}), q4 == Splat(2.0, T{})), -cos_base, cos_base);
+}
+
+// ---------------------------------------------------------------- state
+template <class T>
+struct State {
+  Body<T> frame, sphere;
+  T angle[kVertices], speed[kVertices];  // servos: rad, rad/s
+  T setpoint[kVertices];                 // rad, the last step's
+  T lambda[kCandidates][2];              // N s, friction impulses of the last step
+};
+
+template <class T>
+struct Wrench {
+  V3<T> f, t;  // N, N m about the centre of mass
+};
+
+template <class T>
+struct Stats {
+  T frame_ground, sphere_ground, sphere_frame;  // contact points
+  T max_depth;                                  // m
+};
+
+// ---------------------------------------------------------------- servos
+// sim::StepServo's law in lane form
+template <class T>
+inline void StepServo(const Params& P, T set_point, T& angle, T& speed) {
+  const T zero = Splat(0.0, T{});
+  const T amin = Splat(P.angle_min, T{}), amax = Splat(P.angle_max, T{});
+  T target = Select(set_point < amin, amin, set_point);
+  target = Select(target > amax, amax, target);
+  const T error = target - angle;
+  const T abs_error = Select(error < zero, -error, error);
+  T magnitude = Splat(P.servo_max_speed, T{});
+  const T braking = Sqrt(Splat(2.0 * P.servo_max_acceleration, T{}) * abs_error);
+  magnitude = Select(braking < magnitude, braking, magnitude);
+  const T reach = abs_error / Splat(P.dt, T{});
+  magnitude = Select(reach < magnitude, reach, magnitude);
+  const T wanted = Select(error < zero, -magnitude, magnitude);
+  const T dv_max = Splat(P.servo_max_acceleration * P.dt, T{});
+  T dv = wanted - speed;
+  dv = Select(dv < -dv_max, -dv_max, dv);
+  dv = Select(dv > dv_max, dv_max, dv);
+  speed = speed + dv;
+  angle = angle + speed * Splat(P.dt, T{});
+  const auto stop = Or(angle < amin, angle > amax);  // the servo's end stop
+  angle = Select(angle < amin, amin, Select(angle > amax, amax, angle));
+  speed = Select(stop, zero, speed);
+}
+
+// ---------------------------------------------------------------- springs
+template <class T>
+struct SpringOut {
+  T length[kVertices], tension[kVertices], torque[kVertices];
+};
+
+// The four springs' forces on both bodies (model::SpringTension's law,
+// model::SpringEndsAt's ends); `out`, when given, receives lengths, tensions
+// and the torques the servos exert on their disks.
+template <class T>
+inline void Springs(const Params& P, const State<T>& s, const R3<T>& rf, const R3<T>& rs,
+                    Wrench<T>& frame, Wrench<T>& sphere, SpringOut<T>* out) {
+  const T zero = Splat(0.0, T{});
+  for (int i = 0; i < kVertices; ++i) {
+    T sn, cs;
+    SinCos(s.angle[i], sn, cs);
+    const T radius = Splat(P.mount_radius[i], T{});
+    const V3<T> u = SplatV<T>(P.mount_u[i]), w = SplatV<T>(P.mount_w[i]);
+    const V3<T> local = SplatV<T>(P.mount_centre[i]) + (u * cs + w * sn) * radius;
+    const V3<T> rate_local = (w * cs - u * sn) * radius;
+    const V3<T> arm_f = rf.Times(P.vertex[i]);
+    const V3<T> vertex = s.frame.p + arm_f;
+    const V3<T> arm_s = rs * local;
+    const V3<T> mount = s.sphere.p + arm_s;
+    const V3<T> rate = rs * rate_local;
+    const V3<T> d = vertex - mount;
+    const T len = Sqrt(Dot(d, d));
+    const V3<T> n = d * (Splat(1.0, T{}) / len);
+    const V3<T> v_vertex = s.frame.v + Cross(s.frame.w, arm_f);
+    const V3<T> v_mount = s.sphere.v + Cross(s.sphere.w, arm_s) + rate * s.speed[i];
+    const T stretch = len - Splat(P.spring_l0, T{});
+    T tension = Splat(P.spring_k, T{}) * stretch +
+                Splat(P.spring_c, T{}) * Dot(n, v_vertex - v_mount);
+    tension = Select(And(stretch > zero, tension > zero), tension, zero);
+    const V3<T> f = n * tension;  // pulls the sphere toward the vertex
+    sphere.f = sphere.f + f;
+    sphere.t = sphere.t + Cross(arm_s, f);
+    frame.f = frame.f - f;
+    frame.t = frame.t - Cross(arm_f, f);
+    if (out != nullptr) {
+      out->length[i] = len;
+      out->tension[i] = tension;
+      out->torque[i] = -(tension * Dot(n, rate));
+    }
+  }
+}
+
+// ---------------------------------------------------------------- contact
+enum BodyIndex : int { kGroundBody = -1, kFrameBody = 0, kSphereBody = 1 };
+
+template <class T>
+struct Contact {
+  MaskOf<T> active;
+  int slot;     // its candidate (friction warm start)
+  int a, b;     // bodies: a is pushed along +normal; b may be the ground
+  V3<T> ra, rb; // m, contact point from each body's centre
+  V3<T> t1, t2; // tangent directions
+  T i11, i12, i22;  // inverse of the 2x2 effective mass in the tangent plane
+  T bound;          // N s, mu times the normal impulse
+};
+
+template <class T>
+struct Contacts {
+  Contact<T> c[kCandidates];
+  int n = 0;
+};
+
+template <class T>
+inline Body<T>& BodyOf(State<T>& s, int i) {
+  return i == kFrameBody ? s.frame : s.sphere;
+}
+
+// the velocity of body i's point at arm r (the ground's: 0)
+template <class T>
+inline V3<T> PointVelocity(const State<T>& s, int i, const V3<T>& r) {
+  if (i == kGroundBody) return {Splat(0.0, T{}), Splat(0.0, T{}), Splat(0.0, T{})};
+  const Body<T>& b = i == kFrameBody ? s.frame : s.sphere;
+  return b.v + Cross(b.w, r);
+}
+
+// One contact of candidate `slot` between bodies a and b (b may be the
+// ground) at `point` with unit normal n (from b to a) and depth (m, > 0 in
+// the active lanes): its normal force into the wrenches, its friction
+// row for the solver, and the statistics.
+template <class T>
+inline void AddContact(const Params& P, const State<T>& s, int slot, int a, int b,
+                       MaskOf<T> active, const V3<T>& point, const V3<T>& n, T depth,
+                       Wrench<T>& wa, Wrench<T>* wb, Contacts<T>& list, bool friction) {
+  const T zero = Splat(0.0, T{});
+  const Body<T>& A = a == kFrameBody ? s.frame : s.sphere;
+  const V3<T> ra = point - A.p;
+  V3<T> rb{zero, zero, zero};
+  if (b != kGroundBody) rb = point - (b == kFrameBody ? s.frame.p : s.sphere.p);
+  const V3<T> rel = PointVelocity(s, a, ra) - PointVelocity(s, b, rb);
+  const T approach = -Dot(rel, n);
+  T fn = Splat(P.kp, T{}) * depth + Splat(P.kd, T{}) * approach;
+  fn = Select(And(active, fn > zero), fn, zero);
+  const V3<T> f = n * fn;
+  wa.f = SelectV(active, wa.f + f, wa.f);
+  wa.t = SelectV(active, wa.t + Cross(ra, f), wa.t);
+  if (wb != nullptr) {
+    wb->f = SelectV(active, wb->f - f, wb->f);
+    wb->t = SelectV(active, wb->t - Cross(rb, f), wb->t);
+  }
+  if (!friction) return;
+  Contact<T>& c = list.c[list.n++];
+  c.active = active;
+  c.slot = slot;
+  c.a = a;
+  c.b = b;
+  c.ra = ra;
+  c.rb = rb;
+  // a tangent basis of the normal (the ground's: x and y)
+  const T one = Splat(1.0, T{});
+  const auto steep = Or(n.z > Splat(0.7071, T{}), n.z < Splat(-0.7071, T{}));
+  const T lyz = Sqrt(n.y * n.y + n.z * n.z), lxy = Sqrt(n.x * n.x + n.y * n.y);
+  const T inv_yz = one / Select(steep, lyz, one), inv_xy = one / Select(steep, one, lxy);
+  c.t1 = SelectV(steep, V3<T>{zero, n.z * inv_yz, -n.y * inv_yz},
+                 V3<T>{-n.y * inv_xy, n.x * inv_xy, zero});
+  c.t2 = Cross(n, c.t1);
+  // effective mass in the tangent plane: sum over bodies of 1/m + (r x t_i).(r x t_j) / I
+  auto inverse_mass = [&](int i) { return i == kFrameBody ? P.frame_inv_mass : P.sphere_inv_mass; };
+  auto inverse_inertia = [&](int i) {
+    return i == kFrameBody ? P.frame_inv_inertia : P.sphere_inv_inertia;
+  };
+  const V3<T> a1 = Cross(ra, c.t1), a2 = Cross(ra, c.t2);
+  const T ia = Splat(inverse_inertia(a), T{}), ma = Splat(inverse_mass(a), T{});
+  T k11 = ma + ia * Dot(a1, a1), k12 = ia * Dot(a1, a2), k22 = ma + ia * Dot(a2, a2);
+  if (b != kGroundBody) {
+    const V3<T> b1 = Cross(rb, c.t1), b2 = Cross(rb, c.t2);
+    const T ib = Splat(inverse_inertia(b), T{}), mb = Splat(inverse_mass(b), T{});
+    k11 = k11 + (mb + ib * Dot(b1, b1));
+    k12 = k12 + ib * Dot(b1, b2);
+    k22 = k22 + (mb + ib * Dot(b2, b2));
+  }
+  T det = k11 * k22 - k12 * k12;
+  det = Select(active, det, one);
+  const T inv_det = one / det;
+  c.i11 = k22 * inv_det;
+  c.i12 = -(k12 * inv_det);
+  c.i22 = k11 * inv_det;
+  c.bound = Splat(P.mu * P.dt, T{}) * fn;
+}
+
+// Every contact of the current poses: normal forces into the wrenches,
+// friction rows into `list`, counts and deepest depth into `stats`.
+template <class T>
+inline void Collide(const Params& P, const State<T>& s, const R3<T>& rf, Wrench<T>& frame,
+                    Wrench<T>& sphere, Contacts<T>& list, Stats<T>& stats) {
+  const T zero = Splat(0.0, T{}), one = Splat(1.0, T{});
+  stats = {zero, zero, zero, zero};
+  list.n = 0;
+  const V3<T> up{zero, zero, one};
+  const bool frame_moves = !P.frame_fixed;
+  auto deepest = [&](MaskOf<T> active, T depth) {
+    stats.max_depth = Select(And(active, depth > stats.max_depth), depth, stats.max_depth);
+  };
+  V3<T> vertex[kVertices];
+  for (int i = 0; i < kVertices; ++i) vertex[i] = s.frame.p + rf.Times(P.vertex[i]);
+  if (P.ground) {
+    const T rv = Splat(P.vertex_radius, T{});
+    for (int i = 0; i < kVertices; ++i) {
+      const T depth = rv - vertex[i].z;
+      const auto active = depth > zero;
+      if (!Any(active)) continue;
+      const V3<T> point{vertex[i].x, vertex[i].y, vertex[i].z - rv};
+      AddContact(P, s, kVertexGround + i, kFrameBody, kGroundBody, active, point, up, depth,
+                 frame, static_cast<Wrench<T>*>(nullptr), list, frame_moves);
+      stats.frame_ground = stats.frame_ground + Select(active, one, zero);
+      deepest(active, depth);
+    }
+    if (P.tube_ground) {
+      const T rt = Splat(P.tube_radius, T{});
+      for (int e = 0; e < kEdges; ++e) {
+        const V3<T>& p0 = vertex[P.edge[e][0]];
+        const V3<T>& p1 = vertex[P.edge[e][1]];
+        T d0 = rt - p0.z, d1 = rt - p1.z;
+        if (P.max_contacts < 2) {  // the deeper end only
+          const auto first = d0 >= d1;
+          d0 = Select(first, d0, zero);
+          d1 = Select(first, zero, d1);
+        }
+        const V3<T>* ends[2] = {&p0, &p1};
+        const T depths[2] = {d0, d1};
+        for (int k = 0; k < 2; ++k) {
+          const auto active = depths[k] > zero;
+          if (!Any(active)) continue;
+          const V3<T> point{ends[k]->x, ends[k]->y, ends[k]->z - rt};
+          AddContact(P, s, kTubeGround + 2 * e + k, kFrameBody, kGroundBody, active, point, up,
+                     depths[k], frame, static_cast<Wrench<T>*>(nullptr), list, frame_moves);
+          stats.frame_ground = stats.frame_ground + Select(active, one, zero);
+          deepest(active, depths[k]);
+        }
+      }
+    }
+    const T rs = Splat(P.sphere_radius, T{});
+    const T depth = rs - s.sphere.p.z;
+    const auto active = depth > zero;
+    if (Any(active)) {
+      const V3<T> point{s.sphere.p.x, s.sphere.p.y, s.sphere.p.z - rs};
+      AddContact(P, s, kSphereGround, kSphereBody, kGroundBody, active, point, up, depth, sphere,
+                 static_cast<Wrench<T>*>(nullptr), list, true);
+      stats.sphere_ground = stats.sphere_ground + Select(active, one, zero);
+      deepest(active, depth);
+    }
+  }
+  // ---- the sphere against the frame's vertices and tubes, when it can reach them
+  const V3<T> off = s.sphere.p - s.frame.p;
+  const T reach = Splat(P.sphere_frame_reach, T{});
+  if (!Any(Not(Dot(off, off) < reach * reach))) return;
+  const T rs = Splat(P.sphere_radius, T{});
+  auto against = [&](int slot, const V3<T>& q, T radius) {
+    const V3<T> d = s.sphere.p - q;
+    const T dist2 = Dot(d, d);
+    const T touch = rs + radius;
+    const auto near = dist2 < touch * touch;
+    if (!Any(near)) return;
+    const T dist = Sqrt(dist2);
+    const auto active = And(near, dist > zero);
+    const T safe = Select(active, dist, one);
+    const V3<T> n = d * (one / safe);
+    const T depth = touch - dist;
+    const V3<T> point = s.sphere.p - n * (rs - Splat(0.5, T{}) * depth);
+    AddContact(P, s, slot, kSphereBody, kFrameBody, active, point, n, depth, sphere, &frame, list,
+               true);
+    stats.sphere_frame = stats.sphere_frame + Select(active, one, zero);
+    deepest(active, depth);
+  };
+  for (int i = 0; i < kVertices; ++i) against(kSphereVertex + i, vertex[i], Splat(P.vertex_radius, T{}));
+  for (int e = 0; e < kEdges; ++e) {
+    const V3<T>& p0 = vertex[P.edge[e][0]];
+    const V3<T> axis = vertex[P.edge[e][1]] - p0;
+    T t = Dot(s.sphere.p - p0, axis) / Dot(axis, axis);
+    t = Select(t < zero, zero, Select(t > one, one, t));
+    against(kSphereTube + e, p0 + axis * t, Splat(P.tube_radius, T{}));
+  }
+}
+
+// one body's velocities changed by an impulse P at arm r
+template <class T, class M>
+inline void Push(const Params& P, State<T>& s, int i, M active, const V3<T>& impulse,
+                 const V3<T>& r, double sign) {
+  if (i == kGroundBody) return;
+  if (i == kFrameBody && P.frame_fixed) return;
+  Body<T>& b = BodyOf(s, i);
+  const double m = i == kFrameBody ? P.frame_inv_mass : P.sphere_inv_mass;
+  const double inertia = i == kFrameBody ? P.frame_inv_inertia : P.sphere_inv_inertia;
+  b.v = SelectV(active, b.v + impulse * Splat(sign * m, T{}), b.v);
+  b.w = SelectV(active, b.w + Cross(r, impulse) * Splat(sign * inertia, T{}), b.w);
+}
+
+// Friction by projected Gauss-Seidel on the velocities after the forces.
+template <class T>
+inline void SolveFriction(const Params& P, State<T>& s, Contacts<T>& list) {
+  const T zero = Splat(0.0, T{});
+  T lambda[kCandidates][2];
+  // warm start: last step's impulses of the contacts that persist, applied
+  for (int k = 0; k < list.n; ++k) {
+    const Contact<T>& c = list.c[k];
+    T l1 = Select(c.active, s.lambda[c.slot][0], zero);
+    T l2 = Select(c.active, s.lambda[c.slot][1], zero);
+    // never beyond this step's disk
+    const T mag2 = l1 * l1 + l2 * l2;
+    const auto over = mag2 > c.bound * c.bound;
+    const T scale = c.bound / Sqrt(Select(over, mag2, Splat(1.0, T{})));
+    l1 = Select(over, l1 * scale, l1);
+    l2 = Select(over, l2 * scale, l2);
+    lambda[k][0] = l1;
+    lambda[k][1] = l2;
+    const V3<T> imp = c.t1 * l1 + c.t2 * l2;
+    Push(P, s, c.a, c.active, imp, c.ra, 1.0);
+    Push(P, s, c.b, c.active, imp, c.rb, -1.0);
+  }
+  for (int pass = 0; pass < kFrictionPasses; ++pass) {
+    for (int k = 0; k < list.n; ++k) {
+      const Contact<T>& c = list.c[k];
+      const V3<T> u = PointVelocity(s, c.a, c.ra) - PointVelocity(s, c.b, c.rb);
+      const T u1 = Dot(u, c.t1), u2 = Dot(u, c.t2);
+      T n1 = lambda[k][0] - (c.i11 * u1 + c.i12 * u2);
+      T n2 = lambda[k][1] - (c.i12 * u1 + c.i22 * u2);
+      const T mag2 = n1 * n1 + n2 * n2;
+      const auto over = mag2 > c.bound * c.bound;
+      const T scale = c.bound / Sqrt(Select(over, mag2, Splat(1.0, T{})));
+      n1 = Select(over, n1 * scale, n1);
+      n2 = Select(over, n2 * scale, n2);
+      const V3<T> imp = c.t1 * (n1 - lambda[k][0]) + c.t2 * (n2 - lambda[k][1]);
+      lambda[k][0] = Select(c.active, n1, zero);
+      lambda[k][1] = Select(c.active, n2, zero);
+      Push(P, s, c.a, c.active, imp, c.ra, 1.0);
+      Push(P, s, c.b, c.active, imp, c.rb, -1.0);
+    }
+  }
+  for (auto& l : s.lambda) l[0] = l[1] = zero;
+  for (int k = 0; k < list.n; ++k) {
+    s.lambda[list.c[k].slot][0] = lambda[k][0];
+    s.lambda[list.c[k].slot][1] = lambda[k][1];
+  }
+}
+
+template <class T>
+inline void Integrate(const Params& P, Body<T>& b) {
+  const T h = Splat(P.dt, T{}), half = Splat(0.5 * P.dt, T{});
+  b.p = b.p + b.v * h;
+  const T w = b.qw, x = b.qx, y = b.qy, z = b.qz;
+  const T nw = w - half * (b.w.x * x + b.w.y * y + b.w.z * z);
+  const T nx = x + half * (b.w.x * w + b.w.y * z - b.w.z * y);
+  const T ny = y + half * (b.w.y * w + b.w.z * x - b.w.x * z);
+  const T nz = z + half * (b.w.z * w + b.w.x * y - b.w.y * x);
+  const T inv = Splat(1.0, T{}) / Sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
+  b.qw = nw * inv;
+  b.qx = nx * inv;
+  b.qy = ny * inv;
+  b.qz = nz * inv;
+}
+
+// One step of the bodies under `frame` and `sphere` (spring or other forces,
+// N and N m about the centre of mass), contacts and gravity.
+template <class T>
+inline void PhysicsStep(const Params& P, State<T>& s, const R3<T>& rf, Wrench<T> frame,
+                        Wrench<T> sphere, Stats<T>& stats) {
+  Contacts<T> list;
+  Collide(P, s, rf, frame, sphere, list, stats);
+  const T h = Splat(P.dt, T{});
+  const V3<T> g = SplatV<T>(P.gravity);
+  s.sphere.v = s.sphere.v + (sphere.f * Splat(P.sphere_inv_mass, T{}) + g) * h;
+  s.sphere.w = s.sphere.w + sphere.t * Splat(P.sphere_inv_inertia * P.dt, T{});
+  if (!P.frame_fixed) {
+    s.frame.v = s.frame.v + (frame.f * Splat(P.frame_inv_mass, T{}) + g) * h;
+    s.frame.w = s.frame.w + frame.t * Splat(P.frame_inv_inertia * P.dt, T{});
+  }
+  SolveFriction(P, s, list);
+  Integrate(P, s.sphere);
+  if (!P.frame_fixed) Integrate(P, s.frame);
+}
+
+}  // namespace
+}  // namespace tetrabot::sim::native::TETRABOT_NATIVE_ISA
