@@ -66,6 +66,7 @@ add_custom_target(tetrabot_build_info
 add_library(tetrabot
   ${TETRABOT_BUILD_INFO}
   src/common/parallel.cc
+  src/common/statistics.cc
   src/io/files.cc
   src/io/record.cc
   src/records/episode.cc

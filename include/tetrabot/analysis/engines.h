@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "tetrabot/common/statistics.h"
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/paper.h"
@@ -20,14 +21,10 @@ namespace tetrabot::analysis {
 
 // ---------------------------------------------------------------- statistics
 
-// Ranks 1..n of `x`, ties given the mean of the ranks they span (2 and 3 tied
-// are both 2.5). Throws nothing.
-std::vector<double> AverageRanks(const std::vector<double>& x);
-
-// Spearman's rank correlation: the Pearson correlation of the AverageRanks of
-// `a` and `b`. NaN when there are fewer than 2 pairs or either side's ranks
-// are all equal. Throws std::invalid_argument when the sizes differ.
-double Spearman(const std::vector<double>& a, const std::vector<double>& b);
+// AverageRanks and Spearman, in common/statistics.h since the run loop's
+// verify step (optimise/) needs them too, are named here as before.
+using tetrabot::AverageRanks;
+using tetrabot::Spearman;
 
 // The p-th quantile (p in [0, 1]) of `x` by linear interpolation between the
 // order statistics at (n - 1) p (numpy's and R's default, type 7); NaN for an
