@@ -34,6 +34,7 @@ struct EvolveOptions {
   std::optional<int> sines;
   std::optional<std::string> algorithm;
   std::optional<std::string> engine;
+  std::optional<std::string> verify_engine;
   std::optional<long long> seed;
   int threads = 0;
   std::optional<int> max_generations;
@@ -94,6 +95,7 @@ int Run(const EvolveOptions& o) {
 
   optimise::RunOptions options;
   options.threads = o.threads;
+  if (o.verify_engine) options.verify_engine = sim::ParseEngine(*o.verify_engine, "--verify-engine");
 #ifdef TETRABOT_HAVE_MPI
   // under mpirun: rank 0 runs the algorithm and writes the run directory,
   // the other ranks only evaluate (and write nothing)
@@ -165,6 +167,19 @@ int Run(const EvolveOptions& o) {
       static_cast<long long>(r.counts.evaluations), static_cast<long long>(r.counts.simulations),
       static_cast<long long>(r.counts.cache_hits), static_cast<long long>(r.counts.unhealthy));
   std::printf("best        %.2f cm in the episode\n", r.best.eval.fitness * 100);
+  if (r.verify) {
+    const optimise::Verification& v = *r.verify;
+    const auto cm = [](const optimise::Evaluation& e) {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, e.healthy ? "%.2f cm" : "unhealthy", e.fitness * 100);
+      return std::string(buf);
+    };
+    std::printf("verified    best %s in %s, %s in %s\n", cm(v.best.run).c_str(),
+                sim::ToString(v.run_engine), cm(v.best.verify).c_str(), sim::ToString(v.engine));
+    std::printf("            population of %d: mean %.2f cm in %s, %.2f cm in %s (%d healthy)\n",
+                v.population.count, v.population.run_mean * 100, sim::ToString(v.run_engine),
+                v.population.mean * 100, sim::ToString(v.engine), v.population.healthy);
+  }
   std::printf("wall time   %s\n", Clock(r.elapsed_s).c_str());
   if (r.reason == optimise::StopReason::kInterrupted) {
     std::printf("continue    tetrabot evolve --resume %s\n", dir.c_str());
@@ -186,6 +201,11 @@ void AddEvolve(CLI::App& app, Action& action) {
   sub->add_option("--sines", o->sines, "sines per motor, n of equation (5)");
   sub->add_option("--algorithm", o->algorithm, "ga or hillclimb");
   sub->add_option("--engine", o->engine, "physics engine: ode (the paper's) or mujoco");
+  sub->add_option("--verify-engine", o->verify_engine,
+                  "when the run finishes, re-evaluate its best and final population in this "
+                  "engine too (" + sim::kEngineNames.List() +
+                      "; result.json, verify.json); recorded with the run, so --resume "
+                  "keeps it; with --resume it replaces it, and verifies a finished run afresh");
   sub->add_option("--seed", o->seed, "random seed");
   sub->add_option("--threads", o->threads, "worker threads, 0 = every core")->capture_default_str();
   sub->add_option("--max-generations", o->max_generations, "generation cap, 0 = none");

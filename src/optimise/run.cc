@@ -3,15 +3,20 @@
 // What is written and read is in run_files.cc.
 #include "tetrabot/optimise/run.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include "run_files.h"
+#include "state_json.h"
+#include "tetrabot/common/statistics.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/spec_io.h"
+#include "tetrabot/records/run.h"
 
 namespace tetrabot::optimise {
 namespace {
@@ -32,7 +37,8 @@ class Run {
         problem_(model_, config.sines_per_motor, EpisodeSettingsOf(config)),
         owned_evaluator_(options.evaluator ? nullptr : MakeEvaluator(options.threads)),
         cached_(options.evaluator ? *options.evaluator : *owned_evaluator_, config.cache_capacity),
-        optimiser_(MakeOptimiser(config, problem_)) {
+        optimiser_(MakeOptimiser(config, problem_)),
+        verify_engine_(options.verify_engine) {
     if (options.on_start) options.on_start(robot, config);
   }
 
@@ -72,6 +78,14 @@ class Run {
     timing_ = std::move(c.timing);
     elapsed_before_ = c.elapsed_s;
     finished_ = c.finished;
+    // the run's verify engine, unless this session gives one
+    if (!verify_engine_) verify_engine_ = c.verify_engine;
+    verify_engine_changed_ = verify_engine_ != c.verify_engine;
+    if (verify_engine_ && !sim::EngineBuilt(*verify_engine_)) {
+      throw InputError(path + ": field 'verify_engine': '" + sim::ToString(*verify_engine_) +
+                       "' is not in this build: " + sim::EngineHint(*verify_engine_) +
+                       " (or resume with another --verify-engine)");
+    }
     if (history_.empty() || history_.back().generation != optimiser_->generation()) {
       throw InputError(path + ": malformed checkpoint: history does not end at its generation");
     }
@@ -85,7 +99,11 @@ class Run {
   RunResult Loop() {
     // stopped by the optimiser's own criterion: over for good (a raised cap
     // would not change that), and nothing is rewritten
-    if (finished_ && IsOptimiserStop(*finished_)) return Result(*finished_);
+    // (but a verify engine given now is recorded, and the run verified in it)
+    if (finished_ && IsOptimiserStop(*finished_)) {
+      if (verify_engine_changed_) WriteCheckpoint();
+      return Result(*finished_);
+    }
     StopReason reason;
     for (;;) {
       // the optimiser's criterion first, then the caps, then an interrupt:
@@ -204,7 +222,64 @@ class Run {
     c.timing = timing_;
     c.elapsed_s = Elapsed();
     c.finished = finished_;
+    c.verify_engine = verify_engine_;
     io::WriteFileAtomically(dir_ + "/checkpoint.json", CheckpointJson(c));
+  }
+
+  // The final best and population re-evaluated in the verify engine: one
+  // batch through a plain evaluator (no cache, no counts: the run's numbers
+  // stay as they are), so the values do not depend on the thread count.
+  Verification Verify(const Individual& best, const std::vector<Individual>& population) {
+    sim::EpisodeSettings settings = EpisodeSettingsOf(config_);
+    settings.engine = *verify_engine_;
+    const Problem verify(model_, config_.sines_per_motor, settings);
+    // an MPI evaluator's workers hold a problem of the run's engine: the
+    // verification runs here, on this process's threads
+    std::unique_ptr<Evaluator> local;
+    Evaluator* evaluator = owned_evaluator_.get();
+    if (evaluator == nullptr) {
+      local = MakeEvaluator(options_.threads);
+      evaluator = local.get();
+    }
+    std::vector<Genome> genomes{best.genome};
+    for (const Individual& x : population) genomes.push_back(x.genome);
+    const std::vector<Evaluation> e = evaluator->Evaluate(verify, genomes);
+
+    Verification v;
+    v.run_engine = config_.engine;
+    v.engine = *verify_engine_;
+    v.best = {best.eval, e[0]};
+    std::vector<Individual> in_verify = population;
+    std::vector<double> run_fitness, verify_fitness, ratios;
+    for (size_t i = 0; i < population.size(); ++i) {
+      const FitnessPair pair{population[i].eval, e[i + 1]};
+      v.members.push_back(pair);
+      in_verify[i].eval = pair.verify;
+      if (pair.run.healthy && pair.verify.healthy) {
+        run_fitness.push_back(pair.run.fitness);
+        verify_fitness.push_back(pair.verify.fitness);
+        if (pair.run.fitness > 0) ratios.push_back(pair.verify.fitness / pair.run.fitness);
+      }
+    }
+    VerifiedPopulation& p = v.population;
+    const Summary run_summary = detail::Summarise(population);
+    const Summary verify_summary = detail::Summarise(in_verify);
+    p.count = static_cast<int>(population.size());
+    p.run_healthy = p.count - run_summary.unhealthy;
+    p.healthy = p.count - verify_summary.unhealthy;
+    p.healthy_in_both = static_cast<int>(run_fitness.size());
+    p.run_mean = run_summary.mean;
+    p.run_median = run_summary.median;
+    p.mean = verify_summary.mean;
+    p.median = verify_summary.median;
+    if (!ratios.empty()) {
+      std::sort(ratios.begin(), ratios.end());
+      const size_t n = ratios.size();
+      p.median_ratio = n % 2 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
+    }
+    const double rho = Spearman(run_fitness, verify_fitness);
+    if (std::isfinite(rho)) p.spearman = rho;
+    return v;
   }
 
   RunResult Result(StopReason reason) {
@@ -218,9 +293,13 @@ class Run {
     // an interrupted run's population is in its checkpoint; population.json
     // is the final one only
     if (reason != StopReason::kInterrupted) {
-      io::WriteFileAtomically(
-          dir_ + "/population.json",
-          PopulationJson(optimiser_->Population(), config_.sines_per_motor, r.generations));
+      const std::vector<Individual> population = optimiser_->Population();
+      io::WriteFileAtomically(dir_ + "/population.json",
+                              PopulationJson(population, config_.sines_per_motor, r.generations));
+      if (verify_engine_) {
+        r.verify = Verify(r.best, population);
+        io::WriteFileAtomically(dir_ + "/verify.json", records::VerifyJson(*r.verify));
+      }
     }
     io::WriteFileAtomically(dir_ + "/result.json", ResultJson(r, config_.algorithm, config_.engine));
     return r;
@@ -243,7 +322,17 @@ class Run {
   std::int64_t sims_at_start_ = 0;
   int gens_at_start_ = 0;
   std::optional<StopReason> finished_;  // why it stopped, as the checkpoint records it
+  std::optional<sim::EngineKind> verify_engine_;  // the engine of the final re-evaluation
+  bool verify_engine_changed_ = false;  // this session's differs from the checkpoint's
 };
+
+// Refuses a verify engine this build lacks (before anything is written).
+void CheckVerifyEngine(const RunOptions& options) {
+  if (options.verify_engine && !sim::EngineBuilt(*options.verify_engine)) {
+    throw InputError(std::string("--verify-engine: '") + sim::ToString(*options.verify_engine) +
+                     "' is not in this build: " + sim::EngineHint(*options.verify_engine));
+  }
+}
 
 // Refuses overrides that change what defines the run (messages as the
 // evolve options name them).
@@ -277,6 +366,7 @@ RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
                    const std::string& dir, const RunOptions& options) {
   Validate(config, "config");
   model::Validate(robot, "robot");
+  CheckVerifyEngine(options);
   CheckNewRunDirectory(dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -290,6 +380,7 @@ RunResult ResumeRun(const std::string& dir, const ResumeOverrides& overrides,
                     const RunOptions& options) {
   EvolveConfig config = LoadRunConfig(dir);
   CheckOverrides(dir, config, overrides);
+  CheckVerifyEngine(options);
   const model::RobotSpec robot = model::LoadRobotSpec(dir + "/robot.yaml");
   const bool caps = overrides.max_generations || overrides.eval_budget || overrides.time_budget;
   if (caps) {

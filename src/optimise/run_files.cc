@@ -148,7 +148,8 @@ std::string ResultJson(const RunResult& r, Algorithm algorithm, sim::EngineKind 
                                      .generations = r.generations,
                                      .counts = r.counts,
                                      .best_fitness_cm = r.best.eval.fitness * 100.0,
-                                     .elapsed_s = r.elapsed_s};
+                                     .elapsed_s = r.elapsed_s,
+                                     .verify = r.verify};
   json res = io::Write(rec, records::RunResultFields());
   res["format"] = "tetrabot-result";
   res["version"] = records::kRunResultVersion;
@@ -176,7 +177,7 @@ std::string CheckpointJson(const Checkpoint& c) {
                       {"workers", r.workers}});
   }
   // an object's keys are written sorted (nlohmann::json), whatever the order here
-  const json j = {{"format", kCheckpointFormat},
+  json j = {{"format", kCheckpointFormat},
                   {"version", kCheckpointVersion},
                   {"engine", sim::ToString(c.engine)},
                   {"algorithm_state", c.algorithm_state},
@@ -186,6 +187,9 @@ std::string CheckpointJson(const Checkpoint& c) {
                   {"timing", timing},
                   {"elapsed_s", c.elapsed_s},
                   {"finished", c.finished ? ToString(*c.finished) : ""}};
+  // no new version: a file without it reads as before, and the checkpoint of
+  // a run without a verify engine is byte for byte what it was
+  if (c.verify_engine) j["verify_engine"] = sim::ToString(*c.verify_engine);
   return j.dump();
 }
 
@@ -215,6 +219,14 @@ Checkpoint ReadCheckpoint(const std::string& path) {
                          sim::kEngineNames.List());
       }
       c.engine = *e;
+    }
+    if (j.contains("verify_engine")) {
+      const std::string engine = j.at("verify_engine").get<std::string>();
+      c.verify_engine = sim::kEngineNames.Parse(engine);
+      if (!c.verify_engine) {
+        throw InputError(path + ": field 'verify_engine': '" + engine +
+                         "' is not allowed, allowed " + sim::kEngineNames.List());
+      }
     }
     c.algorithm_state = j.at("algorithm_state");
     c.counts = CountsFromJson(j.at("counts"));

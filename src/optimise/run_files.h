@@ -41,6 +41,9 @@ struct Checkpoint {
   std::vector<TimingRow> timing;
   double elapsed_s = 0;                // s of wall time of the run so far
   std::optional<StopReason> finished;  // why it stopped (not when interrupted)
+  // the engine the final best and population are re-evaluated in; written
+  // only when there is one (so a run without one writes what it always did)
+  std::optional<sim::EngineKind> verify_engine;
 };
 
 std::string HistoryCsv(const std::vector<HistoryRow>& rows);
@@ -52,7 +55,8 @@ std::string BestJson(const Problem& problem, const Individual& best, int generat
 // population.json: the final population.
 std::string PopulationJson(const std::vector<Individual>& population, int sines_per_motor,
                            int generation);
-// result.json: why and where the run stopped.
+// result.json: why and where the run stopped (and, with r.verify, the
+// verification's summary).
 std::string ResultJson(const RunResult& r, Algorithm algorithm, sim::EngineKind engine);
 std::string CheckpointJson(const Checkpoint& c);
 // Reads the checkpoint at `path`; throws io::InputError naming the file for

@@ -20,7 +20,90 @@ const io::Table<optimise::EvaluationCounts>& CountsFields() {
   return t;
 }
 
+const io::Table<optimise::VerifiedPopulation>& VerifiedPopulationFields() {
+  using R = optimise::VerifiedPopulation;
+  static const io::Table<R> t{
+      io::Member("count", "1", "members of the final population", &R::count),
+      io::Member("run_healthy", "1", "of them healthy in the run's engine", &R::run_healthy),
+      io::Member("healthy", "1", "of them healthy in the verify engine", &R::healthy),
+      io::Member("healthy_in_both", "1", "the pairs of the paired statistics",
+                 &R::healthy_in_both),
+      io::Scaled("run_mean_fitness_cm", "cm", "mean fitness in the run's engine (healthy)",
+                 &R::run_mean, 100.0),
+      io::Scaled("mean_fitness_cm", "cm", "mean fitness in the verify engine (healthy)", &R::mean,
+                 100.0),
+      io::Scaled("run_median_fitness_cm", "cm", "median fitness in the run's engine (healthy)",
+                 &R::run_median, 100.0),
+      io::Scaled("median_fitness_cm", "cm", "median fitness in the verify engine (healthy)",
+                 &R::median, 100.0),
+      io::OptionalMember("median_ratio", "1",
+                         "median of verify / run fitness (healthy in both, run fitness > 0; "
+                         "absent: none)",
+                         &R::median_ratio),
+      io::OptionalMember("spearman", "1",
+                         "rank correlation of the two fitness lists (healthy in both; absent: "
+                         "undefined)",
+                         &R::spearman),
+  };
+  return t;
+}
+
+// result.json's verify block: the summary (the members are verify.json's)
+const io::Table<optimise::Verification>& VerificationFields() {
+  using R = optimise::Verification;
+  static const io::Table<R> t{
+      io::NamedMember<R>("engine", "the verify engine", &R::engine, sim::kEngineNames),
+      io::Nested<R, optimise::FitnessPair>("best", "the run's best in both engines", &R::best,
+                                           FitnessPairFields),
+      io::Nested<R, optimise::VerifiedPopulation>("population",
+                                                  "the final population in both engines",
+                                                  &R::population, VerifiedPopulationFields),
+  };
+  return t;
+}
+
+// verify.json
+const io::Table<optimise::Verification>& VerifyFileFields() {
+  using R = optimise::Verification;
+  static const io::Table<R> t{
+      io::NamedMember<R>("run_engine", "the run's engine", &R::run_engine, sim::kEngineNames),
+      io::NamedMember<R>("engine", "the verify engine", &R::engine, sim::kEngineNames),
+      io::List<R, optimise::FitnessPair>("members",
+                                         "the final population in population.json's order",
+                                         &R::members, FitnessPairFields),
+  };
+  return t;
+}
+
 }  // namespace
+
+const io::Table<optimise::FitnessPair>& FitnessPairFields() {
+  using R = optimise::FitnessPair;
+  // the fitness in m in the struct, in cm in files (as result.json's best)
+  const auto cm = [](optimise::Evaluation R::*e) {
+    return std::pair{[e](const R& r) { return io::detail::ToJsonValue((r.*e).fitness * 100.0); },
+                     [e](R& r, const Json& j, const Where& w) {
+                       (r.*e).fitness = io::detail::FromJsonValue<double>(j, w) / 100.0;
+                     }};
+  };
+  const auto flag = [](optimise::Evaluation R::*e) {
+    return std::pair{[e](const R& r) { return Json((r.*e).healthy); },
+                     [e](R& r, const Json& j, const Where& w) {
+                       (r.*e).healthy = io::detail::FromJsonValue<bool>(j, w);
+                     }};
+  };
+  static const io::Table<R> t{
+      io::Custom<R>("run_fitness_cm", "cm", "fitness in the run's engine", cm(&R::run).first,
+                    cm(&R::run).second),
+      io::Custom<R>("run_healthy", "", "healthy in the run's engine", flag(&R::run).first,
+                    flag(&R::run).second),
+      io::Custom<R>("fitness_cm", "cm", "fitness in the verify engine", cm(&R::verify).first,
+                    cm(&R::verify).second),
+      io::Custom<R>("healthy", "", "healthy in the verify engine", flag(&R::verify).first,
+                    flag(&R::verify).second),
+  };
+  return t;
+}
 
 const io::Table<RunResultRecord>& RunResultFields() {
   using R = RunResultRecord;
@@ -34,6 +117,10 @@ const io::Table<RunResultRecord>& RunResultFields() {
                                                 CountsFields),
       io::Member("best_fitness_cm", "cm", "best fitness", &R::best_fitness_cm),
       io::Member("elapsed_s", "s", "wall time, resumes included", &R::elapsed_s),
+      io::Optional(io::NestedOrNull<R, optimise::Verification>(
+                       "verify", "the final best and population in the verify engine",
+                       &R::verify, VerificationFields),
+                   [](const R& r) { return r.verify.has_value(); }),
   };
   return t;
 }
@@ -47,7 +134,23 @@ RunResultRecord ReadRunResult(const std::string& path) {
   } else if (version != kRunResultVersion) {
     Where{path, "version"}.Fail("this program reads 1 and " + std::to_string(kRunResultVersion));
   }
-  return io::Read<RunResultRecord>(j, RunResultFields(), {path, ""});
+  RunResultRecord r = io::Read<RunResultRecord>(j, RunResultFields(), {path, ""});
+  if (r.verify) r.verify->run_engine = r.engine;
+  return r;
+}
+
+std::string VerifyJson(const optimise::Verification& v) {
+  Json j = {{"format", kVerifyFormat}, {"version", kVerifyVersion}};
+  j.update(io::Write(v, VerifyFileFields()));
+  return j.dump(1) + "\n";
+}
+
+optimise::Verification ReadVerify(const std::string& path) {
+  const Json j = io::ParseRecordFile(io::ReadTextFile(path), path, kVerifyFormat);
+  if (j.value("version", Json()) != kVerifyVersion) {
+    Where{path, "version"}.Fail("this program reads " + std::to_string(kVerifyVersion));
+  }
+  return io::Read<optimise::Verification>(j, VerifyFileFields(), {path, ""});
 }
 
 }  // namespace tetrabot::records

@@ -11,7 +11,10 @@
 //   best.json        the best controller so far (loadable by `tetrabot simulate`)
 //   checkpoint.json  everything needed to continue
 //   population.json  the final population (at the end)
-//   result.json      why and where the run stopped
+//   result.json      why and where the run stopped (with a verify engine: the
+//                    best's fitness in both engines, the population's summary)
+//   verify.json      with a verify engine: both engines' fitness of every
+//                    member of population.json, in its order (at the end)
 #pragma once
 
 #include <atomic>
@@ -39,6 +42,43 @@ struct Progress {
 };
 using ProgressFn = std::function<void(const Progress&)>;
 
+// One genome's fitness in the run's engine and in the verify engine.
+struct FitnessPair {
+  Evaluation run;     // in the run's engine (fitness in m), as the run scored it
+  Evaluation verify;  // in the verify engine (fitness in m)
+};
+
+// The final population in both engines, summarised. Means and medians are
+// over the healthy members of that engine (kUnhealthyFitness when none is);
+// the paired statistics over the members healthy in both.
+struct VerifiedPopulation {
+  int count = 0;            // members
+  int run_healthy = 0;      // of them healthy in the run's engine
+  int healthy = 0;          // of them healthy in the verify engine
+  int healthy_in_both = 0;  // the pairs the paired statistics are over
+  double run_mean = 0, run_median = 0;  // m, in the run's engine
+  double mean = 0, median = 0;          // m, in the verify engine
+  // the median of verify / run fitness over the pairs healthy in both whose
+  // run fitness is above 0 (absent: none is)
+  std::optional<double> median_ratio;
+  // Spearman's rank correlation of the two fitness lists over the pairs
+  // healthy in both (absent: undefined, under 2 pairs or all ranks tied)
+  std::optional<double> spearman;
+};
+
+// The final best and population re-evaluated in another engine (the verify
+// engine) after the run: how much of what evolution found belongs to the
+// run's engine. The run's own fitness is never changed by it.
+struct Verification {
+  sim::EngineKind run_engine = sim::EngineKind::kOde;  // the run's engine
+  sim::EngineKind engine = sim::EngineKind::kOde;      // the verify engine
+  FitnessPair best;                                    // the run's best
+  VerifiedPopulation population;
+  // the final population, in population.json's order (verify.json; empty
+  // where read from result.json, which holds the summary only)
+  std::vector<FitnessPair> members;
+};
+
 // How a run ended (result.json holds the same).
 struct RunResult {
   // why it stopped; kInterrupted: asked to stop, and it resumes where it
@@ -49,6 +89,8 @@ struct RunResult {
   EvaluationCounts counts;  // of the whole run, resumes included
   Individual best;          // the fittest so far (fitness in m)
   double elapsed_s = 0;     // s of wall time of the whole run, resumes included
+  // with a verify engine, once the run finished (never when interrupted)
+  std::optional<Verification> verify;
 };
 
 struct RunOptions {
@@ -65,6 +107,16 @@ struct RunOptions {
   // state is always written, and a resume from an older checkpoint repeats the
   // same generations, so the results do not depend on it.
   double write_interval_s = 0;
+  // The engine that re-evaluates the final best and population once the run
+  // finishes (result.json's "verify", verify.json); absent: none. It is
+  // recorded in the checkpoint, so a resume without it keeps the run's, and a
+  // resume with it replaces it (a finished run is then verified afresh: a
+  // run can be verified after the fact). It never changes the run: the run's
+  // fitness, history and best are the same with and without it. Evaluated on
+  // this process's threads (`threads`; under MPI too: the workers know only
+  // the run's engine), without the fitness cache, and not counted in the
+  // run's evaluations.
+  std::optional<sim::EngineKind> verify_engine;
 };
 
 // What a resume is asked to change (`tetrabot evolve --resume` with other

@@ -1,14 +1,17 @@
 // The record of an evolve run's result.json (written by the run loop,
 // optimise/run_files.cc), read typed by the optimisers experiment and the
 // run report: a malformed file is refused naming the file and the field.
+// With a verify engine also its "verify" block and the run's verify.json.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "tetrabot/io/record.h"
 #include "tetrabot/optimise/algorithm.h"
 #include "tetrabot/optimise/config.h"
 #include "tetrabot/optimise/evaluator.h"
+#include "tetrabot/optimise/run.h"
 
 namespace tetrabot::records {
 
@@ -21,14 +24,31 @@ struct RunResultRecord {
   optimise::EvaluationCounts counts;  // of the whole run, resumes included
   double best_fitness_cm = 0;         // cm
   double elapsed_s = 0;               // s of wall time, resumes included
+  // written only for a run given a verify engine (a file without it is read
+  // as a run without one): the verify engine, the best in both engines and
+  // the final population's summary (its members are in verify.json)
+  std::optional<optimise::Verification> verify;
 };
 const io::Table<RunResultRecord>& RunResultFields();
 
 // result.json's format version. 2: the engine; a version-1 file is ODE's (the
-// only engine there was).
+// only engine there was). The optional "verify" block is no new version: a
+// file without it reads as before, and every file this program wrote without
+// a verify engine is byte for byte what it wrote before verify existed.
 inline constexpr int kRunResultVersion = 2;
 
 // Reads DIR/result.json; throws io::InputError naming the file and the field.
 RunResultRecord ReadRunResult(const std::string& path);
+
+// verify.json: both engines' fitness of every member of the final
+// population (fitness in cm in the file, m in the struct).
+const io::Table<optimise::FitnessPair>& FitnessPairFields();
+inline constexpr const char* kVerifyFormat = "tetrabot-verify";
+inline constexpr int kVerifyVersion = 1;
+std::string VerifyJson(const optimise::Verification& v);
+// Reads DIR/verify.json (the run engine, the verify engine and the members;
+// the summary is result.json's). Throws io::InputError naming the file and
+// the field.
+optimise::Verification ReadVerify(const std::string& path);
 
 }  // namespace tetrabot::records
