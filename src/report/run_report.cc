@@ -25,6 +25,40 @@ namespace tetrabot::report {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// a fitness in cm, or "unhealthy"
+std::string FitnessCm(const optimise::Evaluation& e) {
+  return e.healthy ? Fmt(e.fitness * 100, 2) + " cm" : "unhealthy";
+}
+
+// The run's final best and population in its engine and in the verify
+// engine (result.json's verify block): how much of the gait is the engine's.
+void VerifySection(Document& d, const optimise::Verification& v, double duration) {
+  const std::string run = sim::ToString(v.run_engine), other = sim::ToString(v.engine);
+  const optimise::VerifiedPopulation& p = v.population;
+  d.Heading(2, "Verified in " + other);
+  d.Paragraph("The final best and the final population of " + std::to_string(p.count) +
+              " re-evaluated in " + other + " (" + Fmt(duration, 1) +
+              " s episodes from rest, settled in " + other + "); the run's own fitness is " + run +
+                  "'s.");
+  d.Table({"quantity", "in " + run + " (the run)", "in " + other},
+          {{"best", FitnessCm(v.best.run), FitnessCm(v.best.verify)},
+           {"population: healthy", std::to_string(p.run_healthy) + " of " + std::to_string(p.count),
+            std::to_string(p.healthy) + " of " + std::to_string(p.count)},
+           {"population: mean", Fmt(p.run_mean * 100, 2) + " cm", Fmt(p.mean * 100, 2) + " cm"},
+           {"population: median", Fmt(p.run_median * 100, 2) + " cm",
+            Fmt(p.median * 100, 2) + " cm"}});
+  d.Paragraph("Over the " + std::to_string(p.healthy_in_both) +
+              " members healthy in both engines: median fitness ratio " + other + "/" + run +
+              " " + (p.median_ratio ? Fmt(*p.median_ratio, 3) : std::string("undefined")) +
+              ", Spearman rank correlation " +
+              (p.spearman ? Fmt(*p.spearman, 3) : std::string("undefined")) +
+              ". Every member's pair is in verify.json.");
+}
+
+}  // namespace
+
 bool IsRunDirectory(const std::string& dir) {
   for (const char* f : {"config.yaml", "robot.yaml", "history.csv", "best.json"}) {
     if (!fs::exists(fs::path(dir) / f)) return false;
@@ -61,6 +95,7 @@ Document RunReport(const std::string& dir) {
        {"simulations", std::to_string(h.back().counts.simulations)},
        {"best", Fmt(h.back().best_cm, 2) + " cm in " + Fmt(config.duration, 1) + " s"},
        {"wall time", !result ? "" : Fmt(result->elapsed_s / 60, 1) + " min"}});
+  if (result && result->verify) VerifySection(d, *result->verify, config.duration);
 
   // fitness history
   {
