@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -28,6 +29,7 @@ struct ExperimentCliOptions {
   std::string out;
   std::string scale = "quick";
   std::string engine = sim::ToString(sim::EngineKind::kOde);
+  std::optional<std::string> verify_engine;
   int threads = 0;
   bool resume = false;
   bool quiet = false;
@@ -75,6 +77,7 @@ int Run(const ExperimentCliOptions& o) {
   experiment::ExperimentOptions opts;
   opts.scale = o.scale;
   opts.engine = sim::ParseEngine(o.engine, "--engine");
+  if (o.verify_engine) opts.verify_engine = sim::ParseEngine(*o.verify_engine, "--verify-engine");
   opts.threads = o.threads;
   opts.resume = o.resume;
   if (!o.quiet) opts.progress = ProgressLine();
@@ -83,6 +86,7 @@ int Run(const ExperimentCliOptions& o) {
   for (const auto& f : o.files) opts.command += " " + f;
   opts.command += " --out " + o.out + " --scale " + o.scale;
   if (opts.engine != sim::EngineKind::kOde) opts.command += " --engine " + o.engine;
+  if (o.verify_engine) opts.command += " --verify-engine " + *o.verify_engine;
   std::signal(SIGINT, OnExperimentSignal);
   std::signal(SIGTERM, OnExperimentSignal);
   const experiment::ExperimentsResult r = experiment::RunExperiments(o.files, o.out, opts);
@@ -111,6 +115,11 @@ void AddExperiment(CLI::App& app, Action& action) {
   sub->add_option("--engine", opts->engine,
                   "physics engine of every episode: ode (the paper's) or mujoco")
       ->capture_default_str();
+  sub->add_option("--verify-engine", opts->verify_engine,
+                  "optimisers experiments: re-evaluate each run's final best and population in "
+                  "this engine too (" +
+                      sim::kEngineNames.List() +
+                      "); in result.json and the report; a resume must give the same");
   sub->add_option("--threads", opts->threads,
                   "threads, 0 = every core (results do not depend on it)")
       ->capture_default_str();

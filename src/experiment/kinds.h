@@ -47,6 +47,7 @@ struct Context {
   ProgressBoard& board;
   model::Model model;
   sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode
+  std::optional<sim::EngineKind> verify_engine = std::nullopt;  // of the optimisers' runs' final step
   // read and check the settings only, then return (before anything is run or
   // written): every file is checked before the first experiment starts
   bool check_only = false;

@@ -98,6 +98,7 @@ records::OptimisersResult RunOptimisers(Context& c) {
     o.threads = 1;
     o.interrupt = c.interrupt;
     o.write_interval_s = 10;
+    o.verify_engine = c.verify_engine;
     const long budget = config.stop.eval_budget;
     const int cap = config.stop.max_generations;
     o.progress = [&c, &u, budget, cap](const optimise::Progress& p) {
@@ -165,6 +166,7 @@ records::OptimisersResult RunOptimisers(Context& c) {
     run.final_mean_cm = h.back().mean_cm;
     run.final_converged = h.back().converged;
     run.best = "runs/" + u.id + "/best.json";
+    run.verify = r.verify;
     if (u.pair >= 0) {
       run.budget = result_of(units[u.pair]).counts.simulations;
       run.final_mean_cm = run.best_cm;  // a climber's population is its one chromosome

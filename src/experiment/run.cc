@@ -200,6 +200,10 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
                                  const ExperimentOptions& options) {
   // ---- every check before anything is written
   if (files.empty()) throw InputError("experiment: no experiment file given");
+  if (options.verify_engine && !sim::EngineBuilt(*options.verify_engine)) {
+    throw InputError(std::string("--verify-engine: '") + sim::ToString(*options.verify_engine) +
+                     "' is not in this build: " + sim::EngineHint(*options.verify_engine));
+  }
   std::vector<Experiment> all;
   for (const std::string& f : files) {
     Experiment e = LoadExperiment(f, options.scale);
@@ -279,6 +283,16 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
                          " differs from the engine of the run in " + dir.string() + " (" +
                          sim::ToString(prov.engine) + ")");
       }
+      // its runs verified in one engine only: those finished earlier are not
+      // verified again
+      if (e.kind == Kind::kOptimisers && prov.verify_engine != options.verify_engine) {
+        const auto name = [](const std::optional<sim::EngineKind>& v) {
+          return v ? std::string(sim::ToString(*v)) : std::string("none");
+        };
+        throw InputError("--verify-engine: " + name(options.verify_engine) +
+                         " differs from the verify engine of the run in " + dir.string() + " (" +
+                         name(prov.verify_engine) + ")");
+      }
     }
     // the kind's settings, read as the run will read them
     ProgressBoard quiet({});
@@ -316,6 +330,9 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
                                      .source_commit = SourceCommit(),
                                      .started_utc = UtcNow(),
                                      .engine = options.engine,
+                                     .verify_engine = e.kind == Kind::kOptimisers
+                                                          ? options.verify_engine
+                                                          : std::nullopt,
                                      .resumed = {},
                                      .notes = {}};
       io::WriteFileAtomically((dir / "provenance.json").string(), records::ToJson(prov));
@@ -346,6 +363,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
               board,
               model::Compile(model::ResolveRobotSpec(e.robot), e.robot)};
     c.engine = options.engine;
+    c.verify_engine = options.verify_engine;
     records::ExperimentResult res;
     try {
       RunKind(c, res);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tetrabot/records/episode.h"
+#include "tetrabot/records/run.h"
 
 namespace tetrabot::records {
 
@@ -129,6 +130,10 @@ const Table<OptimiserRun>& RunFields() {
                                             &R::first_local_maximum, LocalMaximumFields),
           climber),
       Nested<R, BestCurve>("curve", "best fitness against simulations", &R::curve, CurveFields),
+      Optional(io::NestedOrNull<R, optimise::Verification>(
+                   "verify", "its best and final population in the verify engine", &R::verify,
+                   VerificationFields),
+               [](const R& r) { return r.verify.has_value(); }),
   };
   return t;
 }
@@ -473,6 +478,15 @@ const Table<Provenance>& ProvenanceFields() {
       Member("tetrabot_version", "", "the program's version", &R::tetrabot_version),
       Member("source_commit", "", "the source commit it was built from", &R::source_commit),
       Member("started_utc", "", "when it began", &R::started_utc),
+      Optional(Custom<R>(
+                   "verify_engine", "", "the engine the runs' final populations are verified in",
+                   [](const R& r) { return Json(sim::ToString(*r.verify_engine)); },
+                   [](R& r, const Json& j, const Where& w) {
+                     const auto e = sim::kEngineNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
+                     if (!e) w.Fail("not allowed, allowed " + sim::kEngineNames.List());
+                     r.verify_engine = *e;
+                   }),
+               [](const R& r) { return r.verify_engine.has_value(); }),
       Optional(List<R, Resume>("resumed", "each resume", &R::resumed, ResumeFields),
                [](const R& r) { return !r.resumed.empty(); }),
       Optional(Member("notes", "", "an operator's notes, printed by the report", &R::notes),

@@ -48,10 +48,13 @@ const io::Table<optimise::VerifiedPopulation>& VerifiedPopulationFields() {
   return t;
 }
 
+}  // namespace
+
 // result.json's verify block: the summary (the members are verify.json's)
 const io::Table<optimise::Verification>& VerificationFields() {
   using R = optimise::Verification;
   static const io::Table<R> t{
+      io::NamedMember<R>("run_engine", "the run's engine", &R::run_engine, sim::kEngineNames),
       io::NamedMember<R>("engine", "the verify engine", &R::engine, sim::kEngineNames),
       io::Nested<R, optimise::FitnessPair>("best", "the run's best in both engines", &R::best,
                                            FitnessPairFields),
@@ -61,6 +64,8 @@ const io::Table<optimise::Verification>& VerificationFields() {
   };
   return t;
 }
+
+namespace {
 
 // verify.json
 const io::Table<optimise::Verification>& VerifyFileFields() {
@@ -134,9 +139,7 @@ RunResultRecord ReadRunResult(const std::string& path) {
   } else if (version != kRunResultVersion) {
     Where{path, "version"}.Fail("this program reads 1 and " + std::to_string(kRunResultVersion));
   }
-  RunResultRecord r = io::Read<RunResultRecord>(j, RunResultFields(), {path, ""});
-  if (r.verify) r.verify->run_engine = r.engine;
-  return r;
+  return io::Read<RunResultRecord>(j, RunResultFields(), {path, ""});
 }
 
 std::string VerifyJson(const optimise::Verification& v) {

@@ -84,6 +84,37 @@ void Optimisers(Document& d, const records::OptimisersResult& j) {
   d.Table({"run", "algorithm", "sines", "seed", "stopped", "generations / steps", "simulations",
            "best (cm)", "first local maximum"},
           runs);
+  // with --verify-engine: each run's best and final population in both engines
+  std::vector<std::vector<std::string>> verified;
+  std::string verify_engine, run_engine;
+  for (const records::OptimiserRun& r : j.runs) {
+    if (!r.verify) continue;
+    const optimise::Verification& v = *r.verify;
+    const optimise::VerifiedPopulation& p = v.population;
+    const auto cm = [](const optimise::Evaluation& e) {
+      return e.healthy ? Fmt(e.fitness * 100, 2) : std::string("unhealthy");
+    };
+    verify_engine = sim::ToString(v.engine);
+    run_engine = sim::ToString(v.run_engine);
+    verified.push_back({r.id, cm(v.best.run), cm(v.best.verify),
+                        std::to_string(p.healthy) + " of " + std::to_string(p.count),
+                        Fmt(p.run_mean * 100, 2), Fmt(p.mean * 100, 2),
+                        p.median_ratio ? Fmt(*p.median_ratio, 3) : "",
+                        p.spearman ? Fmt(*p.spearman, 3) : ""});
+  }
+  if (!verified.empty()) {
+    d.Heading(3, "Verified in " + verify_engine);
+    d.Table({"run", "best in " + run_engine + " (cm)", "best in " + verify_engine + " (cm)",
+             "healthy in " + verify_engine, "population mean in " + run_engine + " (cm)",
+             "population mean in " + verify_engine + " (cm)",
+             "median ratio " + verify_engine + "/" + run_engine, "Spearman"},
+            verified);
+    d.Paragraph("Each run's final best and final population re-evaluated in " + verify_engine +
+                " (experiment --verify-engine); means over the healthy members, the median "
+                "ratio and the rank correlation over those healthy in both engines (empty: "
+                "undefined). The runs' own fitness is " +
+                run_engine + "'s.");
+  }
   for (const records::SinesSummary& x : j.summary) {
     const int n = x.sines;
     io::Plot p;

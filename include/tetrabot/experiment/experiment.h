@@ -137,6 +137,11 @@ using ExperimentProgressFn = std::function<void(const ExperimentProgress&)>;
 struct ExperimentOptions {
   std::string scale = "quick";
   sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode; a resume must give the same
+  // optimisers experiments only: each run's final best and population are
+  // re-evaluated in this engine too (optimise::RunOptions::verify_engine),
+  // recorded in provenance.json; a resume must give the same. Other kinds
+  // evolve nothing and ignore it.
+  std::optional<sim::EngineKind> verify_engine;
   int threads = 0;                // 0: every core. The results do not depend on it.
   bool resume = false;            // continue what DIR holds (else each DIR/NAME must be new)
   ExperimentProgressFn progress;  // none: no progress reported
@@ -154,7 +159,7 @@ struct ExperimentsResult {
 // is written: io::InputError (one line naming the file, the key and the
 // allowed range) for a bad file, two files of one name, a dependency not run,
 // a non-empty DIR/NAME without `resume`, or a resume with another file,
-// scale or engine; nothing is then written. An interrupt (options.interrupt set) stops
+// scale, engine or (optimisers) verify engine; nothing is then written. An interrupt (options.interrupt set) stops
 // after the unit in hand and returns with `interrupted`, the directory
 // resumable. An experiment already finished in `out` is not run again.
 ExperimentsResult RunExperiments(const std::vector<std::string>& files, const std::string& out,

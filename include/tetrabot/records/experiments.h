@@ -16,6 +16,7 @@
 #include "tetrabot/io/record.h"
 #include "tetrabot/optimise/algorithm.h"
 #include "tetrabot/optimise/config.h"
+#include "tetrabot/optimise/run.h"
 #include "tetrabot/records/analysis.h"
 #include "tetrabot/sim/episode.h"
 
@@ -69,6 +70,9 @@ struct OptimiserRun {
   std::optional<long long> budget;
   std::optional<LocalMaximum> first_local_maximum;
   BestCurve curve;
+  // with `experiment --verify-engine`: the run's result.json verify block
+  // (its best and final population in the verify engine); absent otherwise
+  std::optional<optimise::Verification> verify;
 };
 struct Stats {  // over the seeds
   double mean = 0, sd = 0, min = 0, max = 0;
@@ -235,6 +239,8 @@ struct Resume {
 struct Provenance {
   std::string command, file, scale, tetrabot_version, source_commit, started_utc;
   sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode
+  // an optimisers experiment's verify engine (--verify-engine); written when given
+  std::optional<sim::EngineKind> verify_engine;
   std::vector<Resume> resumed;     // written when not empty
   std::vector<std::string> notes;  // written when not empty
 };

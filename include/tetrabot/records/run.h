@@ -43,6 +43,9 @@ RunResultRecord ReadRunResult(const std::string& path);
 // verify.json: both engines' fitness of every member of the final
 // population (fitness in cm in the file, m in the struct).
 const io::Table<optimise::FitnessPair>& FitnessPairFields();
+// result.json's verify block (also each run's in the optimisers experiment's
+// result.json): the verify engine, the best's pair, the population summary.
+const io::Table<optimise::Verification>& VerificationFields();
 inline constexpr const char* kVerifyFormat = "tetrabot-verify";
 inline constexpr int kVerifyVersion = 1;
 std::string VerifyJson(const optimise::Verification& v);
