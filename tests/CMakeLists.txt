@@ -16,6 +16,7 @@ add_executable(tetrabot_tests
   optimise/algorithm_test.cc
   optimise/run_test.cc
   optimise/config_test.cc
+  optimise/verify_test.cc
   analysis/modes_test.cc
   analysis/directions_test.cc
   analysis/rolling_test.cc
