@@ -5,6 +5,8 @@
 // Bad input must give exit code 2, exactly one line on stderr naming the file,
 // the field and (where one applies) the allowed range, and must leave no
 // output file and no temporary file behind.
+#include <nlohmann/json.hpp>
+
 #include "cli_fixture.h"
 
 namespace {
@@ -435,6 +437,61 @@ TEST_F(CliTest, EvolveResumeWithAnotherEngineIsRefusedAndTheRunUntouched) {
   EXPECT_NE(r.err.find("--engine: 'bullet' is not allowed, allowed ode, mujoco"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "new"));
+}
+
+// --verify-engine: an unknown name, for evolve and experiment, is one line
+// naming the option and listing the engines (exit 2), and nothing is written.
+TEST_F(CliTest, VerifyEngineUnknownNameIsRefusedInOneLine) {
+  Write("evolve.yaml", SmallEvolveConfig(1));
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet",
+                                 "--verify-engine", "bullet"},
+        std::vector<std::string>{"experiment",
+                                 std::string(TETRABOT_SOURCE_DIR) + "/experiments/optimisers.yaml",
+                                 "--out", "out", "--scale", "tiny", "--quiet",
+                                 "--verify-engine", "bullet"}}) {
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    EXPECT_EQ(r.out, "") << Describe(r);
+    ExpectOneLine(r.err);
+    EXPECT_NE(r.err.find("--verify-engine: 'bullet' is not allowed, allowed ode"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// evolve --verify-engine ode on an ODE run: result.json's verify block gives
+// the best's fitness exactly as the run scored it, verify.json every member,
+// the summary prints both, and the report shows both engines' values.
+TEST_F(CliTest, EvolveVerifyEngineRecordsBothValuesAndTheReportShowsThem) {
+  Write("evolve.yaml", SmallEvolveConfig(2));
+  RunResult r = Run({"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet",
+                     "--verify-engine", "ode"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("verified    best"), std::string::npos) << r.out;
+  const auto result = nlohmann::json::parse(ReadFile(dir_ / "run/result.json"));
+  ASSERT_TRUE(result.contains("verify")) << result.dump(2);
+  const auto& v = result.at("verify");
+  EXPECT_EQ(v.at("engine"), "ode");
+  EXPECT_EQ(v.at("best").at("fitness_cm"), result.at("best_fitness_cm"));
+  EXPECT_EQ(v.at("best").at("run_fitness_cm"), result.at("best_fitness_cm"));
+  EXPECT_EQ(v.at("population").at("count"), 8);
+  const auto members = nlohmann::json::parse(ReadFile(dir_ / "run/verify.json")).at("members");
+  ASSERT_EQ(members.size(), 8u);
+  for (const auto& m : members) EXPECT_EQ(m.at("fitness_cm"), m.at("run_fitness_cm"));
+  r = Run({"report", "run"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string md = ReadFile(dir_ / "run/report.md");
+  EXPECT_NE(md.find("## Verified in ode"), std::string::npos) << md;
+  EXPECT_NE(md.find("| quantity | in ode (the run) | in ode |"), std::string::npos) << md;
+  // a resume keeps it: the checkpoint records it
+  EXPECT_NE(ReadFile(dir_ / "run/checkpoint.json").find("\"verify_engine\":\"ode\""),
+            std::string::npos);
+  r = Run({"evolve", "--resume", "run", "--max-generations", "3", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("verified    best"), std::string::npos) << r.out;
 }
 
 // A MuJoCo run's best.json names its engine, and simulate replays it there

@@ -117,6 +117,57 @@ TEST_F(ExperimentCliTest, AnEarlierRunIsNeitherOverwrittenNorResumedFromAnotherF
   EXPECT_EQ(Results(dir_ / "out"), results);
 }
 
+// experiment --verify-engine: every optimisers run's verify block is in the
+// experiment's result.json, with finite values, the report has the table, the
+// verify engine is in provenance.json, and a resume with another (or none) is
+// refused in one line with the experiment untouched.
+TEST_F(ExperimentCliTest, VerifyEngineIsRecordedReportedAndKeptOnResume) {
+#ifdef TETRABOT_HAVE_MUJOCO
+  const std::string engine = "mujoco";
+#else
+  const std::string engine = "ode";
+#endif
+  RunResult r = Run({"experiment", Experiments("optimisers"), "--out", "out", "--scale", "tiny",
+                     "--quiet", "--threads", "2", "--verify-engine", engine});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const auto result = nlohmann::json::parse(ReadFile(dir_ / "out/optimisers/result.json"));
+  const auto& runs = result.at("runs");
+  ASSERT_FALSE(runs.empty());
+  for (const auto& run : runs) {
+    ASSERT_TRUE(run.contains("verify")) << run.dump(2);
+    const auto& v = run.at("verify");
+    EXPECT_EQ(v.at("engine"), engine);
+    EXPECT_EQ(v.at("run_engine"), "ode");
+    EXPECT_EQ(v.at("best").at("run_fitness_cm"), run.at("best_cm"));
+    EXPECT_TRUE(v.at("best").at("fitness_cm").is_number()) << v.dump();
+    EXPECT_TRUE(v.at("population").at("mean_fitness_cm").is_number()) << v.dump();
+    if (engine == "ode") {
+      EXPECT_EQ(v.at("best").at("fitness_cm"), run.at("best_cm"));
+    }
+  }
+  const std::string provenance = ReadFile(dir_ / "out/optimisers/provenance.json");
+  EXPECT_NE(provenance.find("\"verify_engine\": \"" + engine + "\""), std::string::npos)
+      << provenance;
+  r = Run({"report", "out"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string md = ReadFile(dir_ / "out/report.md");
+  EXPECT_NE(md.find("### Verified in " + engine), std::string::npos) << md;
+  EXPECT_NE(md.find("| ga-n2-s1 |"), std::string::npos);
+  const auto results = Results(dir_ / "out");
+  for (const std::vector<std::string>& other :
+       {std::vector<std::string>{}, std::vector<std::string>{"--verify-engine", "ode"}}) {
+    if (!other.empty() && engine == "ode") continue;
+    std::vector<std::string> args{"experiment", Experiments("optimisers"), "--out", "out",
+                                  "--scale",    "tiny",                    "--quiet", "--resume"};
+    args.insert(args.end(), other.begin(), other.end());
+    r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    ExpectOneLine(r.err);
+    EXPECT_NE(r.err.find("--verify-engine: "), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(Results(dir_ / "out"), results);
+}
+
 TEST_F(ExperimentCliTest, InterruptedExperimentsResumeToTheSameResult) {
   Write("opt.yaml", SmallOptimisers());
   const RunResult whole =
