@@ -95,7 +95,8 @@ int Run(const EvolveOptions& o) {
 
   optimise::RunOptions options;
   options.threads = o.threads;
-  if (o.verify_engine) options.verify_engine = sim::ParseEngine(*o.verify_engine, "--verify-engine");
+  if (o.verify_engine)
+    options.verify_engine = sim::ParseEngine(*o.verify_engine, "--verify-engine");
 #ifdef TETRABOT_HAVE_MPI
   // under mpirun: rank 0 runs the algorithm and writes the run directory,
   // the other ranks only evaluate (and write nothing)
@@ -203,9 +204,10 @@ void AddEvolve(CLI::App& app, Action& action) {
   sub->add_option("--engine", o->engine, "physics engine: ode (the paper's) or mujoco");
   sub->add_option("--verify-engine", o->verify_engine,
                   "when the run finishes, re-evaluate its best and final population in this "
-                  "engine too (" + sim::kEngineNames.List() +
+                  "engine too (" +
+                      sim::kEngineNames.List() +
                       "; result.json, verify.json); recorded with the run, so --resume "
-                  "keeps it; with --resume it replaces it, and verifies a finished run afresh");
+                      "keeps it; with --resume it replaces it, and verifies a finished run afresh");
   sub->add_option("--seed", o->seed, "random seed");
   sub->add_option("--threads", o->threads, "worker threads, 0 = every core")->capture_default_str();
   sub->add_option("--max-generations", o->max_generations, "generation cap, 0 = none");

@@ -47,7 +47,8 @@ struct Context {
   ProgressBoard& board;
   model::Model model;
   sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode
-  std::optional<sim::EngineKind> verify_engine = std::nullopt;  // of the optimisers' runs' final step
+  // the engine the optimisers' runs are verified in at their end
+  std::optional<sim::EngineKind> verify_engine = std::nullopt;
   // read and check the settings only, then return (before anything is run or
   // written): every file is checked before the first experiment starts
   bool check_only = false;

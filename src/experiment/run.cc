@@ -323,18 +323,17 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
     const bool begun = fs::exists(dir / "provenance.json");  // by an earlier session
     if (!begun) {
       io::WriteFileAtomically((dir / "experiment.yaml").string(), e.text);
-      const records::Provenance prov{.command = options.command,
-                                     .file = e.file,
-                                     .scale = e.scale,
-                                     .tetrabot_version = Version(),
-                                     .source_commit = SourceCommit(),
-                                     .started_utc = UtcNow(),
-                                     .engine = options.engine,
-                                     .verify_engine = e.kind == Kind::kOptimisers
-                                                          ? options.verify_engine
-                                                          : std::nullopt,
-                                     .resumed = {},
-                                     .notes = {}};
+      const records::Provenance prov{
+          .command = options.command,
+          .file = e.file,
+          .scale = e.scale,
+          .tetrabot_version = Version(),
+          .source_commit = SourceCommit(),
+          .started_utc = UtcNow(),
+          .engine = options.engine,
+          .verify_engine = e.kind == Kind::kOptimisers ? options.verify_engine : std::nullopt,
+          .resumed = {},
+          .notes = {}};
       io::WriteFileAtomically((dir / "provenance.json").string(), records::ToJson(prov));
     }
     if (fs::exists(dir / "result.json")) {

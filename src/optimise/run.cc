@@ -323,7 +323,7 @@ class Run {
   int gens_at_start_ = 0;
   std::optional<StopReason> finished_;  // why it stopped, as the checkpoint records it
   std::optional<sim::EngineKind> verify_engine_;  // the engine of the final re-evaluation
-  bool verify_engine_changed_ = false;  // this session's differs from the checkpoint's
+  bool verify_engine_changed_ = false;            // this session's differs from the checkpoint's
 };
 
 // Refuses a verify engine this build lacks (before anything is written).

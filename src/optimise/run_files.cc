@@ -178,15 +178,15 @@ std::string CheckpointJson(const Checkpoint& c) {
   }
   // an object's keys are written sorted (nlohmann::json), whatever the order here
   json j = {{"format", kCheckpointFormat},
-                  {"version", kCheckpointVersion},
-                  {"engine", sim::ToString(c.engine)},
-                  {"algorithm_state", c.algorithm_state},
-                  {"counts", CountsJson(c.counts)},
-                  {"cache", cache},
-                  {"history", history},
-                  {"timing", timing},
-                  {"elapsed_s", c.elapsed_s},
-                  {"finished", c.finished ? ToString(*c.finished) : ""}};
+            {"version", kCheckpointVersion},
+            {"engine", sim::ToString(c.engine)},
+            {"algorithm_state", c.algorithm_state},
+            {"counts", CountsJson(c.counts)},
+            {"cache", cache},
+            {"history", history},
+            {"timing", timing},
+            {"elapsed_s", c.elapsed_s},
+            {"finished", c.finished ? ToString(*c.finished) : ""}};
   // no new version: a file without it reads as before, and the checkpoint of
   // a run without a verify engine is byte for byte what it was
   if (c.verify_engine) j["verify_engine"] = sim::ToString(*c.verify_engine);

@@ -482,7 +482,8 @@ const Table<Provenance>& ProvenanceFields() {
                    "verify_engine", "", "the engine the runs' final populations are verified in",
                    [](const R& r) { return Json(sim::ToString(*r.verify_engine)); },
                    [](R& r, const Json& j, const Where& w) {
-                     const auto e = sim::kEngineNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
+                     const auto e =
+                         sim::kEngineNames.Parse(io::detail::FromJsonValue<std::string>(j, w));
                      if (!e) w.Fail("not allowed, allowed " + sim::kEngineNames.List());
                      r.verify_engine = *e;
                    }),

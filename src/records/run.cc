@@ -26,8 +26,7 @@ const io::Table<optimise::VerifiedPopulation>& VerifiedPopulationFields() {
       io::Member("count", "1", "members of the final population", &R::count),
       io::Member("run_healthy", "1", "of them healthy in the run's engine", &R::run_healthy),
       io::Member("healthy", "1", "of them healthy in the verify engine", &R::healthy),
-      io::Member("healthy_in_both", "1", "the pairs of the paired statistics",
-                 &R::healthy_in_both),
+      io::Member("healthy_in_both", "1", "the pairs of the paired statistics", &R::healthy_in_both),
       io::Scaled("run_mean_fitness_cm", "cm", "mean fitness in the run's engine (healthy)",
                  &R::run_mean, 100.0),
       io::Scaled("mean_fitness_cm", "cm", "mean fitness in the verify engine (healthy)", &R::mean,
@@ -123,8 +122,8 @@ const io::Table<RunResultRecord>& RunResultFields() {
       io::Member("best_fitness_cm", "cm", "best fitness", &R::best_fitness_cm),
       io::Member("elapsed_s", "s", "wall time, resumes included", &R::elapsed_s),
       io::Optional(io::NestedOrNull<R, optimise::Verification>(
-                       "verify", "the final best and population in the verify engine",
-                       &R::verify, VerificationFields),
+                       "verify", "the final best and population in the verify engine", &R::verify,
+                       VerificationFields),
                    [](const R& r) { return r.verify.has_value(); }),
   };
   return t;

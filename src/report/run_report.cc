@@ -41,17 +41,17 @@ void VerifySection(Document& d, const optimise::Verification& v, double duration
   d.Paragraph("The final best and the final population of " + std::to_string(p.count) +
               " re-evaluated in " + other + " (" + Fmt(duration, 1) +
               " s episodes from rest, settled in " + other + "); the run's own fitness is " + run +
-                  "'s.");
-  d.Table({"quantity", "in " + run + " (the run)", "in " + other},
-          {{"best", FitnessCm(v.best.run), FitnessCm(v.best.verify)},
-           {"population: healthy", std::to_string(p.run_healthy) + " of " + std::to_string(p.count),
-            std::to_string(p.healthy) + " of " + std::to_string(p.count)},
-           {"population: mean", Fmt(p.run_mean * 100, 2) + " cm", Fmt(p.mean * 100, 2) + " cm"},
-           {"population: median", Fmt(p.run_median * 100, 2) + " cm",
-            Fmt(p.median * 100, 2) + " cm"}});
+              "'s.");
+  d.Table(
+      {"quantity", "in " + run + " (the run)", "in " + other},
+      {{"best", FitnessCm(v.best.run), FitnessCm(v.best.verify)},
+       {"population: healthy", std::to_string(p.run_healthy) + " of " + std::to_string(p.count),
+        std::to_string(p.healthy) + " of " + std::to_string(p.count)},
+       {"population: mean", Fmt(p.run_mean * 100, 2) + " cm", Fmt(p.mean * 100, 2) + " cm"},
+       {"population: median", Fmt(p.run_median * 100, 2) + " cm", Fmt(p.median * 100, 2) + " cm"}});
   d.Paragraph("Over the " + std::to_string(p.healthy_in_both) +
-              " members healthy in both engines: median fitness ratio " + other + "/" + run +
-              " " + (p.median_ratio ? Fmt(*p.median_ratio, 3) : std::string("undefined")) +
+              " members healthy in both engines: median fitness ratio " + other + "/" + run + " " +
+              (p.median_ratio ? Fmt(*p.median_ratio, 3) : std::string("undefined")) +
               ", Spearman rank correlation " +
               (p.spearman ? Fmt(*p.spearman, 3) : std::string("undefined")) +
               ". Every member's pair is in verify.json.");

@@ -446,10 +446,9 @@ TEST_F(CliTest, VerifyEngineUnknownNameIsRefusedInOneLine) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet",
                                  "--verify-engine", "bullet"},
-        std::vector<std::string>{"experiment",
-                                 std::string(TETRABOT_SOURCE_DIR) + "/experiments/optimisers.yaml",
-                                 "--out", "out", "--scale", "tiny", "--quiet",
-                                 "--verify-engine", "bullet"}}) {
+        std::vector<std::string>{
+            "experiment", std::string(TETRABOT_SOURCE_DIR) + "/experiments/optimisers.yaml",
+            "--out", "out", "--scale", "tiny", "--quiet", "--verify-engine", "bullet"}}) {
     const RunResult r = Run(args);
     EXPECT_EQ(r.exit_code, 2) << Describe(r);
     EXPECT_EQ(r.out, "") << Describe(r);
@@ -467,8 +466,8 @@ TEST_F(CliTest, VerifyEngineUnknownNameIsRefusedInOneLine) {
 // the summary prints both, and the report shows both engines' values.
 TEST_F(CliTest, EvolveVerifyEngineRecordsBothValuesAndTheReportShowsThem) {
   Write("evolve.yaml", SmallEvolveConfig(2));
-  RunResult r = Run({"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet",
-                     "--verify-engine", "ode"});
+  RunResult r = Run(
+      {"evolve", "--config", "evolve.yaml", "--out", "run", "--quiet", "--verify-engine", "ode"});
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   EXPECT_NE(r.out.find("verified    best"), std::string::npos) << r.out;
   const auto result = nlohmann::json::parse(ReadFile(dir_ / "run/result.json"));

@@ -157,8 +157,9 @@ TEST_F(ExperimentCliTest, VerifyEngineIsRecordedReportedAndKeptOnResume) {
   for (const std::vector<std::string>& other :
        {std::vector<std::string>{}, std::vector<std::string>{"--verify-engine", "ode"}}) {
     if (!other.empty() && engine == "ode") continue;
-    std::vector<std::string> args{"experiment", Experiments("optimisers"), "--out", "out",
-                                  "--scale",    "tiny",                    "--quiet", "--resume"};
+    std::vector<std::string> args{
+        "experiment", Experiments("optimisers"), "--out", "out", "--scale", "tiny", "--quiet",
+        "--resume"};
     args.insert(args.end(), other.begin(), other.end());
     r = Run(args);
     EXPECT_EQ(r.exit_code, 2) << Describe(r);

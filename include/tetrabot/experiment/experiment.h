@@ -159,9 +159,10 @@ struct ExperimentsResult {
 // is written: io::InputError (one line naming the file, the key and the
 // allowed range) for a bad file, two files of one name, a dependency not run,
 // a non-empty DIR/NAME without `resume`, or a resume with another file,
-// scale, engine or (optimisers) verify engine; nothing is then written. An interrupt (options.interrupt set) stops
-// after the unit in hand and returns with `interrupted`, the directory
-// resumable. An experiment already finished in `out` is not run again.
+// scale, engine or (optimisers) verify engine; nothing is then written. An
+// interrupt (options.interrupt set) stops after the unit in hand and returns
+// with `interrupted`, the directory resumable. An experiment already finished
+// in `out` is not run again.
 ExperimentsResult RunExperiments(const std::vector<std::string>& files, const std::string& out,
                                  const ExperimentOptions& options);
 

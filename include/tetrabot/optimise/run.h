@@ -52,10 +52,10 @@ struct FitnessPair {
 // over the healthy members of that engine (kUnhealthyFitness when none is);
 // the paired statistics over the members healthy in both.
 struct VerifiedPopulation {
-  int count = 0;            // members
-  int run_healthy = 0;      // of them healthy in the run's engine
-  int healthy = 0;          // of them healthy in the verify engine
-  int healthy_in_both = 0;  // the pairs the paired statistics are over
+  int count = 0;                        // members
+  int run_healthy = 0;                  // of them healthy in the run's engine
+  int healthy = 0;                      // of them healthy in the verify engine
+  int healthy_in_both = 0;              // the pairs the paired statistics are over
   double run_mean = 0, run_median = 0;  // m, in the run's engine
   double mean = 0, median = 0;          // m, in the verify engine
   // the median of verify / run fitness over the pairs healthy in both whose
