@@ -1,15 +1,13 @@
 #include "tetrabot/optimise/evaluator.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace tetrabot::optimise {
 
 std::vector<Evaluation> SerialEvaluator::Evaluate(const Problem& p,
                                                   const std::vector<Genome>& genomes) {
-  std::vector<Evaluation> out;
-  out.reserve(genomes.size());
-  for (const Genome& g : genomes) out.push_back(p.Evaluate(g));
-  return out;
+  return p.EvaluateBatch(genomes);
 }
 
 ThreadEvaluator::ThreadEvaluator(int threads) : workers_(threads) {}
@@ -17,12 +15,27 @@ ThreadEvaluator::ThreadEvaluator(int threads) : workers_(threads) {}
 std::vector<Evaluation> ThreadEvaluator::Evaluate(const Problem& p,
                                                   const std::vector<Genome>& genomes) {
   std::vector<Evaluation> out(genomes.size());
-  // one genome per task: episodes take milliseconds, so scheduling is cheap
-  // and dynamic load balancing keeps every thread busy to the end of a
-  // batch; each task writes its own slot, so the results do not depend on
-  // which thread ran it
-  workers_.For(static_cast<int>(genomes.size()), [&](int i) {
-    out[static_cast<size_t>(i)] = p.Evaluate(genomes[static_cast<size_t>(i)]);
+  // one genome per task (or one batch of the problem's lanes: the native
+  // engine's SIMD batches): episodes take milliseconds, so scheduling is
+  // cheap and dynamic load balancing keeps every thread busy to the end of
+  // a batch; each task writes its own slots, and a lane's result is the
+  // genome's alone, so the results do not depend on which thread ran it
+  const int lanes = p.batch_size();
+  if (lanes <= 1) {
+    workers_.For(static_cast<int>(genomes.size()), [&](int i) {
+      out[static_cast<size_t>(i)] = p.Evaluate(genomes[static_cast<size_t>(i)]);
+    });
+    return out;
+  }
+  const size_t k = static_cast<size_t>(lanes);
+  const int tasks = static_cast<int>((genomes.size() + k - 1) / k);
+  workers_.For(tasks, [&](int t) {
+    const size_t first = static_cast<size_t>(t) * k;
+    const size_t last = std::min(genomes.size(), first + k);
+    const std::vector<Genome> batch(genomes.begin() + static_cast<std::ptrdiff_t>(first),
+                                    genomes.begin() + static_cast<std::ptrdiff_t>(last));
+    const std::vector<Evaluation> r = p.EvaluateBatch(batch);
+    std::copy(r.begin(), r.end(), out.begin() + static_cast<std::ptrdiff_t>(first));
   });
   return out;
 }

@@ -3,6 +3,12 @@
 #include <stdexcept>
 
 namespace tetrabot::optimise {
+namespace {
+Evaluation Score(const sim::EpisodeResult& r) {
+  if (!r.healthy()) return Evaluation{kUnhealthyFitness, false};
+  return Evaluation{r.distance_m, true};
+}
+}  // namespace
 
 Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
                  const sim::EpisodeSettings& settings)
@@ -17,11 +23,22 @@ Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
     sim::Start start;
   };
   auto settled = std::make_shared<const Settled>(std::move(model), settings);
-  fitness_ = [settled = std::move(settled), n = sines_per_motor](const Genome& g) {
-    const sim::EpisodeResult r = sim::RunEpisode(settled->start, control::Controller{n, g});
-    if (!r.healthy()) return Evaluation{kUnhealthyFitness, false};
-    return Evaluation{r.distance_m, true};
+  fitness_ = [settled, n = sines_per_motor](const Genome& g) {
+    return Score(sim::RunEpisode(settled->start, control::Controller{n, g}));
   };
+  batch_size_ = settled->start.lanes();
+  if (batch_size_ > 1) {
+    batch_ = [settled, n = sines_per_motor](const std::vector<Genome>& genomes) {
+      std::vector<control::Controller> controllers;
+      controllers.reserve(genomes.size());
+      for (const Genome& g : genomes) controllers.push_back(control::Controller{n, g});
+      const std::vector<sim::EpisodeResult> r = sim::RunEpisodes(settled->start, controllers);
+      std::vector<Evaluation> out;
+      out.reserve(r.size());
+      for (const sim::EpisodeResult& e : r) out.push_back(Score(e));
+      return out;
+    };
+  }
 }
 
 Problem::Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness,
@@ -40,6 +57,19 @@ Evaluation Problem::Evaluate(const Genome& genome) const {
     throw std::invalid_argument("Problem::Evaluate: genome of the wrong length");
   }
   return fitness_(genome);
+}
+
+std::vector<Evaluation> Problem::EvaluateBatch(const std::vector<Genome>& genomes) const {
+  for (const Genome& g : genomes) {
+    if (static_cast<int>(g.size()) != dimension()) {
+      throw std::invalid_argument("Problem::Evaluate: genome of the wrong length");
+    }
+  }
+  if (batch_) return batch_(genomes);
+  std::vector<Evaluation> out;
+  out.reserve(genomes.size());
+  for (const Genome& g : genomes) out.push_back(fitness_(g));
+  return out;
 }
 
 }  // namespace tetrabot::optimise

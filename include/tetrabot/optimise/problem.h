@@ -46,6 +46,13 @@ class Problem {
   // kUnhealthyFitness), not an exception. Throws std::invalid_argument for a
   // genome whose length is not dimension(), and what a given FitnessFn throws.
   Evaluation Evaluate(const Genome& genome) const;
+  // Evaluate of each genome, out[i] for genomes[i], bit for bit: an engine
+  // with SIMD lanes (native) runs batch_size() of them side by side.
+  // Throws what Evaluate throws, before simulating anything.
+  std::vector<Evaluation> EvaluateBatch(const std::vector<Genome>& genomes) const;
+  // genomes EvaluateBatch runs side by side (1 unless the engine has lanes):
+  // what an evaluator should hand one thread at a time
+  int batch_size() const { return batch_size_; }
 
   int sines_per_motor() const { return sines_; }
   // genes of a genome: L = 4 * motors * sines_per_motor (control/genome layout)
@@ -59,6 +66,9 @@ class Problem {
   int sines_;
   control::GenomeBounds bounds_;
   FitnessFn fitness_;
+  // the episodes of a batch, when the engine has lanes (else Evaluate each)
+  std::function<std::vector<Evaluation>(const std::vector<Genome>&)> batch_;
+  int batch_size_ = 1;
   sim::EngineKind engine_ = sim::EngineKind::kOde;
 };
 
