@@ -153,14 +153,15 @@ inline void Drive(const Params& P, const DriveSpec& spec, const StartState& star
   MaskOf<T> running = zero == zero;
   int stopped = 0;
   T frame_contact = zero, airborne = zero, sphere_ground = zero, sphere_frame = zero;
-  T max_hop = LowestClearance(P, s, Rotation(s.frame));
+  R3<T> rf = Rotation(s.frame);  // the frame's rotation, kept from step to step
+  T max_hop = LowestClearance(P, s, rf);
   const bool record = recorder != nullptr && spec.record_stride > 0;
   int k = 0;
   for (; k < spec.steps && stopped < K; ++k) {
     const double t = k * P.dt;
     SetPoints(n, ga, gb, gc, gd, t, s.setpoint);
     for (int m = 0; m < kVertices; ++m) StepServo(P, s.setpoint[m], s.angle[m], s.speed[m]);
-    const R3<T> rf = Rotation(s.frame), rs = Rotation(s.sphere);
+    const R3<T> rs = Rotation(s.sphere);
     Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;
     SpringOut<T> springs;
     Springs(P, s, rf, rs, wf, ws, record ? &springs : nullptr);
@@ -191,7 +192,8 @@ inline void Drive(const Params& P, const DriveSpec& spec, const StartState& star
     airborne = Select(And(running, last.frame_ground == zero), airborne + one, airborne);
     sphere_ground = Select(And(running, last.sphere_ground > zero), sphere_ground + one, sphere_ground);
     sphere_frame = Select(And(running, last.sphere_frame > zero), sphere_frame + one, sphere_frame);
-    const T hop = LowestClearance(P, s, Rotation(s.frame));
+    rf = Rotation(s.frame);
+    const T hop = LowestClearance(P, s, rf);
     max_hop = Select(And(running, hop > max_hop), hop, max_hop);
   }
   for (int lane = 0; lane < count; ++lane) {
@@ -211,7 +213,7 @@ inline void Drive(const Params& P, const DriveSpec& spec, const StartState& star
   if (record && K == 1 && GetMask(running, 0) && k % spec.record_stride == 0) {
     SetPoints(n, ga, gb, gc, gd, k * P.dt, s.setpoint);
     for (int m = 0; m < kVertices; ++m) StepServo(P, s.setpoint[m], s.angle[m], s.speed[m]);
-    const R3<T> rf = Rotation(s.frame), rs = Rotation(s.sphere);
+    const R3<T> rs = Rotation(s.sphere);
     Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;
     SpringOut<T> springs;
     Springs(P, s, rf, rs, wf, ws, &springs);

@@ -61,6 +61,26 @@ template <class T, class M>
 inline V3<T> SelectV(M m, const V3<T>& a, const V3<T>& b) {
   return {Select(m, a.x, b.x), Select(m, a.y, b.y), Select(m, a.z, b.z)};
 }
+// A select on a mask that is true in every lane of a double: the scalar
+// path lists only the contacts that are active (it skips the others), so
+// there the select is the new value, bit for bit, without its cost.
+template <class T, class M>
+inline T Masked(M m, T a, T b) {
+  if constexpr (std::is_same_v<T, double>) {
+    return a;
+  } else {
+    return Select(m, a, b);
+  }
+}
+template <class T, class M>
+inline V3<T> MaskedV(M m, const V3<T>& a, const V3<T>& b) {
+  if constexpr (std::is_same_v<T, double>) {
+    return a;
+  } else {
+    return SelectV(m, a, b);
+  }
+}
+
 template <class T>
 inline V3<T> SplatV(const std::array<double, 3>& c) {
   return {Splat(c[0], T{}), Splat(c[1], T{}), Splat(c[2], T{})};
@@ -287,11 +307,11 @@ inline void AddContact(const Params& P, const State<T>& s, int slot, int a, int 
   T fn = Splat(P.kp, T{}) * depth + Splat(P.kd, T{}) * approach;
   fn = Select(And(active, fn > zero), fn, zero);
   const V3<T> f = n * fn;
-  wa.f = SelectV(active, wa.f + f, wa.f);
-  wa.t = SelectV(active, wa.t + Cross(ra, f), wa.t);
+  wa.f = MaskedV(active, wa.f + f, wa.f);
+  wa.t = MaskedV(active, wa.t + Cross(ra, f), wa.t);
   if (wb != nullptr) {
-    wb->f = SelectV(active, wb->f - f, wb->f);
-    wb->t = SelectV(active, wb->t - Cross(rb, f), wb->t);
+    wb->f = MaskedV(active, wb->f - f, wb->f);
+    wb->t = MaskedV(active, wb->t - Cross(rb, f), wb->t);
   }
   if (!friction) return;
   Contact<T>& c = list.c[list.n++];
@@ -301,23 +321,34 @@ inline void AddContact(const Params& P, const State<T>& s, int slot, int a, int 
   c.b = b;
   c.ra = ra;
   c.rb = rb;
-  // a tangent basis of the normal (the ground's: x and y)
   const T one = Splat(1.0, T{});
-  const auto steep = Or(n.z > Splat(0.7071, T{}), n.z < Splat(-0.7071, T{}));
-  const T lyz = Sqrt(n.y * n.y + n.z * n.z), lxy = Sqrt(n.x * n.x + n.y * n.y);
-  const T inv_yz = one / Select(steep, lyz, one), inv_xy = one / Select(steep, one, lxy);
-  c.t1 = SelectV(steep, V3<T>{zero, n.z * inv_yz, -n.y * inv_yz},
-                 V3<T>{-n.y * inv_xy, n.x * inv_xy, zero});
-  c.t2 = Cross(n, c.t1);
-  // effective mass in the tangent plane: sum over bodies of 1/m + (r x t_i).(r x t_j) / I
   auto inverse_mass = [&](int i) { return i == kFrameBody ? P.frame_inv_mass : P.sphere_inv_mass; };
   auto inverse_inertia = [&](int i) {
     return i == kFrameBody ? P.frame_inv_inertia : P.sphere_inv_inertia;
   };
-  const V3<T> a1 = Cross(ra, c.t1), a2 = Cross(ra, c.t2);
   const T ia = Splat(inverse_inertia(a), T{}), ma = Splat(inverse_mass(a), T{});
-  T k11 = ma + ia * Dot(a1, a1), k12 = ia * Dot(a1, a2), k22 = ma + ia * Dot(a2, a2);
-  if (b != kGroundBody) {
+  T k11, k12, k22;
+  if (b == kGroundBody) {
+    // the ground's normal is +z and its tangents x and y: r x x = (0, rz,
+    // -ry), r x y = (-rz, 0, rx), and the solver's ground rows use them so
+    c.t1 = {one, zero, zero};
+    c.t2 = {zero, one, zero};
+    k11 = ma + ia * (ra.z * ra.z + ra.y * ra.y);
+    k12 = ia * -(ra.y * ra.x);
+    k22 = ma + ia * (ra.z * ra.z + ra.x * ra.x);
+  } else {
+    // a tangent basis of the normal
+    const auto steep = Or(n.z > Splat(0.7071, T{}), n.z < Splat(-0.7071, T{}));
+    const T lyz = Sqrt(n.y * n.y + n.z * n.z), lxy = Sqrt(n.x * n.x + n.y * n.y);
+    const T inv_yz = one / Select(steep, lyz, one), inv_xy = one / Select(steep, one, lxy);
+    c.t1 = SelectV(steep, V3<T>{zero, n.z * inv_yz, -n.y * inv_yz},
+                   V3<T>{-n.y * inv_xy, n.x * inv_xy, zero});
+    c.t2 = Cross(n, c.t1);
+    // effective mass in the tangent plane: sum over bodies of 1/m + (r x t_i).(r x t_j) / I
+    const V3<T> a1 = Cross(ra, c.t1), a2 = Cross(ra, c.t2);
+    k11 = ma + ia * Dot(a1, a1);
+    k12 = ia * Dot(a1, a2);
+    k22 = ma + ia * Dot(a2, a2);
     const V3<T> b1 = Cross(rb, c.t1), b2 = Cross(rb, c.t2);
     const T ib = Splat(inverse_inertia(b), T{}), mb = Splat(inverse_mass(b), T{});
     k11 = k11 + (mb + ib * Dot(b1, b1));
@@ -325,7 +356,7 @@ inline void AddContact(const Params& P, const State<T>& s, int slot, int a, int 
     k22 = k22 + (mb + ib * Dot(b2, b2));
   }
   T det = k11 * k22 - k12 * k12;
-  det = Select(active, det, one);
+  det = Masked(active, det, one);
   const T inv_det = one / det;
   c.i11 = k22 * inv_det;
   c.i12 = -(k12 * inv_det);
@@ -408,6 +439,7 @@ inline void Collide(const Params& P, const State<T>& s, const R3<T>& rf, Wrench<
     if (!Any(near)) return;
     const T dist = Sqrt(dist2);
     const auto active = And(near, dist > zero);
+    if (!Any(active)) return;
     const T safe = Select(active, dist, one);
     const V3<T> n = d * (one / safe);
     const T depth = touch - dist;
@@ -436,8 +468,8 @@ inline void Push(const Params& P, State<T>& s, int i, M active, const V3<T>& imp
   Body<T>& b = BodyOf(s, i);
   const double m = i == kFrameBody ? P.frame_inv_mass : P.sphere_inv_mass;
   const double inertia = i == kFrameBody ? P.frame_inv_inertia : P.sphere_inv_inertia;
-  b.v = SelectV(active, b.v + impulse * Splat(sign * m, T{}), b.v);
-  b.w = SelectV(active, b.w + Cross(r, impulse) * Splat(sign * inertia, T{}), b.w);
+  b.v = MaskedV(active, b.v + impulse * Splat(sign * m, T{}), b.v);
+  b.w = MaskedV(active, b.w + Cross(r, impulse) * Splat(sign * inertia, T{}), b.w);
 }
 
 // Friction by projected Gauss-Seidel on the velocities after the forces.
@@ -448,8 +480,8 @@ inline void SolveFriction(const Params& P, State<T>& s, Contacts<T>& list) {
   // warm start: last step's impulses of the contacts that persist, applied
   for (int k = 0; k < list.n; ++k) {
     const Contact<T>& c = list.c[k];
-    T l1 = Select(c.active, s.lambda[c.slot][0], zero);
-    T l2 = Select(c.active, s.lambda[c.slot][1], zero);
+    T l1 = Masked(c.active, s.lambda[c.slot][0], zero);
+    T l2 = Masked(c.active, s.lambda[c.slot][1], zero);
     // never beyond this step's disk
     const T mag2 = l1 * l1 + l2 * l2;
     const auto over = mag2 > c.bound * c.bound;
@@ -465,8 +497,17 @@ inline void SolveFriction(const Params& P, State<T>& s, Contacts<T>& list) {
   for (int pass = 0; pass < kFrictionPasses; ++pass) {
     for (int k = 0; k < list.n; ++k) {
       const Contact<T>& c = list.c[k];
-      const V3<T> u = PointVelocity(s, c.a, c.ra) - PointVelocity(s, c.b, c.rb);
-      const T u1 = Dot(u, c.t1), u2 = Dot(u, c.t2);
+      T u1, u2;
+      if (c.b == kGroundBody) {
+        // the sliding velocity's x and y at the point, against the still ground
+        const Body<T>& b = c.a == kFrameBody ? s.frame : s.sphere;
+        u1 = b.v.x + (b.w.y * c.ra.z - b.w.z * c.ra.y);
+        u2 = b.v.y + (b.w.z * c.ra.x - b.w.x * c.ra.z);
+      } else {
+        const V3<T> u = PointVelocity(s, c.a, c.ra) - PointVelocity(s, c.b, c.rb);
+        u1 = Dot(u, c.t1);
+        u2 = Dot(u, c.t2);
+      }
       T n1 = lambda[k][0] - (c.i11 * u1 + c.i12 * u2);
       T n2 = lambda[k][1] - (c.i12 * u1 + c.i22 * u2);
       const T mag2 = n1 * n1 + n2 * n2;
@@ -474,11 +515,25 @@ inline void SolveFriction(const Params& P, State<T>& s, Contacts<T>& list) {
       const T scale = c.bound / Sqrt(Select(over, mag2, Splat(1.0, T{})));
       n1 = Select(over, n1 * scale, n1);
       n2 = Select(over, n2 * scale, n2);
-      const V3<T> imp = c.t1 * (n1 - lambda[k][0]) + c.t2 * (n2 - lambda[k][1]);
-      lambda[k][0] = Select(c.active, n1, zero);
-      lambda[k][1] = Select(c.active, n2, zero);
-      Push(P, s, c.a, c.active, imp, c.ra, 1.0);
-      Push(P, s, c.b, c.active, imp, c.rb, -1.0);
+      const T d1 = n1 - lambda[k][0], d2 = n2 - lambda[k][1];
+      lambda[k][0] = Masked(c.active, n1, zero);
+      lambda[k][1] = Masked(c.active, n2, zero);
+      if (c.b == kGroundBody) {
+        // the impulse (d1, d2, 0) at the point: r x P = (-rz d2, rz d1, rx d2 - ry d1)
+        if (c.a == kFrameBody && P.frame_fixed) continue;
+        Body<T>& b = c.a == kFrameBody ? s.frame : s.sphere;
+        const T m = Splat(c.a == kFrameBody ? P.frame_inv_mass : P.sphere_inv_mass, T{});
+        const T i = Splat(c.a == kFrameBody ? P.frame_inv_inertia : P.sphere_inv_inertia, T{});
+        b.v.x = Masked(c.active, b.v.x + d1 * m, b.v.x);
+        b.v.y = Masked(c.active, b.v.y + d2 * m, b.v.y);
+        b.w.x = Masked(c.active, b.w.x + -(c.ra.z * d2) * i, b.w.x);
+        b.w.y = Masked(c.active, b.w.y + (c.ra.z * d1) * i, b.w.y);
+        b.w.z = Masked(c.active, b.w.z + (c.ra.x * d2 - c.ra.y * d1) * i, b.w.z);
+      } else {
+        const V3<T> imp = c.t1 * d1 + c.t2 * d2;
+        Push(P, s, c.a, c.active, imp, c.ra, 1.0);
+        Push(P, s, c.b, c.active, imp, c.rb, -1.0);
+      }
     }
   }
   for (auto& l : s.lambda) l[0] = l[1] = zero;
