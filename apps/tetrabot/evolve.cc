@@ -180,6 +180,12 @@ int Run(const EvolveOptions& o) {
     std::printf("            population of %d: mean %.2f cm in %s, %.2f cm in %s (%d healthy)\n",
                 v.population.count, v.population.run_mean * 100, sim::ToString(v.run_engine),
                 v.population.mean * 100, sim::ToString(v.engine), v.population.healthy);
+    if (v.fittest.count > 0) {
+      std::printf("            fittest %d distinct: mean %.2f cm in %s, %.2f cm in %s (%.0f %%)\n",
+                  v.fittest.count, v.fittest.run_mean * 100, sim::ToString(v.run_engine),
+                  v.fittest.mean * 100, sim::ToString(v.engine),
+                  v.fittest.ratio ? *v.fittest.ratio * 100 : 0.0);
+    }
   }
   std::printf("wall time   %s\n", Clock(r.elapsed_s).c_str());
   if (r.reason == optimise::StopReason::kInterrupted) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <unordered_set>
 
 #include "run_files.h"
 #include "state_json.h"
@@ -279,6 +280,33 @@ class Run {
     }
     const double rho = Spearman(run_fitness, verify_fitness);
     if (std::isfinite(rho)) p.spearman = rho;
+
+    // the fittest distinct genomes, by the run's fitness (ties: the earlier
+    // member, so the choice is the population's order's)
+    std::vector<size_t> order(population.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return population[a].eval.fitness > population[b].eval.fitness;
+    });
+    std::unordered_set<std::string> seen;
+    VerifiedFittest& f = v.fittest;
+    double run_sum = 0, verify_sum = 0;
+    for (const size_t i : order) {
+      if (f.count == kVerifyFittest) break;
+      if (!population[i].eval.healthy) continue;
+      if (!seen.insert(GenomeKey(population[i].genome)).second) continue;
+      ++f.count;
+      run_sum += population[i].eval.fitness;
+      if (e[i + 1].healthy) {
+        ++f.healthy;
+        verify_sum += e[i + 1].fitness;
+      }
+    }
+    if (f.count > 0) {
+      f.run_mean = run_sum / f.count;
+      f.mean = verify_sum / f.count;
+      if (f.run_mean > 0) f.ratio = f.mean / f.run_mean;
+    }
     return v;
   }
 

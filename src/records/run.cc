@@ -47,6 +47,21 @@ const io::Table<optimise::VerifiedPopulation>& VerifiedPopulationFields() {
   return t;
 }
 
+const io::Table<optimise::VerifiedFittest>& VerifiedFittestFields() {
+  using R = optimise::VerifiedFittest;
+  static const io::Table<R> t{
+      io::Member("count", "1", "distinct genomes, the fittest of the final population", &R::count),
+      io::Member("healthy", "1", "of them healthy in the verify engine", &R::healthy),
+      io::Scaled("run_mean_fitness_cm", "cm", "their mean fitness in the run's engine",
+                 &R::run_mean, 100.0),
+      io::Scaled("mean_fitness_cm", "cm", "their mean in the verify engine (unhealthy: 0)",
+                 &R::mean, 100.0),
+      io::OptionalMember("ratio", "1", "mean in the verify engine / in the run's (absent: "
+                         "the run's mean is not above 0)", &R::ratio),
+  };
+  return t;
+}
+
 }  // namespace
 
 // result.json's verify block: the summary (the members are verify.json's)
@@ -60,6 +75,9 @@ const io::Table<optimise::Verification>& VerificationFields() {
       io::Nested<R, optimise::VerifiedPopulation>("population",
                                                   "the final population in both engines",
                                                   &R::population, VerifiedPopulationFields),
+      io::Nested<R, optimise::VerifiedFittest>(
+          "fittest", "the fittest distinct genomes (at most 10) in both engines", &R::fittest,
+          VerifiedFittestFields),
   };
   return t;
 }

@@ -100,18 +100,21 @@ void Optimisers(Document& d, const records::OptimisersResult& j) {
                         std::to_string(p.healthy) + " of " + std::to_string(p.count),
                         Fmt(p.run_mean * 100, 2), Fmt(p.mean * 100, 2),
                         p.median_ratio ? Fmt(*p.median_ratio, 3) : "",
-                        p.spearman ? Fmt(*p.spearman, 3) : ""});
+                        p.spearman ? Fmt(*p.spearman, 3) : "",
+                        v.fittest.ratio ? Fmt(*v.fittest.ratio, 3) : ""});
   }
   if (!verified.empty()) {
     d.Heading(3, "Verified in " + verify_engine);
     d.Table({"run", "best in " + run_engine + " (cm)", "best in " + verify_engine + " (cm)",
              "healthy in " + verify_engine, "population mean in " + run_engine + " (cm)",
              "population mean in " + verify_engine + " (cm)",
-             "median ratio " + verify_engine + "/" + run_engine, "Spearman"},
+             "median ratio " + verify_engine + "/" + run_engine, "Spearman",
+             "fittest 10: mean ratio"},
             verified);
     d.Paragraph("Each run's final best and final population re-evaluated in " + verify_engine +
                 " (experiment --verify-engine); means over the healthy members, the median "
-                "ratio and the rank correlation over those healthy in both engines (empty: "
+                "ratio and the rank correlation over those healthy in both engines, and the "
+                "ratio of the mean distances of the ten fittest distinct genomes (empty: "
                 "undefined). The runs' own fitness is " +
                 run_engine + "'s.");
   }

@@ -48,7 +48,11 @@ void VerifySection(Document& d, const optimise::Verification& v, double duration
        {"population: healthy", std::to_string(p.run_healthy) + " of " + std::to_string(p.count),
         std::to_string(p.healthy) + " of " + std::to_string(p.count)},
        {"population: mean", Fmt(p.run_mean * 100, 2) + " cm", Fmt(p.mean * 100, 2) + " cm"},
-       {"population: median", Fmt(p.run_median * 100, 2) + " cm", Fmt(p.median * 100, 2) + " cm"}});
+       {"population: median", Fmt(p.run_median * 100, 2) + " cm", Fmt(p.median * 100, 2) + " cm"},
+       {"fittest " + std::to_string(v.fittest.count) + " distinct: mean",
+        Fmt(v.fittest.run_mean * 100, 2) + " cm",
+        Fmt(v.fittest.mean * 100, 2) + " cm" +
+            (v.fittest.ratio ? " (" + Fmt(*v.fittest.ratio * 100, 0) + " %)" : std::string())}});
   d.Paragraph("Over the " + std::to_string(p.healthy_in_both) +
               " members healthy in both engines: median fitness ratio " + other + "/" + run + " " +
               (p.median_ratio ? Fmt(*p.median_ratio, 3) : std::string("undefined")) +

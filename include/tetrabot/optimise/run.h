@@ -66,6 +66,19 @@ struct VerifiedPopulation {
   std::optional<double> spearman;
 };
 
+// The fittest distinct genomes of the final population (by the run's
+// fitness, healthy in the run's engine; a converged population repeats its
+// best, which counts once), at most kVerifyFittest, in both engines: do the
+// gaits evolution found keep their distance in another engine?
+inline constexpr int kVerifyFittest = 10;
+struct VerifiedFittest {
+  int count = 0;                  // distinct genomes taken
+  int healthy = 0;                // of them healthy in the verify engine
+  double run_mean = 0;            // m, their mean fitness in the run's engine
+  double mean = 0;                // m, their mean in the verify engine (unhealthy count 0 m)
+  std::optional<double> ratio;    // mean / run_mean (absent: run_mean is not above 0)
+};
+
 // The final best and population re-evaluated in another engine (the verify
 // engine) after the run: how much of what evolution found belongs to the
 // run's engine. The run's own fitness is never changed by it.
@@ -74,6 +87,7 @@ struct Verification {
   sim::EngineKind engine = sim::EngineKind::kOde;      // the verify engine
   FitnessPair best;                                    // the run's best
   VerifiedPopulation population;
+  VerifiedFittest fittest;
   // the final population, in population.json's order (verify.json; empty
   // where read from result.json, which holds the summary only)
   std::vector<FitnessPair> members;
