@@ -1,7 +1,11 @@
 // Evaluations per second of the batch evaluator with 1 thread and with every
-// core, on one batch of 32 random genomes of the paper's setting (n = 2,
+// core, on one batch of random genomes of the paper's setting (n = 2,
 // 7.5 s episodes with their 1 s settle), as `tetrabot evolve` evaluates them.
 // Parallel efficiency = rate(T threads) / (T * rate(1 thread)).
+// BM_EvaluateBatch/threads:T/engine:E/genomes:N: E is the engine (0 ODE,
+// 2 native: `--engine native`, whose Problem hands each thread batches of its
+// lanes), N the batch: 32 (this benchmark's first batch, ODE) or 100 (a
+// generation, both engines).
 // BM_EvaluateBatchSettleEach is the same batch with every episode settling
 // the robot itself, as before the settled start was shared (sim::Start): the
 // ratio of the two is what settling once gains.
@@ -27,9 +31,9 @@ std::vector<optimise::Genome> Batch(const optimise::Problem& p, int n) {
   return batch;
 }
 
-void Evaluate(benchmark::State& state, const optimise::Problem& problem) {
+void Evaluate(benchmark::State& state, const optimise::Problem& problem, int genomes = 32) {
   const int threads = static_cast<int>(state.range(0));
-  const auto batch = Batch(problem, 32);
+  const auto batch = Batch(problem, genomes);
   optimise::ThreadEvaluator ev(threads);
   for (auto _ : state) {
     auto out = ev.Evaluate(problem, batch);
@@ -37,14 +41,18 @@ void Evaluate(benchmark::State& state, const optimise::Problem& problem) {
   }
   state.counters["threads"] = threads;
   state.counters["evaluations_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * 32, benchmark::Counter::kIsRate);
+      static_cast<double>(state.iterations()) * genomes, benchmark::Counter::kIsRate);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * genomes);
 }
 
 const sim::EpisodeSettings kSettings = optimise::EpisodeSettingsOf(optimise::EvolveConfig{});
 
 void BM_EvaluateBatch(benchmark::State& state) {
   auto model = std::make_shared<const model::Model>(model::Compile(model::RobotSpec{}));
-  Evaluate(state, optimise::Problem(model, 2, kSettings));
+  sim::EpisodeSettings settings = kSettings;
+  settings.engine = static_cast<sim::EngineKind>(state.range(1));
+  state.SetLabel(sim::ToString(settings.engine));
+  Evaluate(state, optimise::Problem(model, 2, settings), static_cast<int>(state.range(2)));
 }
 
 void BM_EvaluateBatchSettleEach(benchmark::State& state) {
@@ -58,8 +66,13 @@ void BM_EvaluateBatchSettleEach(benchmark::State& state) {
 }
 
 BENCHMARK(BM_EvaluateBatch)
-    ->Arg(1)
-    ->Arg(tbb::info::default_concurrency())
+    ->ArgNames({"threads", "engine", "genomes"})
+    ->ArgsProduct({{1, tbb::info::default_concurrency()},
+                   {static_cast<int>(sim::EngineKind::kOde)},
+                   {32, 100}})
+    ->ArgsProduct({{1, tbb::info::default_concurrency()},
+                   {static_cast<int>(sim::EngineKind::kNative)},
+                   {100}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_EvaluateBatchSettleEach)
