@@ -19,7 +19,13 @@
 //
 // items_processed = episodes, so Google Benchmark prints episodes/s;
 // steps_per_s and s_per_step count the steps the episodes took (an episode
-// that blew up counts the steps it ran).
+// that blew up counts the steps it ran). All are rates of CPU time (the
+// benchmarks are single-threaded: per core), which a shared machine disturbs
+// less than wall time.
+//
+//   tetrabot_bench --benchmark_filter='BM_EngineEpisodes|BM_NativeBatch|BM_NativeDuration'
+//       --benchmark_repetitions=5 --benchmark_min_time=0.5
+//       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cmath>
