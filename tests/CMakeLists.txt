@@ -11,6 +11,7 @@ add_executable(tetrabot_tests
   sim/determinism_test.cc
   sim/start_test.cc
   sim/mujoco_test.cc
+  sim/native_test.cc
   formats/replay_test.cc
   optimise/operators_test.cc
   optimise/algorithm_test.cc
@@ -31,6 +32,11 @@ add_executable(tetrabot_tests
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
 target_compile_definitions(tetrabot_tests PRIVATE TETRABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)
+
+# the long tests (tens of seconds each: ctest -L long runs them alone, -LE long skips them)
+add_executable(tetrabot_long_tests sim/native_long_test.cc)
+target_link_libraries(tetrabot_long_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
+gtest_discover_tests(tetrabot_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 600)
 
 # end-to-end tests of the CLI binary (exit codes, messages, files)
 add_executable(tetrabot_cli_tests apps/cli_test.cc apps/view_cli_test.cc apps/experiment_cli_test.cc
