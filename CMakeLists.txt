@@ -114,7 +114,8 @@ add_library(tetrabot
 # ---- the native engine: its kernel is compiled without floating-point
 # contraction (no fused multiply-add), so that a SIMD lane gives exactly a
 # scalar episode's bits; the batch loop is built once portable and, on
-# x86-64, once for AVX2, chosen at run time (src/sim/native/dispatch.cc)
+# x86-64, once each for AVX2 and AVX-512, chosen at run time
+# (src/sim/native/dispatch.cc)
 option(TETRABOT_NATIVE_ARCH "Build the native engine for this host's instruction set (-march=native)" OFF)
 set(_native_flags -ffp-contract=off -Wno-psabi)
 if(TETRABOT_NATIVE_ARCH)
@@ -127,11 +128,14 @@ target_compile_definitions(tetrabot_native_portable PRIVATE TETRABOT_NATIVE_ISA=
 target_compile_options(tetrabot_native_portable PRIVATE ${_native_flags})
 set(_native_objects tetrabot_native_portable)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  add_library(tetrabot_native_avx2 OBJECT src/sim/native/batch.cc)
-  target_compile_definitions(tetrabot_native_avx2 PRIVATE TETRABOT_NATIVE_ISA=avx2)
+  foreach(_isa avx2 avx512)
+    add_library(tetrabot_native_${_isa} OBJECT src/sim/native/batch.cc)
+    target_compile_definitions(tetrabot_native_${_isa} PRIVATE TETRABOT_NATIVE_ISA=${_isa})
+    list(APPEND _native_objects tetrabot_native_${_isa})
+  endforeach()
   target_compile_options(tetrabot_native_avx2 PRIVATE ${_native_flags} -mavx2)
-  list(APPEND _native_objects tetrabot_native_avx2)
-  target_compile_definitions(tetrabot PRIVATE TETRABOT_NATIVE_AVX2)
+  target_compile_options(tetrabot_native_avx512 PRIVATE ${_native_flags} -mavx512f)
+  target_compile_definitions(tetrabot PRIVATE TETRABOT_NATIVE_X86)
 endif()
 foreach(_o IN LISTS _native_objects)
   set_target_properties(${_o} PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -134,7 +134,7 @@ void ExpectBatchesMatchScalar(const Start& start, const std::vector<control::Con
 TEST(NativeLanes, EveryLaneCountAndInstructionSetIsTheScalarEpisodeBitForBit) {
   const model::Model m = model::Compile(model::RobotSpec{});
   const Start start(m, Native(paper::kEpisodeDurationS));
-  EXPECT_EQ(start.lanes(), 4);
+  EXPECT_EQ(start.lanes(), native::DefaultLanes(native::BestInstructionSet()));
   const std::vector<control::Controller> cs = RandomControllers(m, 2, 23, 7);
   std::vector<EpisodeResult> scalar;
   for (const auto& c : cs) scalar.push_back(RunEpisode(start, c));
@@ -184,7 +184,7 @@ TEST(NativeLanes, LanesThatFailAtDifferentStepsMatchTheScalarEpisodeAndTheOthers
 TEST(NativeLanes, EvaluateBatchAndThreadsGiveTheOneAtATimeEvaluations) {
   const auto m = std::make_shared<const model::Model>(model::Compile(model::RobotSpec{}));
   const optimise::Problem p(m, 2, Native(2.0));
-  EXPECT_EQ(p.batch_size(), 4);
+  EXPECT_EQ(p.batch_size(), native::DefaultLanes(native::BestInstructionSet()));
   std::vector<optimise::Genome> genomes;
   for (const auto& c : RandomControllers(*m, 2, 19, 21)) genomes.push_back(c.genome);
   std::vector<optimise::Evaluation> one;
@@ -566,6 +566,33 @@ TEST(NativeFriction, StaysPutBelowTheFrictionAngle) {
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(f.linear_velocity.norm(), 1e-8);
   EXPECT_NEAR(settled.x(), height * pitch, 0.1 * std::abs(height * pitch));
+}
+
+TEST(NativeFriction, SlidesAboveTheFrictionAngleAtCoulombsAcceleration) {
+  // at 35 deg (above the friction angle, below tipping) every contact
+  // slides with friction mu N: the frame accelerates downhill at
+  // g (sin theta - mu cos theta), whatever the load's share between the
+  // vertices; measured from its velocity between 0.5 s and 2 s
+  model::RobotSpec spec;
+  spec.contact.mu = spec.contact.mu2 = 0.5;
+  const model::Model m = model::Compile(spec);
+  const double theta = 35.0 * std::numbers::pi / 180;
+  Slope slope = OnSlope(m, theta);
+  for (int i = 0; i < 500; ++i) slope.world->Step();
+  const BodyState a = slope.world->GetState(Body::kFrame);
+  int fewest = 3;
+  for (int i = 0; i < 1500; ++i) fewest = std::min(fewest, slope.world->Step().frame_ground);
+  const BodyState b = slope.world->GetState(Body::kFrame);
+  const double accel = (b.linear_velocity.x() - a.linear_velocity.x()) / 1.5;
+  const double expected = slope.g * (std::sin(theta) - 0.5 * std::cos(theta));
+  std::printf("slope 35 deg, mu 0.5: the frame slides at %.6f m/s^2, Coulomb %.6f m/s^2 (%.3g %%)\n",
+              accel, expected, 100 * (accel / expected - 1));
+  EXPECT_EQ(fewest, 3);  // on all three vertices throughout: it slides, never tips
+  EXPECT_NEAR(accel, expected, 0.01 * expected);
+  EXPECT_LT(std::abs(b.linear_velocity.y()), 1e-6 * b.linear_velocity.x());  // straight downhill
+  EXPECT_LT(b.angular_velocity.norm(), 1e-6);
+  // and below the friction angle (the test above) it did not: the bound can fail
+  EXPECT_GT(b.position.x() - a.position.x(), 1.0);
 }
 
 }  // namespace

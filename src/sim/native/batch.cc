@@ -1,5 +1,5 @@
 // The batch loop for one instruction set: CMake compiles this file once per
-// set (TETRABOT_NATIVE_ISA names it: portable, avx2), each into its own
+// set (TETRABOT_NATIVE_ISA names it: portable, avx2, avx512), each into its own
 // namespace, so that no code built for one is ever linked in place of
 // another's. It includes nothing with inline functions shared with other
 // files beyond the kernel's own headers.

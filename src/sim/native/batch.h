@@ -23,5 +23,9 @@ namespace avx2 {
 void DriveLanes(int lanes, const Params& p, const DriveSpec& spec, const StartState& start,
                 const LaneGenome* genomes, int count, LaneOutcome* out);
 }
+namespace avx512 {
+void DriveLanes(int lanes, const Params& p, const DriveSpec& spec, const StartState& start,
+                const LaneGenome* genomes, int count, LaneOutcome* out);
+}
 
 }  // namespace tetrabot::sim::native

@@ -14,7 +14,21 @@
 namespace tetrabot::sim::native::TETRABOT_NATIVE_ISA {
 namespace {
 
-inline constexpr int kMaxDriveSines = 64;
+
+// A lane's genes, motor by motor and term by term (A, B, C, D each), for
+// the sines the batch has: on the heap, sized to them (kept off the stack,
+// whose first kilobytes the step's working set needs in the L1 cache).
+template <class T>
+struct Genes {
+  explicit Genes(int sines) : n(sines), data(new T[4 * kVertices * sines]) {}
+  ~Genes() { delete[] data; }
+  Genes(const Genes&) = delete;
+  Genes& operator=(const Genes&) = delete;
+  T& at(int param, int motor, int term) { return data[(param * kVertices + motor) * n + term]; }
+  const T* row(int param, int motor) const { return data + (param * kVertices + motor) * n; }
+  int n;
+  T* data;
+};
 
 template <class T>
 inline void Load(Body<T>& b, const BodyArray& a) {
@@ -86,16 +100,15 @@ inline MaskOf<T> Suspect(const Health& h, const State<T>& s, const Stats<T>& sta
 
 // the set point of every motor at time t, equation (5)
 template <class T>
-inline void SetPoints(int sines, const T (*a)[kMaxDriveSines], const T (*b)[kMaxDriveSines],
-                      const T (*c)[kMaxDriveSines], const T (*d)[kMaxDriveSines], double t,
-                      T* out) {
+inline void SetPoints(const Genes<T>& g, double t, T* out) {
   const T tt = Splat(t, T{});
   for (int m = 0; m < kVertices; ++m) {
+    const T *a = g.row(0, m), *b = g.row(1, m), *c = g.row(2, m), *d = g.row(3, m);
     T x = Splat(0.0, T{});
-    for (int j = 0; j < sines; ++j) {
+    for (int j = 0; j < g.n; ++j) {
       T sn, cs;
-      SinCos(c[m][j] * tt + d[m][j], sn, cs);
-      x = x + (a[m][j] + b[m][j] * sn);
+      SinCos(c[j] * tt + d[j], sn, cs);
+      x = x + (a[j] + b[j] * sn);
     }
     out[m] = x;
   }
@@ -131,17 +144,13 @@ inline void Drive(const Params& P, const DriveSpec& spec, const StartState& star
                   LaneOutcome* out, Recorder recorder, void* context) {
   constexpr int K = LanesOf<T>();
   const int n = spec.sines_per_motor;
-  T ga[kVertices][kMaxDriveSines], gb[kVertices][kMaxDriveSines], gc[kVertices][kMaxDriveSines],
-      gd[kVertices][kMaxDriveSines];
+  Genes<T> genes(n);
   for (int m = 0; m < kVertices; ++m) {
     for (int j = 0; j < n; ++j) {
       for (int lane = 0; lane < K; ++lane) {
         const LaneGenome& g = genomes[lane < count ? lane : 0];
         const double* base = g.genes + (g.permutation[m] * n + j) * 4;
-        Set(ga[m][j], lane, base[0]);
-        Set(gb[m][j], lane, base[1]);
-        Set(gc[m][j], lane, base[2]);
-        Set(gd[m][j], lane, base[3]);
+        for (int param = 0; param < 4; ++param) Set(genes.at(param, m, j), lane, base[param]);
       }
     }
   }
@@ -159,7 +168,7 @@ inline void Drive(const Params& P, const DriveSpec& spec, const StartState& star
   int k = 0;
   for (; k < spec.steps && stopped < K; ++k) {
     const double t = k * P.dt;
-    SetPoints(n, ga, gb, gc, gd, t, s.setpoint);
+    SetPoints(genes, t, s.setpoint);
     for (int m = 0; m < kVertices; ++m) StepServo(P, s.setpoint[m], s.angle[m], s.speed[m]);
     const R3<T> rs = Rotation(s.sphere);
     Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;
@@ -211,7 +220,7 @@ inline void Drive(const Params& P, const DriveSpec& spec, const StartState& star
   }
   // the final instant's motors and springs (never stepped), when it falls on the stride
   if (record && K == 1 && GetMask(running, 0) && k % spec.record_stride == 0) {
-    SetPoints(n, ga, gb, gc, gd, k * P.dt, s.setpoint);
+    SetPoints(genes, k * P.dt, s.setpoint);
     for (int m = 0; m < kVertices; ++m) StepServo(P, s.setpoint[m], s.angle[m], s.speed[m]);
     const R3<T> rs = Rotation(s.sphere);
     Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;

@@ -12,10 +12,13 @@
 //  2. velocities: v += dt F/m, w += dt tau/I (isotropic inertia: no
 //     gyroscopic term);
 //  3. friction: impulses at the contacts by projected Gauss-Seidel
-//     (kFrictionPasses passes, warm-started from the last step's), each the
-//     one that stops the contact point's sliding, cut to the Coulomb disk
-//     |P_t| <= mu P_n: a contact sticks exactly while the force it needs is
-//     inside mu N, and slides with friction mu N otherwise;
+//     (kFrictionPasses passes, warm-started from the last step's), row by
+//     row: along each tangent direction the impulse that stops the contact
+//     point, cut to Coulomb's |P_i| <= mu_i P_n: the friction pyramid of the
+//     spec's mu and mu2 (the paper's Table I, ODE's dContactApprox1; for the
+//     ground, mu along x and mu2 along y). Along a direction the contact
+//     sticks exactly while the force it needs is inside mu_i N, and slides
+//     against its slip with mu_i N otherwise;
 //  4. positions: x += dt v, q += dt/2 (0, w) q, normalised.
 // Semi-implicit Euler is symplectic: a spring system's energy oscillates
 // within O(dt) of its true value instead of drifting (a test bounds it over
@@ -266,8 +269,9 @@ struct Contact {
   int a, b;     // bodies: a is pushed along +normal; b may be the ground
   V3<T> ra, rb; // m, contact point from each body's centre
   V3<T> t1, t2; // tangent directions
-  T i11, i12, i22;  // inverse of the 2x2 effective mass in the tangent plane
-  T bound;          // N s, mu times the normal impulse
+  T k12;               // the 2x2 effective inverse mass's coupling (velocity per impulse)
+  T inv_k11, inv_k22;  // the inverses of its diagonal: impulse per velocity of each row
+  T bound1, bound2;    // N s, mu and mu2 times the normal impulse
 };
 
 template <class T>
@@ -355,13 +359,11 @@ inline void AddContact(const Params& P, const State<T>& s, int slot, int a, int 
     k12 = k12 + ib * Dot(b1, b2);
     k22 = k22 + (mb + ib * Dot(b2, b2));
   }
-  T det = k11 * k22 - k12 * k12;
-  det = Masked(active, det, one);
-  const T inv_det = one / det;
-  c.i11 = k22 * inv_det;
-  c.i12 = -(k12 * inv_det);
-  c.i22 = k11 * inv_det;
-  c.bound = Splat(P.mu * P.dt, T{}) * fn;
+  c.k12 = k12;
+  c.inv_k11 = one / Masked(active, k11, one);
+  c.inv_k22 = one / Masked(active, k22, one);
+  c.bound1 = Splat(P.mu * P.dt, T{}) * fn;
+  c.bound2 = Splat(P.mu2 * P.dt, T{}) * fn;
 }
 
 // Every contact of the current poses: normal forces into the wrenches,
@@ -482,12 +484,9 @@ inline void SolveFriction(const Params& P, State<T>& s, Contacts<T>& list) {
     const Contact<T>& c = list.c[k];
     T l1 = Masked(c.active, s.lambda[c.slot][0], zero);
     T l2 = Masked(c.active, s.lambda[c.slot][1], zero);
-    // never beyond this step's disk
-    const T mag2 = l1 * l1 + l2 * l2;
-    const auto over = mag2 > c.bound * c.bound;
-    const T scale = c.bound / Sqrt(Select(over, mag2, Splat(1.0, T{})));
-    l1 = Select(over, l1 * scale, l1);
-    l2 = Select(over, l2 * scale, l2);
+    // never beyond this step's pyramid
+    l1 = Select(l1 > c.bound1, c.bound1, Select(l1 < -c.bound1, -c.bound1, l1));
+    l2 = Select(l2 > c.bound2, c.bound2, Select(l2 < -c.bound2, -c.bound2, l2));
     lambda[k][0] = l1;
     lambda[k][1] = l2;
     const V3<T> imp = c.t1 * l1 + c.t2 * l2;
@@ -508,13 +507,15 @@ inline void SolveFriction(const Params& P, State<T>& s, Contacts<T>& list) {
         u1 = Dot(u, c.t1);
         u2 = Dot(u, c.t2);
       }
-      T n1 = lambda[k][0] - (c.i11 * u1 + c.i12 * u2);
-      T n2 = lambda[k][1] - (c.i12 * u1 + c.i22 * u2);
-      const T mag2 = n1 * n1 + n2 * n2;
-      const auto over = mag2 > c.bound * c.bound;
-      const T scale = c.bound / Sqrt(Select(over, mag2, Splat(1.0, T{})));
-      n1 = Select(over, n1 * scale, n1);
-      n2 = Select(over, n2 * scale, n2);
+      // each direction's row in turn: the impulse that stops the point
+      // along it, cut to the pyramid's |P_i| <= mu_i P_n (inside, the
+      // contact sticks along it exactly; at the cut it slides with mu_i N
+      // against its slip); the second row sees the first's change
+      T n1 = lambda[k][0] - u1 * c.inv_k11;
+      n1 = Select(n1 > c.bound1, c.bound1, Select(n1 < -c.bound1, -c.bound1, n1));
+      const T u2b = u2 + c.k12 * (n1 - lambda[k][0]);
+      T n2 = lambda[k][1] - u2b * c.inv_k22;
+      n2 = Select(n2 > c.bound2, c.bound2, Select(n2 < -c.bound2, -c.bound2, n2));
       const T d1 = n1 - lambda[k][0], d2 = n2 - lambda[k][1];
       lambda[k][0] = Masked(c.active, n1, zero);
       lambda[k][1] = Masked(c.active, n2, zero);

@@ -128,6 +128,7 @@ Params MakeParams(const model::Model& m, const Scene& scene, const Vec3& gravity
   p.kp = spec.contact.stiffness;
   p.kd = spec.contact.damping;
   p.mu = spec.contact.mu;
+  p.mu2 = spec.contact.mu2;
   p.max_contacts = spec.contact.max_contacts;
   return p;
 }
@@ -210,7 +211,7 @@ class NativeWorld final : public World {
 class NativeKernel final : public detail::EpisodeKernel {
  public:
   NativeKernel(const model::Model& m, const Params& params, const EpisodeSettings& settings)
-      : m_(m), p_(params), lanes_(DefaultLanes()) {
+      : m_(m), p_(params), isa_(BestInstructionSet()), lanes_(DefaultLanes(isa_)) {
     Settle(settings);
     spec_.health = {m.spec.health.max_speed, m.spec.health.max_angular_speed,
                     m.spec.health.max_penetration};
@@ -246,7 +247,7 @@ class NativeKernel final : public detail::EpisodeKernel {
 
   void RunBatch(const control::Controller* const* cs, int count,
                 EpisodeResult* results) const override {
-    RunBatchWith(cs, count, results, lanes_, BestInstructionSet());
+    RunBatchWith(cs, count, results, lanes_, isa_);
   }
 
   int lanes() const override { return lanes_; }
@@ -272,8 +273,6 @@ class NativeKernel final : public detail::EpisodeKernel {
   }
 
  private:
-  static int DefaultLanes() { return 4; }
-
   static Sample SampleOf(const Snapshot& snap) {
     Sample s;
     s.t = snap.t;
@@ -387,6 +386,7 @@ class NativeKernel final : public detail::EpisodeKernel {
 
   const model::Model& m_;
   Params p_;
+  InstructionSet isa_;
   int lanes_;
   DriveSpec spec_;
   StartState start_;

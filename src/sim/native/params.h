@@ -59,7 +59,8 @@ struct Params {
   double servo_max_speed = 0, servo_max_acceleration = 0, angle_min = 0, angle_max = 0;
 
   // contact: the spec's penalty stiffness and damping per point, Coulomb mu
-  double kp = 0, kd = 0, mu = 0;
+  // and mu2 (the two directions of the friction pyramid)
+  double kp = 0, kd = 0, mu = 0, mu2 = 0;
   int max_contacts = 4;  // points per pair (only the capsule - plane pair has two)
 };
 

@@ -13,14 +13,19 @@
 namespace tetrabot::sim::native {
 
 // The instruction sets the batch code is built for: portable (the
-// compiler's baseline, SSE2 on x86-64) always; AVX2 on x86-64, chosen at run
-// time where the CPU has it. Each gives the same bits.
-enum class InstructionSet : int { kPortable = 0, kAvx2 = 1 };
-inline constexpr NameTable<InstructionSet, 2> kInstructionSetNames{{"portable", "avx2"}};
+// compiler's baseline, SSE2 on x86-64) always; AVX2 and AVX-512 on x86-64,
+// chosen at run time where the CPU has them. Each gives the same bits.
+enum class InstructionSet : int { kPortable = 0, kAvx2 = 1, kAvx512 = 2 };
+inline constexpr NameTable<InstructionSet, 3> kInstructionSetNames{
+    {"portable", "avx2", "avx512"}};
 // whether this build has `isa` and this CPU runs it
 bool InstructionSetRuns(InstructionSet isa);
 // the widest that runs here (what batches use)
 InstructionSet BestInstructionSet();
+// the lanes a batch of `isa` runs: one register of doubles (2 for SSE2's
+// 128 bits, 4 for AVX2, 8 for AVX-512); wider batches spill registers
+// and run slower (bench/engines_bench.cc measures each)
+int DefaultLanes(InstructionSet isa);
 
 // A world of the native engine for `model` and `scene` with gravity along
 // `gravity` (m/s^2, world) instead of the scene's: a slope is gravity
