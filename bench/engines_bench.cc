@@ -10,7 +10,7 @@
 //   BM_EngineEpisodes/engine:1     MuJoCo, the same (builds with MuJoCo only)
 //   BM_EngineEpisodes/engine:2     native, RunEpisode: the scalar path (T = double)
 //   BM_NativeBatch/lanes:K/isa:I   native::RunBatch in lanes of K = 1, 2, 4, 8 with
-//                                  instruction set I (0 portable, 1 avx2; the label
+//                                  instruction set I (0 portable, 1 avx2, 2 avx512; the label
 //                                  names it; skipped where the CPU lacks it)
 //   BM_NativeDuration/ms:D         native batched (its default lanes, the best
 //                                  instruction set: sim::RunEpisodes) at episode
@@ -156,7 +156,7 @@ BENCHMARK(BM_EngineEpisodes)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NativeBatch)
     ->ArgNames({"lanes", "isa"})
-    ->ArgsProduct({{1, 2, 4, 8}, {0, 1}})
+    ->ArgsProduct({{1, 2, 4, 8}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NativeDuration)
     ->ArgName("ms")

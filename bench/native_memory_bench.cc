@@ -156,5 +156,5 @@ void BM_NativeStackPeak(benchmark::State& state) {
 BENCHMARK(BM_NativeMemory)->ArgName("lanes")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Iterations(1);
 BENCHMARK(BM_NativeStackPeak)
     ->ArgNames({"lanes", "isa"})
-    ->ArgsProduct({{1, 2, 4, 8}, {0, 1}})
+    ->ArgsProduct({{1, 2, 4, 8}, {0, 1, 2}})
     ->Iterations(1);

@@ -22,10 +22,13 @@ inline constexpr int kSphereTube = kSphereVertex + kVertices;
 inline constexpr int kCandidates = kSphereTube + kEdges;
 
 // Projected Gauss-Seidel passes over the contacts' friction per step, each
-// started from the last step's impulses (warm start). Four passes keep a
-// robot standing on a slope below atan(mu) to within 1e-9 m over seconds
-// (NativeFriction tests) at a quarter of the cost of sixteen.
-inline constexpr int kFrictionPasses = 4;
+// started from the last step's impulses (warm start). Measured on 1000
+// random genomes against ODE (Spearman 0.946, 0.945, 0.948 for 1, 2, 4
+// passes) and on a slope (creep 6.0e-9, 5.8e-9, 5.4e-9 m in 2 s; sliding
+// within 1e-7 of Coulomb's for each), more passes change nothing
+// measurable; two keep a margin for impacts that change several contacts
+// at once, at 16 % more time per episode than one and 20 % less than four.
+inline constexpr int kFrictionPasses = 2;
 
 struct Params {
   double dt = 0.001;  // s
