@@ -117,12 +117,15 @@ add_library(tetrabot
 # x86-64, once each for AVX2 and AVX-512, chosen at run time
 # (src/sim/native/dispatch.cc)
 option(TETRABOT_NATIVE_ARCH "Build the native engine for this host's instruction set (-march=native)" OFF)
+# (TETRABOT_NATIVE_ARCH builds the batch loops for this host: only they,
+# which include no Eigen, whose types' alignment would otherwise differ
+# between files built for different instruction sets)
 set(_native_flags -ffp-contract=off -Wno-psabi)
+target_sources(tetrabot PRIVATE src/sim/native/native_engine.cc src/sim/native/dispatch.cc)
+set_source_files_properties(src/sim/native/native_engine.cc PROPERTIES COMPILE_OPTIONS "${_native_flags}")
 if(TETRABOT_NATIVE_ARCH)
   list(APPEND _native_flags -march=native)
 endif()
-target_sources(tetrabot PRIVATE src/sim/native/native_engine.cc src/sim/native/dispatch.cc)
-set_source_files_properties(src/sim/native/native_engine.cc PROPERTIES COMPILE_OPTIONS "${_native_flags}")
 add_library(tetrabot_native_portable OBJECT src/sim/native/batch.cc)
 target_compile_definitions(tetrabot_native_portable PRIVATE TETRABOT_NATIVE_ISA=portable)
 target_compile_options(tetrabot_native_portable PRIVATE ${_native_flags})
