@@ -88,7 +88,9 @@ int Show(const std::string& robot, bool json) {
       spec.simulation.dt * 1e3, ec.erp, ec.cfm);
   std::printf(
       "          MuJoCo: solref (-k, -b) frame-ground (%.4g, %.4g), sphere-ground (%.4g, %.4g), "
-      "sphere-frame (%.4g, %.4g); impedance %.4f / %.4f / %.4f; impratio %.3g\n\n",
+      "sphere-frame (%.4g, %.4g); impedance %.4f / %.4f / %.4f; impratio %.3g\n"
+      "          native: the spec's kp and kd as a penalty per point, friction pyramid mu "
+      "along x, mu2 along y\n\n",
       -mc.frame_ground.stiffness, -mc.frame_ground.damping, -mc.sphere_ground.stiffness,
       -mc.sphere_ground.damping, -mc.sphere_frame.stiffness, -mc.sphere_frame.damping,
       mc.frame_ground.impedance, mc.sphere_ground.impedance, mc.sphere_frame.impedance,
