@@ -134,7 +134,10 @@ std::vector<Evaluation> MpiEvaluator::Evaluate(const Problem& p, const std::vect
   if (local_) return local_->Evaluate(p, genomes);
   std::vector<Evaluation> out(genomes.size());
   if (genomes.empty()) return out;
-  const size_t chunk = std::max(1, remote_workers_ / (session_.size() - 1));  // one per thread
+  // one per thread, or one batch of the problem's lanes per thread (the
+  // native engine's SIMD batches)
+  const size_t chunk = static_cast<size_t>(std::max(1, remote_workers_ / (session_.size() - 1))) *
+                       static_cast<size_t>(std::max(1, p.batch_size()));
   size_t next = 0;
   int outstanding = 0;
   auto give = [&](int worker) {

@@ -58,8 +58,7 @@ inline void LoadState(State<T>& s, const StartState& a) {
     s.setpoint[i] = Splat(a.setpoint[i], T{});
   }
   for (int c = 0; c < kCandidates; ++c) {
-    s.lambda[c][0] = Splat(a.lambda[c][0], T{});
-    s.lambda[c][1] = Splat(a.lambda[c][1], T{});
+    for (int i = 0; i < 3; ++i) s.lambda[c][i] = Splat(a.lambda[c][i], T{});
   }
 }
 

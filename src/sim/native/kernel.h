@@ -171,7 +171,10 @@ struct State {
   Body<T> frame, sphere;
   T angle[kVertices], speed[kVertices];  // servos: rad, rad/s
   T setpoint[kVertices];                 // rad, the last step's
-  T lambda[kCandidates][2];              // N s, friction impulses of the last step
+  // N s, friction impulses of the last step: along x and y for a ground
+  // contact, a world vector for the others (whose tangents turn with the
+  // normal, and would carry an impulse into another direction)
+  T lambda[kCandidates][3];
 };
 
 template <class T>
@@ -482,8 +485,18 @@ inline void SolveFriction(const Params& P, State<T>& s, Contacts<T>& list) {
   // warm start: last step's impulses of the contacts that persist, applied
   for (int k = 0; k < list.n; ++k) {
     const Contact<T>& c = list.c[k];
-    T l1 = Masked(c.active, s.lambda[c.slot][0], zero);
-    T l2 = Masked(c.active, s.lambda[c.slot][1], zero);
+    const T* saved = s.lambda[c.slot];
+    T l1, l2;
+    if (c.b == kGroundBody) {
+      l1 = saved[0];
+      l2 = saved[1];
+    } else {
+      const V3<T> world{saved[0], saved[1], saved[2]};
+      l1 = Dot(world, c.t1);
+      l2 = Dot(world, c.t2);
+    }
+    l1 = Masked(c.active, l1, zero);
+    l2 = Masked(c.active, l2, zero);
     // never beyond this step's pyramid
     l1 = Select(l1 > c.bound1, c.bound1, Select(l1 < -c.bound1, -c.bound1, l1));
     l2 = Select(l2 > c.bound2, c.bound2, Select(l2 < -c.bound2, -c.bound2, l2));
@@ -537,10 +550,19 @@ inline void SolveFriction(const Params& P, State<T>& s, Contacts<T>& list) {
       }
     }
   }
-  for (auto& l : s.lambda) l[0] = l[1] = zero;
+  for (auto& l : s.lambda) l[0] = l[1] = l[2] = zero;
   for (int k = 0; k < list.n; ++k) {
-    s.lambda[list.c[k].slot][0] = lambda[k][0];
-    s.lambda[list.c[k].slot][1] = lambda[k][1];
+    const Contact<T>& c = list.c[k];
+    T* saved = s.lambda[c.slot];
+    if (c.b == kGroundBody) {
+      saved[0] = lambda[k][0];
+      saved[1] = lambda[k][1];
+    } else {
+      const V3<T> world = c.t1 * lambda[k][0] + c.t2 * lambda[k][1];
+      saved[0] = world.x;
+      saved[1] = world.y;
+      saved[2] = world.z;
+    }
   }
 }
 

@@ -20,6 +20,9 @@
 #endif
 
 namespace tetrabot::sim::native::TETRABOT_NATIVE_ISA {
+// internal linkage: no file's copy is ever linked in place of another's,
+// whatever flags each was built with
+namespace {
 
 template <int K>
 struct VectorOf {
@@ -131,4 +134,5 @@ constexpr int LanesOf() {
 template <class T>
 using MaskOf = decltype(T{} < T{});
 
+}  // namespace
 }  // namespace tetrabot::sim::native::TETRABOT_NATIVE_ISA

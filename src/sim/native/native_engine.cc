@@ -340,7 +340,9 @@ class NativeKernel final : public detail::EpisodeKernel {
       start_.speed[i] = s.speed[i];
       start_.setpoint[i] = s.setpoint[i];
     }
-    for (int c = 0; c < kCandidates; ++c) start_.lambda[c] = {s.lambda[c][0], s.lambda[c][1]};
+    for (int c = 0; c < kCandidates; ++c) {
+      start_.lambda[c] = {s.lambda[c][0], s.lambda[c][1], s.lambda[c][2]};
+    }
     start_.contacts = {stats.frame_ground, stats.sphere_ground, stats.sphere_frame,
                        stats.max_depth};
   }

@@ -79,7 +79,7 @@ using BodyArray = std::array<double, 13>;
 struct StartState {
   BodyArray frame{}, sphere{};
   std::array<double, kVertices> angle{}, speed{}, setpoint{};
-  std::array<std::array<double, 2>, kCandidates> lambda{};
+  std::array<std::array<double, 3>, kCandidates> lambda{};
   // the last step's contacts: frame - ground, sphere - ground, sphere -
   // frame points, deepest (m)
   std::array<double, 4> contacts{};
