@@ -16,19 +16,57 @@ namespace {
 
 
 // A lane's genes, motor by motor and term by term (A, B, C, D each), for
-// the sines the batch has: on the heap, sized to them (kept off the stack,
-// whose first kilobytes the step's working set needs in the L1 cache).
+// the sines the batch has, with each term's sine and cosine at the current
+// step and its rotation per step: on the heap, sized to them (kept off the
+// stack, whose first kilobytes the step's working set needs in the L1
+// cache).
 template <class T>
 struct Genes {
-  explicit Genes(int sines) : n(sines), data(new T[4 * kVertices * sines]) {}
+  // params 0-3: A, B, C, D; 4, 5: sin and cos of C t + D at this step;
+  // 6, 7: sin and cos of C dt
+  static constexpr int kSlots = 8;
+  explicit Genes(int sines) : n(sines), data(new T[kSlots * kVertices * sines]) {}
   ~Genes() { delete[] data; }
   Genes(const Genes&) = delete;
   Genes& operator=(const Genes&) = delete;
-  T& at(int param, int motor, int term) { return data[(param * kVertices + motor) * n + term]; }
-  const T* row(int param, int motor) const { return data + (param * kVertices + motor) * n; }
+  T& at(int slot, int motor, int term) { return data[(slot * kVertices + motor) * n + term]; }
+  T* row(int slot, int motor) { return data + (slot * kVertices + motor) * n; }
   int n;
   T* data;
 };
+
+// Steps between exact evaluations of the set points' sines: between them
+// each term's sine and cosine advance by their rotation per step (angle
+// addition, 6 operations instead of a sine's 40), whose rounding grows
+// about 1e-16 a step: under 3e-14 rad of set point before the next exact
+// one.
+inline constexpr int kSineAnchorSteps = 256;
+
+// The set point of every motor at step k (time t = k dt), equation (5),
+// and the terms advanced to step k + 1.
+template <class T>
+inline void SetPoints(Genes<T>& g, int k, double t, double dt, T* out) {
+  const T tt = Splat(t, T{});
+  for (int m = 0; m < kVertices; ++m) {
+    const T *a = g.row(0, m), *b = g.row(1, m), *c = g.row(2, m), *d = g.row(3, m);
+    T *sn = g.row(4, m), *cs = g.row(5, m), *sd = g.row(6, m), *cd = g.row(7, m);
+    if (k % kSineAnchorSteps == 0) {
+      for (int j = 0; j < g.n; ++j) {
+        SinCos(c[j] * tt + d[j], sn[j], cs[j]);
+        SinCos(c[j] * Splat(dt, T{}), sd[j], cd[j]);
+      }
+    }
+    T x = Splat(0.0, T{});
+    for (int j = 0; j < g.n; ++j) {
+      x = x + (a[j] + b[j] * sn[j]);
+      const T s1 = sn[j] * cd[j] + cs[j] * sd[j];
+      const T c1 = cs[j] * cd[j] - sn[j] * sd[j];
+      sn[j] = s1;
+      cs[j] = c1;
+    }
+    out[m] = x;
+  }
+}
 
 template <class T>
 inline void Load(Body<T>& b, const BodyArray& a) {
@@ -97,22 +135,6 @@ inline MaskOf<T> Suspect(const Health& h, const State<T>& s, const Stats<T>& sta
   return bad;
 }
 
-// the set point of every motor at time t, equation (5)
-template <class T>
-inline void SetPoints(const Genes<T>& g, double t, T* out) {
-  const T tt = Splat(t, T{});
-  for (int m = 0; m < kVertices; ++m) {
-    const T *a = g.row(0, m), *b = g.row(1, m), *c = g.row(2, m), *d = g.row(3, m);
-    T x = Splat(0.0, T{});
-    for (int j = 0; j < g.n; ++j) {
-      T sn, cs;
-      SinCos(c[j] * tt + d[j], sn, cs);
-      x = x + (a[j] + b[j] * sn);
-    }
-    out[m] = x;
-  }
-}
-
 template <class T>
 inline void Record(const State<T>& s, const SpringOut<T>& springs, const Stats<T>& last, double t,
                    Recorder recorder, void* context) {
@@ -167,7 +189,7 @@ inline void Drive(const Params& P, const DriveSpec& spec, const StartState& star
   int k = 0;
   for (; k < spec.steps && stopped < K; ++k) {
     const double t = k * P.dt;
-    SetPoints(genes, t, s.setpoint);
+    SetPoints(genes, k, t, P.dt, s.setpoint);
     for (int m = 0; m < kVertices; ++m) StepServo(P, s.setpoint[m], s.angle[m], s.speed[m]);
     const R3<T> rs = Rotation(s.sphere);
     Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;
@@ -219,7 +241,7 @@ inline void Drive(const Params& P, const DriveSpec& spec, const StartState& star
   }
   // the final instant's motors and springs (never stepped), when it falls on the stride
   if (record && K == 1 && GetMask(running, 0) && k % spec.record_stride == 0) {
-    SetPoints(genes, k * P.dt, s.setpoint);
+    SetPoints(genes, k, k * P.dt, P.dt, s.setpoint);
     for (int m = 0; m < kVertices; ++m) StepServo(P, s.setpoint[m], s.angle[m], s.speed[m]);
     const R3<T> rs = Rotation(s.sphere);
     Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;

@@ -22,13 +22,16 @@ inline constexpr int kSphereTube = kSphereVertex + kVertices;
 inline constexpr int kCandidates = kSphereTube + kEdges;
 
 // Projected Gauss-Seidel passes over the contacts' friction per step, each
-// started from the last step's impulses (warm start). Measured on 1000
-// random genomes against ODE (Spearman 0.946, 0.945, 0.948 for 1, 2, 4
-// passes) and on a slope (creep 6.0e-9, 5.8e-9, 5.4e-9 m in 2 s; sliding
-// within 1e-7 of Coulomb's for each), more passes change nothing
-// measurable; two keep a margin for impacts that change several contacts
-// at once, at 16 % more time per episode than one and 20 % less than four.
-inline constexpr int kFrictionPasses = 2;
+// started from the last step's impulses (warm start: the solve converges
+// over the steps while a contact persists). Measured: 1000 random genomes
+// rank against ODE at Spearman 0.946, 0.945, 0.948 for 1, 2, 4 passes; a
+// slope creeps 6.0, 5.8, 5.4 nm in 2 s and slides within 1e-7 of Coulomb's
+// in each; 500 random genomes with 1 and with 2 passes rank against 8
+// passes alike (0.988 and 0.990; median |difference| 0.10 and 0.09 mm, 90th
+// percentile 4.6 and 5.2 mm: the pass count perturbs a chaotic gait as any
+// other detail does, and a second pass brings no result nearer the
+// converged solve). So one, at 16 % less time per episode than two.
+inline constexpr int kFrictionPasses = 1;
 
 struct Params {
   double dt = 0.001;  // s
