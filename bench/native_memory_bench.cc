@@ -6,8 +6,8 @@
 //     vector of K doubles (K = 1: double), from the kernel's own types:
 //       state_B       State<T>: both bodies, servos, friction warm starts
 //       contacts_B    Contacts<T>: the step's contact list (PhysicsStep)
-//       genes_B       Drive's Genes<T> (on the heap): A, B, C, D of 4 motors
-//                     for the paper's 2 sines per motor
+//       genes_B       Drive's Genes<T> (on the heap): A, B, C, D and the
+//                     sines' state of 4 motors for the paper's 2 sines per motor
 //       locals_B      the sum of those and Drive's and the step's other named
 //                     locals (Stats, R3 x2, Wrench x2, SpringOut, tallies,
 //                     SolveFriction's lambda, Collide's vertices): a lower
@@ -50,7 +50,8 @@ void SizeCounters(benchmark::State& state) {
   constexpr int K = k::LanesOf<T>();
   constexpr double state_b = sizeof(k::State<T>);
   constexpr double contacts_b = sizeof(k::Contacts<T>);
-  constexpr double genes_b = 4.0 * tetrabot::sim::native::kVertices * 2 * sizeof(T);
+  constexpr double genes_b =
+      double(k::Genes<T>::kSlots) * tetrabot::sim::native::kVertices * 2 * sizeof(T);
   constexpr double others_b =
       sizeof(k::Stats<T>) + 2 * sizeof(k::R3<T>) + 2 * sizeof(k::Wrench<T>) +
       sizeof(k::SpringOut<T>) + 6 * sizeof(T) /* tallies, max_hop, zero, one */ +
