@@ -22,7 +22,9 @@ struct Common {
 
 inline void AddCommon(CLI::App* sub, Common& c) {
   sub->add_option("--robot", c.robot, "robot spec file or built-in name")->capture_default_str();
-  sub->add_option("--engine", c.engine, "physics engine: ode (the paper's) or mujoco")
+  sub->add_option(
+         "--engine", c.engine,
+         std::string("physics engine: ") + sim::kEngineNames.List() + " (ode: the paper's)")
       ->capture_default_str();
   sub->add_flag("--json", c.json, "print the result as JSON");
   sub->add_option("--out", c.out, "write the figure (SVG) and data (CSV) into this directory");

@@ -207,7 +207,9 @@ void AddEvolve(CLI::App& app, Action& action) {
   sub->add_option("--config", o->config, "evolution config YAML (default: the paper's setting)");
   sub->add_option("--sines", o->sines, "sines per motor, n of equation (5)");
   sub->add_option("--algorithm", o->algorithm, "ga or hillclimb");
-  sub->add_option("--engine", o->engine, "physics engine: ode (the paper's) or mujoco");
+  sub->add_option(
+      "--engine", o->engine,
+      std::string("physics engine: ") + sim::kEngineNames.List() + " (ode: the paper's)");
   sub->add_option("--verify-engine", o->verify_engine,
                   "when the run finishes, re-evaluate its best and final population in this "
                   "engine too (" +

@@ -113,7 +113,8 @@ void AddExperiment(CLI::App& app, Action& action) {
                   "a scale the files define: quick (minutes), paper (the paper's settings), ...")
       ->capture_default_str();
   sub->add_option("--engine", opts->engine,
-                  "physics engine of every episode: ode (the paper's) or mujoco")
+                  std::string("physics engine of every episode: ") + sim::kEngineNames.List() +
+                      " (ode: the paper's)")
       ->capture_default_str();
   sub->add_option("--verify-engine", opts->verify_engine,
                   "optimisers experiments: re-evaluate each run's final best and population in "

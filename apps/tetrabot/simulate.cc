@@ -9,8 +9,8 @@
 #include "tetrabot/formats/replay.h"
 #include "tetrabot/formats/trajectory.h"
 #include "tetrabot/io/error.h"
-#include "tetrabot/io/json.h"
 #include "tetrabot/io/files.h"
+#include "tetrabot/io/json.h"
 #include "tetrabot/io/number.h"
 #include "tetrabot/model/paper.h"
 #include "tetrabot/model/spec_io.h"
@@ -23,7 +23,7 @@ namespace {
 struct SimulateOptions {
   std::string robot = "default";
   std::string controller;
-  std::optional<std::string> engine;  // else the controller file's (best.json), else ODE
+  std::optional<std::string> engine;           // else the controller file's (best.json), else ODE
   double duration = paper::kEpisodeDurationS;  // s
   std::optional<double> dt;                    // the spec's when not given
   std::string trajectory;
@@ -199,8 +199,8 @@ void AddSimulate(CLI::App& app, Action& action) {
       ->capture_default_str();
   sub->add_option("--dt", opts->dt, "time step, s (default: the spec's simulation.dt)");
   sub->add_option("--engine", opts->engine,
-                  "physics engine: ode (the paper's) or mujoco; default: the controller "
-                  "file's (an evolve run's best.json), else ode");
+                  std::string("physics engine: ") + sim::kEngineNames.List() +
+                      "; default: the controller file's (an evolve run's best.json), else ode");
   sub->add_option("--trajectory", opts->trajectory, "write the trajectory as CSV to this file");
   sub->add_option("--trajectory-stride", opts->stride, "record every N-th step")
       ->capture_default_str();

@@ -165,7 +165,7 @@ TEST_F(CliTest, SimulateChoosesTheEngine) {
                      "a.replay.json"});
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
   ExpectOneLine(r.err);
-  EXPECT_NE(r.err.find("--engine: 'bullet' is not allowed, allowed ode, mujoco"), std::string::npos)
+  EXPECT_NE(r.err.find("--engine: 'bullet' is not allowed, allowed ode, mujoco, native"), std::string::npos)
       << r.err;
   EXPECT_TRUE(Listing().empty());
 #ifdef TETRABOT_HAVE_MUJOCO
@@ -434,7 +434,7 @@ TEST_F(CliTest, EvolveResumeWithAnotherEngineIsRefusedAndTheRunUntouched) {
   r = Run({"evolve", "--engine", "bullet", "--out", "new", "--quiet"});
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
   ExpectOneLine(r.err);
-  EXPECT_NE(r.err.find("--engine: 'bullet' is not allowed, allowed ode, mujoco"), std::string::npos)
+  EXPECT_NE(r.err.find("--engine: 'bullet' is not allowed, allowed ode, mujoco, native"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "new"));
 }
@@ -772,7 +772,7 @@ TEST_F(CliTest, AnalyzeEnginesBadArgumentsAreOneLineExitTwo) {
       {{"--random", "100001"}, "[0, 100000]"},
       {{"--duration", "0"}, "(0, 600] s"},
       {{"--duration", "601"}, "(0, 600] s"},
-      {{"--engines", "bullet"}, "allowed ode, mujoco"},
+      {{"--engines", "bullet"}, "allowed ode, mujoco, native"},
       {{"--engines", "ode,ode"}, "--engines"},
       {{"--controllers", "nonexistent.json"}, "--controllers"},
       {{"--threads", "-1"}, "--threads"},

@@ -185,7 +185,7 @@ TEST(EvolveConfigYaml, TheEngineIsAFieldAndVersion2FilesAreOdes) {
   });
   EXPECT_NE(bad.find("e.yaml"), std::string::npos) << bad;
   EXPECT_NE(bad.find("'engine'"), std::string::npos) << bad;
-  EXPECT_NE(bad.find("ode, mujoco"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("ode, mujoco, native"), std::string::npos) << bad;
   if (sim::EngineBuilt(sim::EngineKind::kMujoco)) {
     EXPECT_EQ(ParseEvolveConfig("format: tetrabot-evolve\nversion: 3\nextends: default\n"
                                 "engine: mujoco\n",

@@ -117,7 +117,7 @@ bool EngineBuilt(EngineKind kind);
 std::string EngineHint(EngineKind kind);
 
 // The engine named `name`, built in: throws io::InputError "<where>: 'x' is
-// not allowed, allowed ode, mujoco" for an unknown name, and one that says
+// not allowed, allowed ode, mujoco, native" for an unknown name, and one that says
 // how to get it for an engine this build lacks. `where` names what gave it
 // (e.g. "--engine").
 EngineKind ParseEngine(const std::string& name, const std::string& where);
