@@ -52,19 +52,19 @@ control::Controller Problem::ControllerOf(const Genome& genome) const {
   return control::Controller{sines_, genome};
 }
 
-Evaluation Problem::Evaluate(const Genome& genome) const {
+void Problem::CheckLength(const Genome& genome) const {
   if (static_cast<int>(genome.size()) != dimension()) {
     throw std::invalid_argument("Problem::Evaluate: genome of the wrong length");
   }
+}
+
+Evaluation Problem::Evaluate(const Genome& genome) const {
+  CheckLength(genome);
   return fitness_(genome);
 }
 
 std::vector<Evaluation> Problem::EvaluateBatch(const std::vector<Genome>& genomes) const {
-  for (const Genome& g : genomes) {
-    if (static_cast<int>(g.size()) != dimension()) {
-      throw std::invalid_argument("Problem::Evaluate: genome of the wrong length");
-    }
-  }
+  for (const Genome& g : genomes) CheckLength(g);
   if (batch_) return batch_(genomes);
   std::vector<Evaluation> out;
   out.reserve(genomes.size());

@@ -60,6 +60,31 @@ bool CheckHealth(const model::HealthSpec& h, const Kinematics& frame, const Kine
 
 double Yaw(const Mat3& r) { return std::atan2(r(1, 0), r(0, 0)); }
 
+void RestPoses(const model::Model& model, const EpisodeSettings& settings, BodyState& frame,
+               BodyState& sphere) {
+  const model::Equilibrium& eq = model.equilibrium;
+  frame = BodyState{};
+  frame.position = Vec3(0, 0, eq.frame_height);
+  sphere = BodyState{};
+  sphere.position = frame.position + (settings.gravity ? eq.sphere_offset : Vec3::Zero());
+}
+
+int SettleSteps(const model::Model& model, const EpisodeSettings& settings, double dt) {
+  return settings.settle ? static_cast<int>(std::llround(model.spec.simulation.settle_time / dt))
+                         : 0;
+}
+
+bool Perturbs(const EpisodeSettings& settings) {
+  return !settings.sphere_offset.isZero() || !settings.sphere_velocity.isZero() ||
+         !settings.sphere_angular_velocity.isZero();
+}
+
+void Perturb(const EpisodeSettings& settings, BodyState& sphere) {
+  sphere.position += settings.sphere_offset;
+  sphere.linear_velocity += settings.sphere_velocity;
+  sphere.angular_velocity += settings.sphere_angular_velocity;
+}
+
 void Score(EpisodeResult& r, const Tally& tally, double start_yaw, const Mat3& final_rotation) {
   const int k = r.steps;
   const Vec3 travel = r.frame_final.position - r.start_position;
@@ -281,18 +306,14 @@ std::unique_ptr<Stepper> Settle(const model::Model& model, const Engine& engine,
   World& backend = stepper.backend();
 
   // ---- start from the static solution: frame on three vertices, sphere sagging
-  const model::Equilibrium& eq = model.equilibrium;
-  BodyState frame;
-  frame.position = Vec3(0, 0, eq.frame_height);
-  BodyState sphere;
-  sphere.position = frame.position + (settings.gravity ? eq.sphere_offset : Vec3::Zero());
+  BodyState frame, sphere;
+  detail::RestPoses(model, settings, frame, sphere);
   backend.SetState(Body::kFrame, frame);
   backend.SetState(Body::kSphere, sphere);
   stepper.LoadKinematics();
 
   // ---- settle with the motors at 0
-  const int settle_steps =
-      settings.settle ? static_cast<int>(std::llround(model.spec.simulation.settle_time / dt)) : 0;
+  const int settle_steps = detail::SettleSteps(model, settings, dt);
   bool healthy = true;
   for (int k = 0; k < settle_steps && healthy; ++k) {
     const double t = -(settle_steps - k) * dt;
@@ -301,12 +322,9 @@ std::unique_ptr<Stepper> Settle(const model::Model& model, const Engine& engine,
   }
 
   // ---- perturb
-  if (healthy && (!settings.sphere_offset.isZero() || !settings.sphere_velocity.isZero() ||
-                  !settings.sphere_angular_velocity.isZero())) {
+  if (healthy && detail::Perturbs(settings)) {
     BodyState s = backend.GetState(Body::kSphere);
-    s.position += settings.sphere_offset;
-    s.linear_velocity += settings.sphere_velocity;
-    s.angular_velocity += settings.sphere_angular_velocity;
+    detail::Perturb(settings, s);
     backend.SetState(Body::kSphere, s);
     stepper.LoadKinematics();
   }

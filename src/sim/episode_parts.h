@@ -17,6 +17,21 @@ namespace tetrabot::sim::detail {
 bool CheckHealth(const model::HealthSpec& h, const Kinematics& frame, const Kinematics& sphere,
                  double max_depth, double t, Status& status, std::string& reason);
 
+// The robot before settling: the static solution, the frame on three
+// vertices and the sphere sagging below its centroid (centred without
+// gravity), both at rest.
+void RestPoses(const model::Model& model, const EpisodeSettings& settings, BodyState& frame,
+               BodyState& sphere);
+
+// Steps of the settle at dt: the spec's settle_time, or none without
+// settings.settle.
+int SettleSteps(const model::Model& model, const EpisodeSettings& settings, double dt);
+
+// Whether `settings` perturb the sphere at t = 0, and the perturbation
+// (offset, velocity, angular velocity added to its state).
+bool Perturbs(const EpisodeSettings& settings);
+void Perturb(const EpisodeSettings& settings, BodyState& sphere);
+
 // What an episode counts step by step.
 struct Tally {
   long frame_contact_steps = 0, airborne_steps = 0, sphere_ground_steps = 0,

@@ -63,6 +63,9 @@ class Problem {
   control::Controller ControllerOf(const Genome& genome) const;
 
  private:
+  // throws std::invalid_argument unless the genome has dimension() genes
+  void CheckLength(const Genome& genome) const;
+
   int sines_;
   control::GenomeBounds bounds_;
   FitnessFn fitness_;

@@ -129,8 +129,9 @@ inline R3<T> Rotation(const Body<T>& b) {
 
 // ---------------------------------------------------------------- sine and cosine
 // fdlibm's kernels (k_sin.c, k_cos.c) after a Cody-Waite reduction by pi/2
-// in three parts: within an ulp or so of std::sin and std::cos for |x| up
-// to 1e5 (a test), with the same operations in every lane.
+// in three parts: within 2 ulp of std::sin and std::cos for |x| up to 1e5
+// away from their zeros, and about 1e-27 absolute nearer one (the reduction
+// drops pi/2's last part; a test), with the same operations in every lane.
 template <class T>
 inline void SinCos(T x, T& s, T& c) {
   const T magic = Splat(6755399441055744.0, T{});  // 1.5 * 2^52: rounds to an integer
@@ -464,7 +465,7 @@ inline void Collide(const Params& P, const State<T>& s, const R3<T>& rf, Wrench<
   }
 }
 
-// one body's velocities changed by an impulse P at arm r
+// one body's velocities changed by an impulse P at arm r (the ground's: none)
 template <class T, class M>
 inline void Push(const Params& P, State<T>& s, int i, M active, const V3<T>& impulse,
                  const V3<T>& r, double sign) {

@@ -30,22 +30,10 @@ struct VectorOf {
   typedef std::int64_t mask __attribute__((vector_size(8 * K)));
 };
 
-template <class T>
-struct LaneTraits;
-template <>
-struct LaneTraits<double> {
-  static constexpr int kLanes = 1;
-  using Mask = bool;
-};
-template <int K>
-struct Vec {
-  using T = typename VectorOf<K>::type;
-};
 
 // ---- the operations (overloads for double; templates for vectors)
 inline double Splat(double c, double) { return c; }
 inline bool Any(bool m) { return m; }
-inline bool All(bool m) { return m; }
 inline bool Not(bool m) { return !m; }
 inline bool And(bool a, bool b) { return a && b; }
 inline bool Or(bool a, bool b) { return a || b; }
@@ -54,7 +42,6 @@ inline double Sqrt(double x) { return __builtin_sqrt(x); }
 inline double Get(double x, int) { return x; }
 inline void Set(double& x, int, double v) { x = v; }
 inline bool GetMask(bool m, int) { return m; }
-inline std::int64_t ToInt(double x) { return static_cast<std::int64_t>(x); }
 
 template <class V>
 concept Vector = requires(V v) { v[0] + 1.0; } && !std::is_arithmetic_v<V>;
@@ -70,14 +57,6 @@ inline bool Any(M m) {
   constexpr int k = sizeof(M) / sizeof(std::int64_t);
   std::int64_t acc = 0;
   for (int i = 0; i < k; ++i) acc |= m[i];
-  return acc != 0;
-}
-template <class M>
-  requires(!std::is_arithmetic_v<M>)
-inline bool All(M m) {
-  constexpr int k = sizeof(M) / sizeof(std::int64_t);
-  std::int64_t acc = -1;
-  for (int i = 0; i < k; ++i) acc &= m[i];
   return acc != 0;
 }
 template <class M>

@@ -89,8 +89,6 @@ Params MakeParams(const model::Model& m, const Scene& scene, const Vec3& gravity
   p.gravity = A(gravity);
   p.ground = scene.ground;
   p.frame_fixed = scene.frame_fixed;
-  p.frame_mass = m.frame_mass;
-  p.sphere_mass = m.sphere_mass;
   p.frame_inv_mass = scene.frame_fixed ? 0.0 : 1.0 / m.frame_mass;
   p.frame_inv_inertia = scene.frame_fixed ? 0.0 : 1.0 / Isotropic(m.frame_inertia, "frame");
   p.sphere_inv_mass = 1.0 / m.sphere_mass;
@@ -230,7 +228,6 @@ class NativeKernel final : public detail::EpisodeKernel {
     if (!healthy_) return Unhealthy();
     DriveSpec spec = spec_;
     spec.sines_per_motor = c.sines_per_motor;
-    spec.record = trajectory != nullptr;
     const LaneGenome g{c.genome.data(), c.permutation};
     LaneOutcome o;
     struct Context {
@@ -295,14 +292,11 @@ class NativeKernel final : public detail::EpisodeKernel {
   // settle_time with the motors at 0, then the perturbations
   void Settle(const EpisodeSettings& settings) {
     k::State<double> s{};
-    s.frame.qw = s.sphere.qw = 1.0;
-    const model::Equilibrium& eq = m_.equilibrium;
-    s.frame.p = {0, 0, eq.frame_height};
-    const Vec3 off = settings.gravity ? eq.sphere_offset : Vec3::Zero();
-    s.sphere.p = {s.frame.p.x + off.x(), s.frame.p.y + off.y(), s.frame.p.z + off.z()};
-    const int settle_steps = settings.settle ? static_cast<int>(std::llround(
-                                                   m_.spec.simulation.settle_time / p_.dt))
-                                             : 0;
+    BodyState frame, sphere;
+    detail::RestPoses(m_, settings, frame, sphere);
+    k::Load(s.frame, ToArray(frame));
+    k::Load(s.sphere, ToArray(sphere));
+    const int settle_steps = detail::SettleSteps(m_, settings, p_.dt);
     k::Stats<double> stats{0, 0, 0, 0};
     for (int step = 0; step < settle_steps && healthy_; ++step) {
       const double t = -(settle_steps - step) * p_.dt;
@@ -325,12 +319,9 @@ class NativeKernel final : public detail::EpisodeKernel {
         failed_at_ = t + p_.dt;
       }
     }
-    if (healthy_ && (!settings.sphere_offset.isZero() || !settings.sphere_velocity.isZero() ||
-                     !settings.sphere_angular_velocity.isZero())) {
+    if (healthy_ && detail::Perturbs(settings)) {
       BodyState b = FromArray(k::LaneOf(s.sphere, 0));
-      b.position += settings.sphere_offset;
-      b.linear_velocity += settings.sphere_velocity;
-      b.angular_velocity += settings.sphere_angular_velocity;
+      detail::Perturb(settings, b);
       k::Load(s.sphere, ToArray(b));
     }
     start_.frame = k::LaneOf(s.frame, 0);

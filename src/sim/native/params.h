@@ -43,7 +43,6 @@ struct Params {
   // when it is held fixed (an infinite mass to the contacts)
   double frame_inv_mass = 0, frame_inv_inertia = 0;
   double sphere_inv_mass = 0, sphere_inv_inertia = 0;
-  double frame_mass = 0, sphere_mass = 0;  // kg, for gravity
 
   // geometry, body frames
   std::array<std::array<double, 3>, kVertices> vertex{};  // m, frame
@@ -105,8 +104,7 @@ struct DriveSpec {
   int steps = 0;            // after t = 0
   int sines_per_motor = 1;  // the same in every lane
   Health health;
-  bool record = false;  // call the recorder (one lane only)
-  int record_stride = 0;
+  int record_stride = 0;  // with a recorder (one lane only): every this many steps
 };
 
 // One lane's outcome: its status is decided by the episode's own check
