@@ -39,6 +39,7 @@ int Modes(const Common& c, double duration) {
   o.engine = EngineOf(c);
   analysis::CheckModesOptions(o);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
+  model::CheckEpisodeSteps(duration, m.spec.simulation.dt, "--duration");
   const analysis::ModesResult r = analysis::AnalyzeModes(m, o);
 
   if (c.json) {
@@ -162,6 +163,7 @@ int Directions(const Common& c, const std::string& controller_arg, double durati
   analysis::CheckDirectionsDuration(duration);
   const sim::EngineKind engine = EngineOf(c);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
+  model::CheckEpisodeSteps(duration, m.spec.simulation.dt, "--duration");
   const control::Controller ctrl = control::ResolveController(controller_arg);
   const analysis::DirectionsResult r = analysis::AnalyzeDirections(m, ctrl, duration, all, engine);
   if (c.json) {

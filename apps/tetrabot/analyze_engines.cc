@@ -77,6 +77,7 @@ int Engines(const EnginesArgs& a) {
   }
   analysis::CheckEnginesOptions(o);
   const model::Model m = model::Compile(model::ResolveRobotSpec(a.robot), a.robot);
+  model::CheckEpisodeSteps(a.duration, m.spec.simulation.dt, "--duration");
   std::vector<analysis::EnginesInput> inputs{{"demo", control::ResolveController("demo")}};
   for (const std::string& arg : a.controllers) {
     if (arg == "demo") continue;  // always the first

@@ -50,6 +50,7 @@ int Power(const Common& c, const std::vector<std::string>& controllers, double d
   o.engine = EngineOf(c);
   analysis::CheckPowerOptions(o);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
+  model::CheckEpisodeSteps(duration, m.spec.simulation.dt, "--duration");
   std::vector<analysis::PowerInput> inputs;
   for (const std::string& arg : controllers) {
     inputs.push_back({arg, control::ResolveController(arg)});

@@ -116,6 +116,7 @@ int Resonance(const ResonanceArgs& a) {
   o.drive.engine = o.sweep.engine = EngineOf(c);
   analysis::CheckResonanceOptions(o);
   const model::Model m = model::Compile(model::ResolveRobotSpec(c.robot), c.robot);
+  model::CheckEpisodeSteps(a.duration, m.spec.simulation.dt, "--duration");
   const control::Controller ctrl = control::ResolveController(a.controller);
   analysis::CheckSweepDrive(m, o);
 

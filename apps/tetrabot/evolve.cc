@@ -157,7 +157,7 @@ int Run(const EvolveOptions& o) {
     if (time_budget) config.stop.time_budget = *time_budget;
     if (o.eval_budget) config.stop.eval_budget = *o.eval_budget;
     optimise::Validate(config, src);  // naming where the values came from
-    if (config.conditions) robust::CheckAgainst(*config.conditions, robot, src);
+    optimise::CheckWithRobot(config, robot, src);
     r = optimise::StartRun(robot, config, dir, options);
   }
   if (!o.quiet && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");

@@ -133,6 +133,14 @@ void AddRobot(CLI::App& app, Action& action) {
       return kExitOk;
     };
   });
+  CLI::App* ranges = robot->add_subcommand(
+      "ranges", "print every spec field's allowed range and where it comes from (Markdown)");
+  ranges->callback([&action] {
+    action = [] {
+      std::cout << model::RangesMarkdown();
+      return kExitOk;
+    };
+  });
 }
 
 }  // namespace tetrabot::cli

@@ -69,7 +69,8 @@ int Run(const SimulateOptions& o) {
   if (!o.permute.empty())
     controller.permutation = control::ParsePermutation(o.permute, "--permute");
   CheckRange("--duration", o.duration, 0.0, 86400.0, true, "s");
-  if (o.dt) CheckRange("--dt", *o.dt, 0.0, model::kMaxTimeStep, true, "s");
+  if (o.dt) model::CheckTimeStep(spec, *o.dt, "--dt");
+  model::CheckEpisodeSteps(o.duration, o.dt.value_or(spec.simulation.dt), "--duration");
   if (o.stride < 1) throw io::InputError("--trajectory-stride: must be >= 1");
   if (!o.trajectory.empty()) CheckWritable(o.trajectory);
   if (!o.replay.empty()) {

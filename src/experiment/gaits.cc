@@ -42,8 +42,8 @@ records::BestGaitResult RunBestGait(Context& c) {
   const Experiment& e = c.experiment;
   const ControllerRef ref = e.Controller("controller");
   // the resonance analysis leaves out a 2 s transient and needs 1 s more
-  const double duration = e.Number("duration", 3.5, 3600);
-  const double power_duration = e.Number("power_duration", 1, 3600);
+  const double duration = EpisodeDuration(c, "duration", 3.5, 3600);
+  const double power_duration = EpisodeDuration(c, "power_duration", 1, 3600);
   if (c.check_only) return {};
   const ResolvedController rc = ResolveRef(c, ref);
   c.board.Begin(e.name, 3);
@@ -104,10 +104,10 @@ records::BestGaitResult RunBestGait(Context& c) {
 records::PrototypeGaitResult RunPrototypeGait(Context& c) {
   const Experiment& e = c.experiment;
   const ControllerRef ref = e.Controller("controller");
-  const double duration = e.Number("duration", 1, 3600);
+  const double duration = EpisodeDuration(c, "duration", 1, 3600);
   const double step_hz = e.Number("frequency_step_hz", 0.001, 10);
   const double window = e.Number("window_s", 0.1, 600);
-  const double power_duration = e.Number("power_duration", 1, 3600);
+  const double power_duration = EpisodeDuration(c, "power_duration", 1, 3600);
   if (c.check_only) return {};
   const ResolvedController rc = ResolveRef(c, ref);
   c.board.Begin(e.name, 5);

@@ -64,6 +64,10 @@ struct ResolvedController {
 };
 ResolvedController ResolveRef(const Context& c, const ControllerRef& ref);
 
+// The number settings.KEY in [lo, hi] s, as an episode's duration: it must
+// also take 1 to model::kMaxEpisodeSteps steps of the robot's time step.
+double EpisodeDuration(const Context& c, const std::string& key, double lo, double hi);
+
 // Each kind's run: the kind's part of result.json (empty with check_only).
 records::OptimisersResult RunOptimisers(Context& c);
 records::BestGaitResult RunBestGait(Context& c);

@@ -39,7 +39,7 @@ records::OptimisersResult RunOptimisers(Context& c) {
   for (double s : e.Numbers("seeds", 0, 9e15)) seeds.push_back(static_cast<long long>(s));
   optimise::EvolveConfig base;
   base.engine = c.engine;
-  base.duration = e.Number("duration", 0.1, 600);
+  base.duration = EpisodeDuration(c, "duration", 0.1, 600);
   base.ga.population = e.Integer("population", 2, 100000);
   base.ga.survivors = e.Integer("survivors", 2, 100000);
   base.ga.mutation_rate = e.Number("mutation_rate", 0, 1);

@@ -11,7 +11,7 @@ records::RobotResult RunRobot(Context& c) {
   const Experiment& e = c.experiment;
   const double gait_power = e.Number("paper_gait_power_w", 0, 1000);
   const int directions = e.Integer("rolling_directions", 4, 3600);
-  const double rest_duration = e.Number("power_duration", 1, 3600);
+  const double rest_duration = EpisodeDuration(c, "power_duration", 1, 3600);
   if (c.check_only) return {};
   c.board.Begin(e.name, 3);
   c.board.Set("modes", "natural frequencies");

@@ -68,7 +68,7 @@ records::RobustResult RunRobust(Context& c) {
   optimise::EvolveConfig base;
   base.engine = c.engine;
   base.sines_per_motor = e.Integer("sines", 1, 32);
-  base.duration = e.Number("duration", 0.1, 600);
+  base.duration = EpisodeDuration(c, "duration", 0.1, 600);
   base.ga.population = e.Integer("population", 2, 100000);
   base.ga.survivors = e.Integer("survivors", 2, 100000);
   base.stop.max_generations = 0;  // the budget is the cap

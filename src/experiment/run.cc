@@ -129,6 +129,13 @@ ResolvedController ResolveRef(const Context& c, const ControllerRef& ref) {
   return r;
 }
 
+double EpisodeDuration(const Context& c, const std::string& key, double lo, double hi) {
+  const double d = c.experiment.Number(key, lo, hi);
+  model::CheckEpisodeSteps(d, c.model.spec.simulation.dt,
+                           c.experiment.file + ": settings." + key);
+  return d;
+}
+
 namespace {
 
 std::string UtcNow() {

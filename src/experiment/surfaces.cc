@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "kinds.h"
+#include "tetrabot/io/number.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/sim/episode.h"
 #include "tetrabot/sim/ode/contact.h"
@@ -15,16 +16,31 @@ records::SurfacesResult RunSurfaces(Context& c) {
   const std::vector<double> mus = e.Numbers("mu", 0.01, 1000);
   const std::vector<double> cfms = e.Numbers("cfm", 1e-5, 10);
   const double erp = e.Number("erp", 0.01, 0.99);
-  const double duration = e.Number("duration", 0.5, 3600);
-  if (c.check_only) return {};
-  std::vector<ResolvedController> controllers;
-  for (const ControllerRef& r : refs) controllers.push_back(ResolveRef(c, r));
-
+  const double duration = EpisodeDuration(c, "duration", 0.5, 3600);
   // a surface as ODE's soft CFM and ERP at the spec's time step, turned into
   // the contact stiffness and damping the spec takes: dt kp + kd = 1 / CFM,
   // dt kp = ERP / CFM
   const model::RobotSpec base = c.model.spec;
   const double dt = base.simulation.dt;
+  const auto surface = [&](double mu, double cfm) {
+    model::RobotSpec spec = base;
+    spec.contact.mu = spec.contact.mu2 = mu;
+    const sim::ode::StiffnessDamping kd = sim::ode::ContactFromSoftness(erp, cfm, dt);
+    spec.contact.stiffness = kd.stiffness;
+    spec.contact.damping = kd.damping;
+    return spec;
+  };
+  // every surface must make a valid robot (its contact within the ranges and
+  // the time step's rule) before anything runs
+  for (const double mu : mus) {
+    for (const double cfm : cfms) {
+      model::Validate(surface(mu, cfm), e.file + ": settings.mu " + io::Shortest(mu) + ", cfm " +
+                                            io::Shortest(cfm));
+    }
+  }
+  if (c.check_only) return {};
+  std::vector<ResolvedController> controllers;
+  for (const ControllerRef& r : refs) controllers.push_back(ResolveRef(c, r));
   const sim::ode::SoftContact nominal = sim::ode::ContactSoftness(base.contact, dt);
   struct Cell {
     int controller, mu, cfm;
@@ -49,13 +65,7 @@ records::SurfacesResult RunSurfaces(Context& c) {
       nominal_runs[t] = sim::RunEpisode(c.model, controllers[t].controller, s);
     } else {
       Cell& cell = cells[t - controllers.size()];
-      model::RobotSpec spec = base;
-      spec.contact.mu = spec.contact.mu2 = mus[cell.mu];
-      const double cfm = cfms[cell.cfm];
-      const sim::ode::StiffnessDamping kd = sim::ode::ContactFromSoftness(erp, cfm, dt);
-      spec.contact.stiffness = kd.stiffness;
-      spec.contact.damping = kd.damping;
-      const model::Model m = model::Compile(spec, e.file + ": surface");
+      const model::Model m = model::Compile(surface(mus[cell.mu], cfms[cell.cfm]), e.file);
       cell.result = sim::RunEpisode(m, controllers[cell.controller].controller, s);
     }
     c.board.Set("episodes", std::to_string(done.fetch_add(1) + 1) + "/" + std::to_string(total));

@@ -28,11 +28,14 @@
 
 namespace tetrabot::io::yaml {
 
-// An allowed interval; `open_min` excludes the lower end.
+// An allowed interval; `open_min` excludes the lower end. `basis` says where
+// the range comes from (a datasheet, a physical law, a stated scale rule);
+// the robot spec's table gives one for every field (`tetrabot robot ranges`).
 struct Range {
   double min;
   double max;
   bool open_min = false;
+  const char* basis = "";
 };
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -48,6 +51,13 @@ inline std::string Num(double x) {
 
 inline std::string RangeText(const Range& r, const char* unit) {
   return std::string(r.open_min ? "(" : "[") + Num(r.min) + ", " + Num(r.max) + "] " + unit;
+}
+
+// The allowed range and why, for a refusal: "[0.01, 100] kg (scale: ...)".
+inline std::string RangeWithBasis(const Range& r, const char* unit) {
+  std::string out = RangeText(r, unit);
+  if (r.basis != nullptr && *r.basis != '\0') out += std::string(" (") + r.basis + ")";
+  return out;
 }
 
 inline std::string At(const std::string& source, const YAML::Node& node) {
@@ -153,7 +163,7 @@ struct RangeChecker {
     const bool ok = std::isfinite(x) && (r.open_min ? x > r.min : x >= r.min) && x <= r.max;
     if (!ok) {
       throw InputError(source + ": field '" + path + "': " + Num(x) +
-                       " is out of range, allowed " + RangeText(r, unit));
+                       " is out of range, allowed " + RangeWithBasis(r, unit));
     }
   }
   template <class T>

@@ -1,6 +1,8 @@
 #include "tetrabot/model/spec.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "spec_fields.h"
@@ -69,14 +71,122 @@ void Validate(const RobotSpec& s, const std::string& source) {
               " m, the spring's length with the sphere centred (a slack spring cannot hold it)");
   Require(s.actuator.angle_min < s.actuator.angle_max, source, "actuator.angle_min",
           "must be < actuator.angle_max (" + Num(s.actuator.angle_max) + " rad)");
-  Require(s.genome.offset_min <= s.genome.offset_max, source, "genome.offset_min",
-          "must be <= genome.offset_max");
-  Require(s.genome.amplitude_min <= s.genome.amplitude_max, source, "genome.amplitude_min",
-          "must be <= genome.amplitude_max");
-  Require(s.genome.frequency_min <= s.genome.frequency_max, source, "genome.frequency_min",
-          "must be <= genome.frequency_max");
-  Require(s.genome.phase_min <= s.genome.phase_max, source, "genome.phase_min",
-          "must be <= genome.phase_max");
+  // the robot settles with every servo at angle 0 (sim::Start)
+  Require(s.actuator.angle_min <= 0.0, source, "actuator.angle_min",
+          Num(s.actuator.angle_min) + " rad leaves out the rest angle, allowed [-6.3, 0] rad");
+  Require(s.actuator.angle_max >= 0.0, source, "actuator.angle_max",
+          Num(s.actuator.angle_max) + " rad leaves out the rest angle, allowed [0, 6.3] rad");
+  // a gene whose bounds meet has no range to search (the optimisers scale
+  // their steps by it)
+  const auto bounds = [&](double lo, double hi, const char* field, const char* other) {
+    Require(lo < hi, source, field,
+            Num(lo) + " rad must be < " + other + " (" + Num(hi) + "), allowed below it");
+  };
+  bounds(s.genome.offset_min, s.genome.offset_max, "genome.offset_min", "genome.offset_max");
+  bounds(s.genome.amplitude_min, s.genome.amplitude_max, "genome.amplitude_min",
+         "genome.amplitude_max");
+  bounds(s.genome.frequency_min, s.genome.frequency_max, "genome.frequency_min",
+         "genome.frequency_max");
+  bounds(s.genome.phase_min, s.genome.phase_max, "genome.phase_min", "genome.phase_max");
+
+  // Springs damped past critical are dashpots. The sphere against the frame
+  // (reduced mass m_r) on four springs of a tetrahedron: along any axis they
+  // give 4k/3 and 4c/3 (the sum of n n^T over the four directions is 4/3 I;
+  // the tension's stiffness left out), so the damping ratio is
+  // c / sqrt(3 k m_r).
+  const double reduced_mass = s.frame.mass * s.sphere.mass / (s.frame.mass + s.sphere.mass);
+  const double critical = std::sqrt(3.0 * s.spring.stiffness * reduced_mass);
+  Require(s.spring.damping <= critical, source, "spring.damping",
+          Num(s.spring.damping) + " N*s/m is past critical damping, allowed [0, " +
+              Num(critical) + "] N*s/m (sqrt(3 k m_r), m_r the reduced mass)");
+
+  // The robot rests on three vertices; set down at rest it sinks to twice
+  // the static compression (a mass on a spring released at its length), so
+  // a penetration bound below that calls standing still unhealthy.
+  const double sink = 2.0 * (s.frame.mass + s.sphere.mass) * s.simulation.gravity / 3.0 /
+                      s.contact.stiffness;
+  Require(s.health.max_penetration > sink, source, "health.max_penetration",
+          Num(s.health.max_penetration) +
+              " m is within the depth the robot sinks to at rest (twice the static contact "
+              "compression), allowed (" + Num(sink) + ", 1] m");
+
+  if (s.actuator.servo == ServoKind::kDc) {
+    // a motor's torque constant cannot exceed its back-EMF constant (energy
+    // is conserved): T_stall / I_stall <= V / w_no_load
+    const double most = s.actuator.rated_voltage * s.actuator.stall_current;
+    Require(s.actuator.stall_torque * s.actuator.no_load_speed <= most, source,
+            "actuator.stall_torque",
+            "stall_torque x no_load_speed = " +
+                Num(s.actuator.stall_torque * s.actuator.no_load_speed) +
+                " W must be <= rated_voltage x stall_current = " + Num(most) +
+                " W (a motor's torque constant cannot exceed its back-EMF constant), allowed "
+                "[0.01, " + Num(most / s.actuator.no_load_speed) + "] N*m");
+  } else {
+    // the ideal servo's power is its motor's (analysis/power.h): it cannot
+    // turn faster than that motor's no-load speed at the supply
+    const double no_load =
+        s.power.supply_voltage / (s.power.torque_constant * s.power.gear_ratio);
+    Require(s.actuator.max_speed <= no_load, source, "actuator.max_speed",
+            Num(s.actuator.max_speed) +
+                " rad/s is faster than the motor's no-load speed supply_voltage / "
+                "(torque_constant x gear_ratio), allowed [0.1, " + Num(no_load) + "] rad/s");
+  }
+  CheckTimeStep(s, s.simulation.dt, source + ": field 'simulation.dt'");
+}
+
+namespace {
+
+// The largest step h with (w h)^2 + 2 g h <= 1 for w^2 = k/m, g = c/m.
+double StableStep(double k, double c, double m) {
+  const double w2 = k / m;
+  const double g = c / m;
+  return (std::sqrt(g * g + w2) - g) / w2;
+}
+
+}  // namespace
+
+void CheckTimeStep(const RobotSpec& s, double dt, const std::string& what) {
+  const auto refuse = [&](double most, const std::string& why) {
+    throw io::InputError(what + ": " + Num(dt) + " s " + why +
+                         ", allowed [" + Num(kMinTimeStep) + ", " + Num(most) + "] s");
+  };
+  if (!(std::isfinite(dt) && dt >= kMinTimeStep && dt <= kMaxTimeStep)) {
+    refuse(kMaxTimeStep, "is out of range");
+  }
+  const double points = s.contact.max_contacts;
+  const double lighter = std::min(s.frame.mass, s.sphere.mass);
+  const double contact = StableStep(s.contact.stiffness * points, s.contact.damping * points,
+                                    lighter);
+  if (dt > contact) {
+    refuse(contact,
+           "is too long for the contact (stiffness and damping x max_contacts on the lighter "
+           "body: (w dt)^2 + 2 (c/m) dt must be <= 1, a quarter of semi-implicit Euler's "
+           "limit)");
+  }
+  const double reduced_mass = s.frame.mass * s.sphere.mass / (s.frame.mass + s.sphere.mass);
+  const double springs =
+      StableStep(4.0 * s.spring.stiffness, 4.0 * s.spring.damping, reduced_mass);
+  if (dt > springs) {
+    refuse(springs,
+           "is too long for the springs (four on the reduced mass: (w dt)^2 + 2 (c/m) dt must "
+           "be <= 1, a quarter of semi-implicit Euler's limit)");
+  }
+  if (s.genome.frequency_max > 0.0) {
+    const double drive = std::numbers::pi / 4.0 / s.genome.frequency_max;
+    if (dt > drive) {
+      refuse(drive, "is too long for genome.frequency_max (8 steps a period at the least)");
+    }
+  }
+}
+
+void CheckEpisodeSteps(double duration, double dt, const std::string& what) {
+  const double steps = duration / dt;
+  if (!(std::isfinite(steps) && steps >= 1.0 && steps <= kMaxEpisodeSteps)) {
+    throw io::InputError(what + ": " + Num(duration) + " s at dt " +
+                         Num(dt) + " s is " + Num(steps) + " steps, allowed [1, " +
+                         Num(kMaxEpisodeSteps) + "] steps ([" + Num(dt) + ", " +
+                         Num(kMaxEpisodeSteps * dt) + "] s)");
+  }
 }
 
 }  // namespace tetrabot::model

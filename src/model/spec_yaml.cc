@@ -1,4 +1,6 @@
 // YAML reading and writing of RobotSpec, driven by the field table.
+#include <type_traits>
+
 #include "spec_fields.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
@@ -104,6 +106,77 @@ std::string ToYaml(const RobotSpec& spec) {
       << "name: " << spec.name << "\n";
   io::yaml::Writer writer{out};
   detail::VisitSpecFields(writer, spec);
+  return out.str();
+}
+
+namespace {
+
+// Writes one Markdown row a field.
+struct RangeRows {
+  std::ostringstream& out;
+  void Section(const char*, const char*) {}
+  void Row(const char* path, const std::string& unit, const std::string& value,
+           const std::string& allowed, const char* basis) {
+    out << "| `" << path << "` | " << unit << " | " << value << " | " << allowed << " | "
+        << basis << " |\n";
+  }
+  template <class T>
+  void Field(const char* path, const T& x, io::yaml::Range r, const char* unit, const char*) {
+    const std::string value = std::is_same_v<T, double> ? io::yaml::Shortest(static_cast<double>(x))
+                                                        : std::to_string(x);
+    std::string allowed = io::yaml::RangeText(r, "");
+    allowed.pop_back();  // RangeText's space before the (empty) unit
+    Row(path, unit, value, allowed, r.basis);
+  }
+  void Choice(const char* path, const std::string& x, std::initializer_list<const char*> choices,
+              const char*) {
+    Row(path, "-", x, "one of " + io::yaml::ChoicesText(choices), "the names this program knows");
+  }
+};
+
+}  // namespace
+
+std::string RangesMarkdown() {
+  std::ostringstream out;
+  out << "# Robot spec fields: allowed ranges and where they come from\n\n"
+      << "Made by `tetrabot robot ranges` from the spec's field table "
+         "(src/model/spec_fields.h); a test keeps this file equal to it. A value out of its "
+         "range is refused with one line naming the file, the field and the range (exit 2).\n\n"
+      << "Where the physics gives no bound, a scale rule: robots of this kind from a tenth "
+         "to ten times the prototype's size, a hundredth to a hundred times its masses.\n\n"
+      << "| field | unit | default | allowed | why this range |\n"
+      << "|---|---|---|---|---|\n";
+  RangeRows rows{out};
+  RobotSpec spec;
+  detail::VisitSpecFields(rows, spec);
+  out << "\n## Rules between fields (model::Validate, model::CheckTimeStep)\n\n"
+      << "- The parts fit: `frame.vertex_radius` < half the side; `frame.tube_radius` <= "
+         "`frame.vertex_radius`; the sphere inside the edges; `actuator.disk_offset` + "
+         "`actuator.disk_radius` < the centre-to-vertex distance; `spring.rest_length` < the "
+         "spring's length with the sphere centred (a slack spring cannot hold it).\n"
+      << "- The servo's range holds its rest angle: `actuator.angle_min` <= 0 <= "
+         "`actuator.angle_max`, and min < max.\n"
+      << "- Every gene's bounds leave a range to search: `genome.*_min` < `genome.*_max`.\n"
+      << "- `spring.damping` <= sqrt(3 k m_r), critical damping of the sphere against the "
+         "frame (reduced mass m_r) on four springs, which give 4k/3 along any axis: past it "
+         "the springs are dashpots.\n"
+      << "- `health.max_penetration` > twice the static contact compression (m g / 3 per "
+         "vertex over `contact.stiffness`), the depth a robot set down at rest sinks to.\n"
+      << "- The dc servo's datasheet conserves energy: `stall_torque` x `no_load_speed` <= "
+         "`rated_voltage` x `stall_current` (a motor's torque constant cannot exceed its "
+         "back-EMF constant).\n"
+      << "- The ideal servo cannot outrun its motor: `actuator.max_speed` <= "
+         "`power.supply_voltage` / (`power.torque_constant` x `power.gear_ratio`).\n"
+      << "- The time step (`simulation.dt`, and `simulate --dt`) is refused, not warned "
+         "about, when an explicit step would be unstable or unresolved. A mass m on a spring k "
+         "and damper c, stepped by semi-implicit Euler, is stable while (w dt)^2 + 2 (c/m) dt "
+         "< 4 (w^2 = k/m); the rule asks <= 1, a margin of 4. It is applied to the contact "
+         "(stiffness and damping times `contact.max_contacts`, on the lighter body) and the "
+         "springs (four, on the reduced mass). And each sine of `genome.frequency_max` must "
+         "take 8 steps a period (frequency_max dt <= pi/4).\n"
+      << "- An episode takes 1 to 1e7 steps: a duration shorter than one step, or longer "
+         "than ten million, is refused wherever a duration is given (simulate, evolve configs, "
+         "experiment settings, the analyses).\n";
   return out.str();
 }
 

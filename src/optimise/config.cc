@@ -114,6 +114,12 @@ void Validate(const EvolveConfig& c, const std::string& source) {
   }
 }
 
+void CheckWithRobot(const EvolveConfig& c, const model::RobotSpec& robot,
+                    const std::string& source) {
+  model::CheckEpisodeSteps(c.duration, robot.simulation.dt, source + ": field 'duration'");
+  if (c.conditions) robust::CheckAgainst(*c.conditions, robot, source);
+}
+
 EvolveConfig ParseEvolveConfig(const std::string& text, const std::string& source) {
   YAML::Node root = io::yaml::LoadMap(text, source);
   // the version the file says if this program reads it, else the current one

@@ -40,7 +40,7 @@ class Run {
         cached_(options.evaluator ? *options.evaluator : *owned_evaluator_, config.cache_capacity),
         optimiser_(MakeOptimiser(config, problem_)),
         verify_engine_(options.verify_engine) {
-    if (config.conditions) robust::CheckAgainst(*config.conditions, robot, dir + "/config.yaml");
+    CheckWithRobot(config, robot, dir + "/config.yaml");
     if (options.on_start) options.on_start(robot, config);
   }
 
@@ -417,7 +417,7 @@ RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
                    const std::string& dir, const RunOptions& options) {
   Validate(config, "config");
   model::Validate(robot, "robot");
-  if (config.conditions) robust::CheckAgainst(*config.conditions, robot, "config");
+  CheckWithRobot(config, robot, "config");
   CheckVerifyEngine(options);
   CheckNewRunDirectory(dir);
   std::error_code ec;

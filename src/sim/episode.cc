@@ -300,10 +300,12 @@ using detail::Yaw;
 // the time step of `settings`, checked with the duration
 double CheckedStep(const model::Model& model, const EpisodeSettings& settings) {
   const double dt = settings.dt.value_or(model.spec.simulation.dt);
-  if (!(dt > 0.0 && dt <= model::kMaxTimeStep) || !(settings.duration >= 0.0)) {
-    char why[96];
-    std::snprintf(why, sizeof why, "RunEpisode: dt must be in (0, %g] s and duration >= 0",
-                  model::kMaxTimeStep);
+  if (!(dt >= model::kMinTimeStep && dt <= model::kMaxTimeStep) ||
+      !(settings.duration >= 0.0 && settings.duration / dt <= model::kMaxEpisodeSteps)) {
+    char why[160];
+    std::snprintf(why, sizeof why,
+                  "RunEpisode: dt must be in [%g, %g] s and duration in [0, %g] steps",
+                  model::kMinTimeStep, model::kMaxTimeStep, model::kMaxEpisodeSteps);
     throw std::invalid_argument(why);
   }
   return dt;

@@ -27,27 +27,27 @@ TEST_F(CliTest, RobotWrongType) {
 
 TEST_F(CliTest, RobotNegativeMass) {
   BadRobot("negative-mass.robot.yaml", WithField(DefaultSpec(), "frame.mass", "-0.5"),
-           {"'frame.mass'", "-0.5", "(0, 1000] kg"});
+           {"'frame.mass'", "-0.5", "[0.01, 100] kg"});
 }
 
 TEST_F(CliTest, RobotZeroSpringConstant) {
   BadRobot("zero-spring.robot.yaml", WithField(DefaultSpec(), "spring.stiffness", "0"),
-           {"'spring.stiffness'", "(0, 1e+07] N/m"});
+           {"'spring.stiffness'", "[3.6, 36000] N/m"});
 }
 
 TEST_F(CliTest, RobotNegativeSpringConstant) {
   BadRobot("negative-spring.robot.yaml", WithField(DefaultSpec(), "spring.stiffness", "-360"),
-           {"'spring.stiffness'", "-360", "(0, 1e+07] N/m"});
+           {"'spring.stiffness'", "-360", "[3.6, 36000] N/m"});
 }
 
 TEST_F(CliTest, RobotZeroTimeStep) {
   BadRobot("dt-zero.robot.yaml", WithField(DefaultSpec(), "simulation.dt", "0"),
-           {"'simulation.dt'", "(0, 0.02] s"});
+           {"'simulation.dt'", "[1e-05, 0.02] s"});
 }
 
 TEST_F(CliTest, RobotTimeStepTooLarge) {
   BadRobot("dt-large.robot.yaml", WithField(DefaultSpec(), "simulation.dt", "0.05"),
-           {"'simulation.dt'", "0.05", "(0, 0.02] s"});
+           {"'simulation.dt'", "0.05", "[1e-05, 0.02] s"});
 }
 
 TEST_F(CliTest, RobotMalformedYaml) {
@@ -89,17 +89,36 @@ TEST_F(CliTest, ControllerMalformedJson) {
 }
 
 TEST_F(CliTest, DtZeroOnCommandLine) {
-  ExpectBadInput({"simulate", "--controller", "demo", "--dt", "0"}, {"--dt", "(0, 0.02] s"});
+  ExpectBadInput({"simulate", "--controller", "demo", "--dt", "0"}, {"--dt", "[1e-05, 0.02] s"});
 }
 
 TEST_F(CliTest, DtTooLargeOnCommandLine) {
   ExpectBadInput({"simulate", "--controller", "demo", "--dt", "0.03"},
-                 {"--dt", "0.03", "(0, 0.02] s"});
+                 {"--dt", "0.03", "[1e-05, 0.02] s"});
 }
 
 TEST_F(CliTest, PermuteNotAPermutation) {
   ExpectBadInput({"simulate", "--controller", "demo", "--permute", "0,0,1,2"},
                  {"--permute", "permutation"});
+}
+
+// Issue 19's silent acceptances, each now one line and exit 2: a step too
+// small to mean anything (it gave a "healthy" episode of 0 steps and 0.00 cm
+// with exit 0), a positive-only field at 1e-300, a step the contact cannot
+// take, and episodes of less than one or more than ten million steps.
+TEST_F(CliTest, MeaninglessTimeStepsAndExtremeValuesAreRefused) {
+  BadRobot("tiny-dt.yaml", WithField(DefaultSpec(), "simulation.dt", "1e-300"),
+           {"'simulation.dt'", "allowed [1e-05"});
+  BadRobot("light.yaml", WithField(DefaultSpec(), "sphere.mass", "1e-300"),
+           {"'sphere.mass'", "allowed [0.01"});
+  BadRobot("hard-floor.yaml", WithField(DefaultSpec(), "contact.stiffness", "1e8"),
+           {"'simulation.dt'", "too long for the contact", "allowed [1e-05"});
+  ExpectBadInput({"simulate", "--controller", "demo", "--dt", "0.01"},
+                 {"--dt", "too long for the contact", "allowed [1e-05, 0.00663"});
+  ExpectBadInput({"simulate", "--controller", "demo", "--duration", "1e-4"},
+                 {"--duration", "0.1 steps", "allowed [1, 1e+07] steps"});
+  ExpectBadInput({"simulate", "--controller", "demo", "--duration", "20000"},
+                 {"--duration", "allowed [1, 1e+07] steps"});
 }
 
 TEST_F(CliTest, NonexistentControllerFile) {

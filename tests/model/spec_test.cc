@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "../input_error.h"
 #include "tetrabot/io/error.h"
+#include "tetrabot/io/files.h"
 #include "tetrabot/model/paper.h"
 #include "tetrabot/model/spec_io.h"
 
@@ -122,18 +124,143 @@ TEST(RobotSpec, RangesAreEnforcedWithAllowedRange) {
     std::string from, to, field, range;
   };
   const Case cases[] = {
-      {"mass: 0.776", "mass: -1", "frame.mass", "(0, 1000] kg"},
-      {"stiffness: 360", "stiffness: 0", "spring.stiffness", "(0, 1e+07] N/m"},
-      {"stiffness: 360", "stiffness: -5", "spring.stiffness", "(0, 1e+07] N/m"},
-      {"dt: 0.001", "dt: 0", "simulation.dt", "(0, 0.02] s"},
-      {"dt: 0.001", "dt: 0.05", "simulation.dt", "(0, 0.02] s"},
+      {"mass: 0.776", "mass: -1", "frame.mass", "[0.01, 100] kg"},
+      // the extreme values: positive-only fields took 1e-300
+      {"mass: 0.776", "mass: 1e-300", "frame.mass", "[0.01, 100] kg"},
+      {"stiffness: 360", "stiffness: 0", "spring.stiffness", "[3.6, 36000] N/m"},
+      {"stiffness: 360", "stiffness: -5", "spring.stiffness", "[3.6, 36000] N/m"},
+      {"stiffness: 360", "stiffness: 1e-300", "spring.stiffness", "[3.6, 36000] N/m"},
+      {"dt: 0.001", "dt: 0", "simulation.dt", "[1e-05, 0.02] s"},
+      // the issue's: an episode of 0 steps, "healthy", 0.00 cm, exit 0
+      {"dt: 0.001", "dt: 1e-300", "simulation.dt", "[1e-05, 0.02] s"},
+      {"dt: 0.001", "dt: 0.05", "simulation.dt", "[1e-05, 0.02] s"},
+      {"dt: 0.001", "dt: .nan", "simulation.dt", "[1e-05, 0.02] s"},
+      {"gravity: 9.81", "gravity: 1e300", "simulation.gravity", "[0, 30] m/s^2"},
       {"vertex_mass_share: 0.5", "vertex_mass_share: 1.5", "frame.vertex_mass_share", "[0, 1] 1"},
   };
   for (const Case& c : cases) {
     const std::string e = ErrorOf([&] { ParseRobotSpec(DefaultWith(c.from, c.to), "bad.yaml"); });
     EXPECT_NE(e.find("bad.yaml: field '" + c.field + "'"), std::string::npos) << e;
     EXPECT_NE(e.find("allowed " + c.range), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
+}
+
+// Every field's range says where it comes from, and the default lies in it.
+TEST(RobotSpec, EveryRangeHasABasisAndHoldsTheDefault) {
+  const std::string md = RangesMarkdown();
+  size_t rows = 0;
+  for (size_t pos = md.find("\n| `"); pos != std::string::npos; pos = md.find("\n| `", pos + 1)) {
+    const std::string row = md.substr(pos + 1, md.find('\n', pos + 1) - pos - 1);
+    EXPECT_EQ(row.find("|  |"), std::string::npos) << "an empty cell, a range without basis: " << row;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 53u);  // every field of spec.h
+  EXPECT_NO_THROW(Validate(RobotSpec{}, "default"));
+}
+
+// What follows from the physics, each with a value on both sides of its
+// bound (the bound computed here from the rule's own formula).
+TEST(RobotSpec, PhysicalRulesBetweenFields) {
+  const auto refused = [](const RobotSpec& s, const std::string& field) {
+    const std::string e = ErrorOf([&] { Validate(s, "r.yaml"); });
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    return e.find("r.yaml: field '" + field + "'") != std::string::npos &&
+           e.find("allowed") != std::string::npos;
+  };
+  RobotSpec s;
+  // the servo's range must hold the rest angle 0
+  s.actuator.angle_min = 0.1;
+  s.actuator.angle_max = 2.0;
+  EXPECT_TRUE(refused(s, "actuator.angle_min"));
+  s = RobotSpec{};
+  s.actuator.angle_min = -2.0;
+  s.actuator.angle_max = -0.1;
+  EXPECT_TRUE(refused(s, "actuator.angle_max"));
+  // a gene's bounds may not meet
+  s = RobotSpec{};
+  s.genome.frequency_min = s.genome.frequency_max;
+  EXPECT_TRUE(refused(s, "genome.frequency_min"));
+  // spring damping up to critical: 4 springs give 4k/3 and 4c/3 along any
+  // axis, on the reduced mass, so c_crit = 2 sqrt(4k/3 m_r) / (4/3)
+  s = RobotSpec{};
+  const double m_r = s.frame.mass * s.sphere.mass / (s.frame.mass + s.sphere.mass);
+  const double critical = 2 * std::sqrt(4.0 / 3 * s.spring.stiffness * m_r) / (4.0 / 3);
+  EXPECT_NEAR(critical, 23.197, 1e-3);
+  s.spring.damping = critical * 0.999;
+  EXPECT_NO_THROW(Validate(s, "r.yaml"));
+  s.spring.damping = critical * 1.001;
+  EXPECT_TRUE(refused(s, "spring.damping"));
+  // the penetration bound above twice the static compression
+  s = RobotSpec{};
+  const double sink = 2 * (s.frame.mass + s.sphere.mass) * s.simulation.gravity / 3 /
+                      s.contact.stiffness;
+  s.health.max_penetration = sink * 1.01;
+  EXPECT_NO_THROW(Validate(s, "r.yaml"));
+  s.health.max_penetration = sink * 0.99;
+  EXPECT_TRUE(refused(s, "health.max_penetration"));
+  // the dc servo's datasheet conserves energy: the DX-117's is 94 % of the bound
+  s = RobotSpec{};
+  s.actuator.servo = ServoKind::kDc;
+  EXPECT_NO_THROW(Validate(s, "r.yaml"));
+  s.actuator.no_load_speed = 1.01 * s.actuator.rated_voltage * s.actuator.stall_current /
+                             s.actuator.stall_torque;
+  EXPECT_TRUE(refused(s, "actuator.stall_torque"));
+  // the ideal servo no faster than its motor's no-load speed (8.65 rad/s)
+  s = RobotSpec{};
+  const double no_load =
+      s.power.supply_voltage / (s.power.torque_constant * s.power.gear_ratio);
+  EXPECT_NEAR(no_load, 8.653, 1e-3);
+  s.actuator.max_speed = no_load * 0.999;
+  EXPECT_NO_THROW(Validate(s, "r.yaml"));
+  s.actuator.max_speed = no_load * 1.001;
+  EXPECT_TRUE(refused(s, "actuator.max_speed"));
+}
+
+// The step against the stiff parts: (w dt)^2 + 2 (c/m) dt <= 1, solved for
+// dt here independently of the code (the largest root of a quadratic).
+TEST(RobotSpec, TimeStepIsRefusedWhereTheContactOrDriveNeedsFiner) {
+  RobotSpec s;
+  s.contact.stiffness = 1e6;  // a hard floor
+  s.contact.damping = 100;
+  const double m = std::min(s.frame.mass, s.sphere.mass);
+  const double n = s.contact.max_contacts;
+  const double a = s.contact.stiffness * n / m, b = 2 * s.contact.damping * n / m;
+  const double most = (-b + std::sqrt(b * b + 4 * a)) / (2 * a);  // a h^2 + b h - 1 = 0
+  EXPECT_NO_THROW(CheckTimeStep(s, most * 0.999, "--dt"));
+  const std::string e = ErrorOf([&] { CheckTimeStep(s, most * 1.001, "--dt"); });
+  EXPECT_NE(e.find("--dt: "), std::string::npos) << e;
+  EXPECT_NE(e.find("too long for the contact"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed [1e-05, "), std::string::npos) << e;
+  // in the spec it names the field
+  s.simulation.dt = most * 1.001;
+  EXPECT_NE(ErrorOf([&] { Validate(s, "r.yaml"); }).find("r.yaml: field 'simulation.dt'"),
+            std::string::npos);
+  // the default robot: the contact allows 6.63 ms, the springs 18.1 ms, the drive 19.6 ms
+  s = RobotSpec{};
+  EXPECT_NO_THROW(CheckTimeStep(s, 0.0066, "--dt"));
+  EXPECT_NE(ErrorOf([&] { CheckTimeStep(s, 0.0067, "--dt"); }).find("contact"), std::string::npos);
+  s.genome.frequency_max = 400;  // pi/4/400 = 1.96 ms
+  EXPECT_NO_THROW(CheckTimeStep(s, 0.0019, "--dt"));
+  EXPECT_NE(ErrorOf([&] { CheckTimeStep(s, 0.002, "--dt"); }).find("genome.frequency_max"),
+            std::string::npos);
+}
+
+TEST(RobotSpec, AnEpisodeTakesOneToTenMillionSteps) {
+  EXPECT_NO_THROW(CheckEpisodeSteps(0.001, 0.001, "--duration"));
+  EXPECT_NO_THROW(CheckEpisodeSteps(1e4, 0.001, "--duration"));
+  const std::string e = ErrorOf([] { CheckEpisodeSteps(0.0009, 0.001, "x.yaml: field 'duration'"); });
+  EXPECT_NE(e.find("x.yaml: field 'duration': 0.0009 s at dt 0.001 s is 0.9 steps, allowed [1, "
+                   "1e+07] steps"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(ErrorOf([] { CheckEpisodeSteps(1.1e4, 0.001, "--duration"); }).find("allowed [1, "),
+            std::string::npos);
+}
+
+// docs/robot-ranges.md is what `tetrabot robot ranges` prints
+TEST(RobotSpec, TheCommittedRangesPageIsTheTables) {
+  EXPECT_EQ(io::ReadTextFile(TETRABOT_SOURCE_DIR "/docs/robot-ranges.md"), RangesMarkdown());
 }
 
 TEST(RobotSpec, RelationsBetweenFieldsAreChecked) {
@@ -250,11 +377,11 @@ TEST(RobotSpec, BadDcServoValuesAreRefusedWithTheFieldsRange) {
   const Case cases[] = {
       {"stall_current: 1.9", "stall_current: 0", "actuator.stall_current", "[0.01, 100] A"},
       {"stall_torque: 3.7", "stall_torque: -1", "actuator.stall_torque", "[0.01, 100] N*m"},
-      {"no_load_speed: 8.9", "no_load_speed: 0", "actuator.no_load_speed", "[0.1, 1000] rad/s"},
+      {"no_load_speed: 8.9", "no_load_speed: 0", "actuator.no_load_speed", "[0.1, 100] rad/s"},
       {"rotor_inertia: 1e-07", "rotor_inertia: 0", "actuator.rotor_inertia",
        "[1e-10, 0.0001] kg*m^2"},
       {"compliance_slope: 0.162", "compliance_slope: 0", "actuator.compliance_slope",
-       "[0.0001, 6.3] rad"},
+       "[0.001, 6.3] rad"},
   };
   for (const Case& c : cases) {
     const std::string e = ErrorOf([&] { ParseRobotSpec(DefaultWith(c.from, c.to), "bad.yaml"); });

@@ -158,13 +158,15 @@ TEST(Episode, TimeStepBoundIsTheModelsOne) {
   s.settle = false;
   s.dt = model::kMaxTimeStep;
   EXPECT_NO_THROW(RunEpisode(m, control::ZeroController(1), s));
-  for (double dt : {0.0, -0.001, model::kMaxTimeStep * (1 + 1e-12), 0.05}) {
+  for (double dt : {0.0, -0.001, 1e-300, model::kMinTimeStep * (1 - 1e-12),
+                    model::kMaxTimeStep * (1 + 1e-12), 0.05}) {
     s.dt = dt;
     try {
       RunEpisode(m, control::ZeroController(1), s);
       ADD_FAILURE() << "no exception at dt " << dt;
     } catch (const std::invalid_argument& e) {
-      EXPECT_STREQ(e.what(), "RunEpisode: dt must be in (0, 0.02] s and duration >= 0");
+      EXPECT_STREQ(e.what(),
+                   "RunEpisode: dt must be in [1e-05, 0.02] s and duration in [0, 1e+07] steps");
     }
   }
 }
@@ -200,12 +202,15 @@ TEST(Episode, DemoControllerMovesTheRobot) {
 }
 
 TEST(Episode, BlowUpIsDetectedAndNeverScores) {
-  // an absurdly stiff spring at the largest time step: explicit spring forces diverge
-  model::RobotSpec spec;
-  spec.spring.stiffness = 5e6;
-  spec.simulation.dt = 0.02;
-  const model::Model m = model::Compile(spec);
-  const EpisodeResult r = RunEpisode(m, control::ResolveController("demo"), EpisodeSettings{});
+  // an absurdly stiff spring at the largest time step: explicit spring forces
+  // diverge. Validate refuses such a spec (model::CheckTimeStep), so the
+  // compiled model is edited past it: the health checks are the last line
+  // of defence for whatever a check misses.
+  model::Model m = model::Compile(model::RobotSpec{});
+  m.spring_stiffness = 5e6;
+  EpisodeSettings s;
+  s.dt = 0.02;
+  const EpisodeResult r = RunEpisode(m, control::ResolveController("demo"), s);
   EXPECT_FALSE(r.healthy());
   EXPECT_NE(r.status, Status::kOk);
   EXPECT_FALSE(r.reason.empty());

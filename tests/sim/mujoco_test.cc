@@ -370,16 +370,17 @@ TEST(Mujoco, FrictionHoldsBelowTheConeAndSlidesAboveIt) {
 }
 
 TEST(Mujoco, BlowUpIsDetectedAndNeverScores) {
-  // absurd contact stiffness, and absurd springs at the largest step
-  model::RobotSpec stiff_contact;
-  stiff_contact.contact.stiffness = 1e9;
-  model::RobotSpec stiff_spring;
-  stiff_spring.spring.stiffness = 5e6;
-  stiff_spring.simulation.dt = 0.02;
-  for (const model::RobotSpec& spec : {stiff_contact, stiff_spring}) {
-    const model::Model m = model::Compile(spec);
-    const EpisodeResult r =
-        RunEpisode(m, control::ResolveController("demo"), With(EngineKind::kMujoco));
+  // absurd contact stiffness, and absurd springs at the largest step:
+  // Validate refuses both (model::CheckTimeStep), so the compiled model is
+  // edited past it, as a test of the health checks, the last line of defence
+  model::Model stiff_contact = model::Compile(model::RobotSpec{});
+  stiff_contact.spec.contact.stiffness = 1e9;
+  model::Model stiff_spring = model::Compile(model::RobotSpec{});
+  stiff_spring.spring_stiffness = 5e6;
+  for (const model::Model* m : {&stiff_contact, &stiff_spring}) {
+    EpisodeSettings s = With(EngineKind::kMujoco);
+    if (m == &stiff_spring) s.dt = 0.02;
+    const EpisodeResult r = RunEpisode(*m, control::ResolveController("demo"), s);
     EXPECT_FALSE(r.healthy());
     EXPECT_FALSE(r.reason.empty());
     EXPECT_EQ(r.distance_m, 0.0);

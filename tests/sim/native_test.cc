@@ -171,9 +171,10 @@ TEST(NativeLanes, TheDcServoToo) {
 TEST(NativeLanes, LanesThatFailAtDifferentStepsMatchTheScalarEpisodeAndTheOthersRunOn) {
   // a speed limit the random gaits cross (or not) at different times: the
   // failing lanes are stopped by a mask while the others go on
-  model::RobotSpec spec;
-  spec.health.max_speed = 0.6;  // m/s
-  const model::Model m = model::Compile(spec);
+  // (0.6 m/s is below what Validate allows, 2 m/s: the compiled model is
+  // edited past the check, as a test of the mask and not of a robot)
+  model::Model m = model::Compile(model::RobotSpec{});
+  m.spec.health.max_speed = 0.6;  // m/s
   const Start start(m, Native(3.0));
   const std::vector<control::Controller> cs = RandomControllers(m, 2, 21, 11);
   std::vector<EpisodeResult> scalar;

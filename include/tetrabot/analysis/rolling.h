@@ -170,7 +170,7 @@ RollingCheck CheckRollingSimulated(const model::Model& m, double speed, double p
                                    sim::EngineKind engine = sim::EngineKind::kOde);
 
 // Friction enough for the edge to hold in the full simulation's check.
-inline constexpr double kHoldingMu = 1000.0;  // 1
+inline constexpr double kHoldingMu = 100.0;  // 1, the top of contact.mu's range
 
 // One check of the threshold in the full simulation.
 struct RollingCheckAt {

@@ -103,13 +103,19 @@ struct ContactSpec {
 
 // ---------------------------------------------------------------- simulation
 
-// The largest time step anything accepts (s): the spec's simulation.dt, the
-// CLI's --dt and sim::RunEpisode all check (0, kMaxTimeStep]. An input bound
-// against nonsense, not an accuracy promise: 20 times the default step.
+// The time steps anything accepts (s): the spec's simulation.dt, the CLI's
+// --dt and sim::RunEpisode all check [kMinTimeStep, kMaxTimeStep]. Input
+// bounds against nonsense, not accuracy promises: 1/100 and 20 times the
+// default step. CheckTimeStep bounds a step further by what the robot's
+// stiffest parts and fastest drive allow.
+inline constexpr double kMinTimeStep = 1e-5;
 inline constexpr double kMaxTimeStep = 0.02;
+// The most steps one episode may take (its settling not counted): 2.8 hours
+// of robot time at 1 ms; about 30 s of ODE on this project's 2-core machine.
+inline constexpr double kMaxEpisodeSteps = 1e7;
 
 struct SimulationSpec {
-  double dt = 0.001;         // s, fixed time step (assumption), allowed (0, kMaxTimeStep]
+  double dt = 0.001;         // s, fixed time step (assumption), [kMinTimeStep, kMaxTimeStep]
   double gravity = 9.81;     // m/s^2, downward
   double settle_time = 1.0;  // s, settling before t = 0 with motors at 0
 };
@@ -191,5 +197,26 @@ std::vector<std::string> NumberFieldPaths();
 // the first field out of range (in the order of the spec's field table), or
 // for bounds that contradict each other. Returns normally for a valid spec.
 void Validate(const RobotSpec& spec, const std::string& source);
+
+// Throws io::InputError ("WHAT: ...", with the allowed range; WHAT names the
+// file and field, "FILE: field 'simulation.dt'", or the option, "--dt")
+// unless the step `dt` suits `spec`:
+// - in [kMinTimeStep, kMaxTimeStep];
+// - stable and resolved for the explicit forces. Each stiff part is a mass
+//   on a spring and damper, stepped by semi-implicit Euler (the native
+//   engine's contact, every engine's springs). That is stable while
+//   (w dt)^2 + 2 (c/m) dt < 4, w^2 = k/m; the rule asks for <= 1, a margin of
+//   4 (w dt <= 1 undamped, MuJoCo's "time constant >= 2 steps" is about
+//   w dt <= 0.5). The contact: stiffness and damping times max_contacts on
+//   the lighter body; the springs: four of them on the reduced mass;
+// - fine enough for the drive: each sine of the genome's fastest frequency
+//   takes at least 8 steps a period (frequency_max dt <= pi/4).
+// Validate checks simulation.dt with it; the CLI's --dt also goes through it.
+void CheckTimeStep(const RobotSpec& spec, double dt, const std::string& what);
+
+// Throws io::InputError ("WHAT: ...", as CheckTimeStep) unless an episode of
+// `duration` seconds at step `dt` takes at least one step and at most
+// kMaxEpisodeSteps.
+void CheckEpisodeSteps(double duration, double dt, const std::string& what);
 
 }  // namespace tetrabot::model

@@ -42,4 +42,10 @@ std::vector<std::string> BuiltinRobotNames();
 // ParseRobotSpec gives the same spec back, bit for bit. Throws nothing.
 std::string ToYaml(const RobotSpec& spec);
 
+// Every field of the spec's table as a Markdown table: its path, unit,
+// default, allowed range and where the range comes from, then the rules
+// between fields that Validate and CheckTimeStep apply. docs/robot-ranges.md
+// is this text (a test keeps them equal). Throws nothing.
+std::string RangesMarkdown();
+
 }  // namespace tetrabot::model

@@ -133,6 +133,12 @@ std::shared_ptr<const robust::Scenarios> ScenariosOf(const EvolveConfig& c,
 // refused with how to get it. Throws io::InputError naming
 // `source` and the field, e.g. "evolve.yaml: field 'ga.survivors': ...".
 void Validate(const EvolveConfig& c, const std::string& source);
+// Throws io::InputError naming `source` unless `c` suits `robot`: its
+// episode (duration at the robot's step) takes 1 to model::kMaxEpisodeSteps
+// steps, and its conditions (if any) keep every varied robot valid
+// (robust::CheckAgainst).
+void CheckWithRobot(const EvolveConfig& c, const model::RobotSpec& robot,
+                    const std::string& source);
 // Reads a config of version 1, 2 or 3 and validates it. Throws io::InputError
 // naming `source`, the line and the field: malformed YAML, a wrong format or
 // version, an unknown or missing field, a value out of range.
