@@ -10,6 +10,7 @@
 #include "../io/yaml_fields.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
+#include "tetrabot/io/hash.h"
 #include "tetrabot/io/number.h"
 #include "tetrabot/optimise/rng.h"
 
@@ -431,23 +432,17 @@ std::vector<Condition> HeldOut(const ConditionsSpec& c, const model::RobotSpec& 
 }
 
 std::uint64_t SetId(std::span<const Condition> conditions) {
-  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a over the values' bits
-  auto eat = [&](std::uint64_t x) {
-    for (int b = 0; b < 8; ++b) {
-      h ^= (x >> (8 * b)) & 0xff;
-      h *= 0x100000001b3ull;
-    }
-  };
-  eat(conditions.size());
+  io::Fnv1a64 h;  // over the values' bits
+  h.Add64(conditions.size());
   for (const Condition& c : conditions) {
-    eat(c.values.size());
+    h.Add64(c.values.size());
     for (const double v : c.values) {
       std::uint64_t bits;
       std::memcpy(&bits, &v, sizeof bits);
-      eat(bits);
+      h.Add64(bits);
     }
   }
-  return h == 0 ? 1 : h;
+  return h.value() == 0 ? 1 : h.value();
 }
 
 Setup Apply(const ConditionsSpec& c, const Condition& condition, const model::RobotSpec& robot,
