@@ -1,5 +1,6 @@
 // Subcommands of the tetrabot CLI: each file adds one to the app. Bad input
-// is thrown as io::InputError and becomes exit code 2 in main.cc.
+// is thrown as io::InputError and becomes exit code 2 in main.cc; a file that
+// cannot be written is io::WriteError, exit code 4.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -11,6 +12,7 @@ namespace tetrabot::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitUnhealthy = 3;  // the simulation blew up (reported, not hidden)
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitWriteFailed = 4;  // a full disk, a read-only or deleted directory
 
 // A subcommand registers its action here; main runs the one that was chosen.
 using Action = std::function<int()>;

@@ -1,5 +1,7 @@
 // tetrabot: simulate, evolve and analyse resonance-driven locomotion.
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.h"
@@ -18,6 +20,9 @@ int main(int argc, char** argv) {
   tetrabot::cli::AddExperiment(app, action);
   tetrabot::cli::AddReport(app, action);
   tetrabot::cli::AddRobustness(app, action);
+  // a write past a file size limit (ulimit -f) fails with EFBIG and is
+  // reported, instead of the signal ending the process mid-run
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -35,5 +40,12 @@ int main(int argc, char** argv) {
   } catch (const tetrabot::io::InputError& e) {
     std::cerr << "tetrabot: error: " << e.what() << "\n";
     return tetrabot::cli::kExitBadInput;
+  } catch (const tetrabot::io::WriteError& e) {
+    std::cerr << "tetrabot: error: " << e.what() << "\n";
+    return tetrabot::cli::kExitWriteFailed;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // a directory that could not be made or listed (read-only, deleted)
+    std::cerr << "tetrabot: error: " << e.path1().string() << ": " << e.code().message() << "\n";
+    return tetrabot::cli::kExitWriteFailed;
   }
 }

@@ -140,7 +140,15 @@ std::string UtcNow() {
   return buf;
 }
 
-bool IsEmptyDir(const fs::path& p) { return fs::is_directory(p) && fs::is_empty(p); }
+// empty but for the temporary files of a session killed while it wrote
+// (removed when the experiment runs)
+bool IsEmptyDir(const fs::path& p) {
+  if (!fs::is_directory(p)) return false;
+  for (const auto& e : fs::directory_iterator(p)) {
+    if (e.path().filename().string().find(".tmp.") == std::string::npos) return false;
+  }
+  return true;
+}
 
 // timing.json keeps the wall time of every session that worked on an
 // experiment: the first run and each resume. A session still "running" when
@@ -376,7 +384,12 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
       return result;
     } catch (...) {
       board.End();
-      CloseSession(timing, sessions, elapsed(), "failed");
+      // the session is recorded where it can be; the first failure is the
+      // one reported (a full disk or a deleted directory fails this too)
+      try {
+        CloseSession(timing, sessions, elapsed(), "failed");
+      } catch (const io::WriteError&) {
+      }
       throw;
     }
     board.End();

@@ -1,11 +1,13 @@
 #include "tetrabot/io/files.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 #include "tetrabot/io/error.h"
 
@@ -25,34 +27,62 @@ std::string ReadTextFile(const std::filesystem::path& path) {
   return out.str();
 }
 
+namespace {
+
+// "PATH: cannot write: REASON" from errno, after removing the temporary file
+[[noreturn]] void Fail(const std::filesystem::path& path, const std::filesystem::path& tmp, int fd,
+                       int error) {
+  if (fd >= 0) ::close(fd);
+  if (!tmp.empty()) ::unlink(tmp.c_str());
+  throw WriteError(path.string() + ": cannot write: " + std::strerror(error));
+}
+
+}  // namespace
+
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents) {
   const std::filesystem::path dir =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
-    throw InputError(path.string() + ": cannot write: directory " + dir.string() +
+    throw WriteError(path.string() + ": cannot write: directory " + dir.string() +
                      " does not exist");
   }
   // the temporary name carries the pid so that concurrent writers never share it
   std::filesystem::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw InputError(path.string() + ": cannot write: " + std::strerror(errno));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) Fail(path, {}, -1, errno);
+  // every byte written (a short write is continued; a full disk or a size
+  // limit fails here with ENOSPC or EFBIG, the CLI ignoring SIGXFSZ), then
+  // on the disk before the rename: the new name never points at a file a
+  // crash could leave short
+  const char* p = contents.data();
+  size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      Fail(path, tmp, fd, errno);
     }
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string() + ": cannot write: write failed");
-    }
+    p += n;
+    left -= static_cast<size_t>(n);
   }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path.string() + ": cannot write: " + ec.message());
+  if (::fsync(fd) != 0) Fail(path, tmp, fd, errno);
+  if (::close(fd) != 0) Fail(path, tmp, -1, errno);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) Fail(path, tmp, -1, errno);
+  // the rename itself on the disk (a directory that cannot be synced is no error)
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+void RemoveTemporaryFiles(const std::filesystem::path& dir) {
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) {
+      std::filesystem::remove(e.path());
+    }
   }
 }
 

@@ -422,7 +422,7 @@ RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
   CheckNewRunDirectory(dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir + ": --out: cannot create: " + ec.message());
+  if (ec) throw io::WriteError(dir + ": --out: cannot create: " + ec.message());
   Run run(dir, robot, config, options);
   run.Begin();
   return run.Loop();

@@ -14,4 +14,15 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A file the program could not write, or a run directory that went away
+// while it ran (a full disk, a size limit, a read-only or deleted
+// directory): the environment's fault, not the input's. The message is one
+// line, "PATH: cannot write: REASON"; the CLI turns it into exit code 4.
+// Whatever was written before is intact (writes are atomic), so the run
+// resumes once the fault is gone.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace tetrabot::io

@@ -158,17 +158,21 @@ struct ResumeOverrides {
 void CheckNewRunDirectory(const std::string& dir);
 
 // A new run in `dir` (created; must be absent or empty), to its end.
-// Throws io::InputError (nothing written) for an invalid config or robot, a
-// directory that exists and is not empty, or one that cannot be created;
-// afterwards io::InputError or what the evaluator throws (e.g. a file that
-// cannot be written), the directory then holding the last checkpoint.
+// Throws io::InputError (nothing written) for an invalid config or robot, or
+// a directory that exists and is not empty; io::WriteError for one that
+// cannot be created; afterwards io::WriteError for a file that cannot be
+// written (a full disk, a read-only or deleted directory: never recreated)
+// or what the evaluator throws, the directory then holding the last
+// checkpoint intact.
 RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
                    const std::string& dir, const RunOptions& options);
 
 // Continues the run in `dir` from its checkpoint, bit for bit as if it had
-// not stopped. Throws io::InputError, with the run directory untouched, when
-// `dir` is not a run directory, its files are malformed or of a version this
-// program does not read, or `overrides` changes what defines the run (the
+// not stopped (a run killed before its first checkpoint begins again from its
+// config.yaml and robot.yaml). Throws io::InputError, with the run directory
+// untouched, when `dir` is not a run directory, its files are malformed or of
+// a version this program does not read, its checkpoint does not match its
+// checksum (altered or corrupted), or `overrides` changes what defines the run (the
 // messages name the evolve options: "--sines: 3 differs from the resumed
 // run's sines_per_motor 1"); afterwards as StartRun.
 RunResult ResumeRun(const std::string& dir, const ResumeOverrides& overrides,
