@@ -10,6 +10,7 @@
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/json.h"
 #include "tetrabot/io/files.h"
+#include "tetrabot/io/hash.h"
 #include "tetrabot/io/number.h"
 
 namespace tetrabot::optimise {
@@ -21,8 +22,37 @@ using io::Shortest;
 using nlohmann::json;
 
 constexpr const char* kCheckpointFormat = "tetrabot-checkpoint";
-// 2: the engine (version 1 is read as ODE's)
-constexpr int kCheckpointVersion = 2;
+// 2: the engine (version 1 is read as ODE's); 3: the checksum (versions 1
+// and 2 are read without one)
+constexpr int kCheckpointVersion = 3;
+constexpr const char* kChecksumPrefix = "fnv1a64:";
+
+// "fnv1a64:" and 16 hex digits of FNV-1a over the checkpoint's compact JSON
+// without its "checksum" key (keys sorted, doubles shortest round-trip: the
+// text a parse and dump of the file gives back)
+std::string ChecksumOf(const json& without_checksum) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(io::Fnv1a64Of(without_checksum.dump())));
+  return kChecksumPrefix + std::string(hex);
+}
+
+// Refuses a checkpoint whose content is not what its checksum says: a
+// changed fitness, a cut population, an edited RNG state (versions 1 and 2
+// had no checksum and are read as they were)
+void CheckChecksum(json j, int version, const std::string& path) {
+  if (version < 3) return;
+  if (!j.contains("checksum") || !j.at("checksum").is_string()) {
+    throw InputError(path + ": field 'checksum': missing (a version " + std::to_string(version) +
+                     " checkpoint has one); the checkpoint was altered or corrupted");
+  }
+  const std::string stored = j.at("checksum").get<std::string>();
+  j.erase("checksum");
+  if (stored != ChecksumOf(j)) {
+    throw InputError(path + ": field 'checksum': the content does not match its checksum " +
+                     stored + "; the checkpoint was altered or corrupted (nothing was changed)");
+  }
+}
 
 json CountsJson(const EvaluationCounts& c) {
   return {{"evaluations", c.evaluations},
@@ -191,6 +221,7 @@ std::string CheckpointJson(const Checkpoint& c) {
   // no new version: a file without it reads as before, and the checkpoint of
   // a run without a verify engine is byte for byte what it was
   if (c.verify_engine) j["verify_engine"] = sim::ToString(*c.verify_engine);
+  j["checksum"] = ChecksumOf(j);
   return j.dump();
 }
 
@@ -204,11 +235,12 @@ Checkpoint ReadCheckpoint(const std::string& path) {
   Checkpoint c;
   try {
     const int version = j.at("version").get<int>();
-    if (j.at("format").get<std::string>() != kCheckpointFormat ||
-        (version != 1 && version != kCheckpointVersion)) {
+    if (j.at("format").get<std::string>() != kCheckpointFormat || version < 1 ||
+        version > kCheckpointVersion) {
       throw InputError(path + ": field 'version': this program reads " + kCheckpointFormat +
-                       " versions 1 and " + std::to_string(kCheckpointVersion));
+                       " versions 1 to " + std::to_string(kCheckpointVersion));
     }
+    CheckChecksum(j, version, path);
     // version 1 had no engine: its runs are ODE's
     if (version == 1) {
       c.engine = sim::EngineKind::kOde;

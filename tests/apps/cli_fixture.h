@@ -15,14 +15,20 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tetrabot/io/hash.h"
 
 #ifndef TETRABOT_CLI
 #error "TETRABOT_CLI must be defined as the path of the tetrabot binary"
@@ -43,8 +49,10 @@ struct RunResult {
 
 // Runs the CLI with `args` in directory `cwd`, capturing stdout and stderr
 // through pipes (so that nothing is written into `cwd` but what the CLI
-// writes). Kills the process after 60 s.
-inline RunResult RunCli(const std::vector<std::string>& args, const fs::path& cwd) {
+// writes). Kills the process after 60 s. `in_child`, if given, runs in the
+// child just before the exec (a resource limit, another user).
+inline RunResult RunCli(const std::vector<std::string>& args, const fs::path& cwd,
+                        const std::function<void()>& in_child = {}) {
   RunResult r;
   int out_pipe[2];
   int err_pipe[2];
@@ -72,6 +80,7 @@ inline RunResult RunCli(const std::vector<std::string>& args, const fs::path& cw
     close(out_pipe[1]);
     close(err_pipe[0]);
     close(err_pipe[1]);
+    if (in_child) in_child();
     execv(argv[0], argv.data());
     _exit(127);
   }
@@ -127,6 +136,30 @@ inline RunResult RunCli(const std::vector<std::string>& args, const fs::path& cw
     r.exit_code = 128 + WTERMSIG(status);
   }
   return r;
+}
+
+// A small, quick evolution config (real physics, short episodes).
+inline std::string SmallEvolveConfig(int generations) {
+  return "format: tetrabot-evolve\nversion: 1\nextends: default\nsines_per_motor: 1\n"
+         "duration: 2.0\ncache_capacity: 16\nga:\n  population: 8\n  survivors: 4\n"
+         "stop:\n  max_generations: " +
+         std::to_string(generations) + "\n";
+}
+
+inline int CountLines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// An edited checkpoint with its checksum made right again (as the program
+// seals it: FNV-1a of the compact JSON without the checksum), for tests of
+// what a resume checks after the checksum.
+inline std::string Resealed(nlohmann::json checkpoint) {
+  checkpoint.erase("checksum");
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(tetrabot::io::Fnv1a64Of(checkpoint.dump())));
+  checkpoint["checksum"] = std::string("fnv1a64:") + hex;
+  return checkpoint.dump();
 }
 
 inline std::string Describe(const RunResult& r) {
@@ -265,12 +298,14 @@ class CliTest : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
 
-  RunResult Run(const std::vector<std::string>& args) { return RunCli(args, dir_); }
+  RunResult Run(const std::vector<std::string>& args, const std::function<void()>& in_child = {}) {
+    return RunCli(args, dir_, in_child);
+  }
 
   // Starts `tetrabot args...` in the test directory without waiting, its
-  // output discarded: for tests that interrupt or kill it. Returns the pid
-  // (negative if fork failed).
-  pid_t Start(const std::vector<std::string>& args) {
+  // output discarded (stderr into the file `err`, if given): for tests that
+  // interrupt or kill it. Returns the pid (negative if fork failed).
+  pid_t Start(const std::vector<std::string>& args, const fs::path& err = {}) {
     std::vector<std::string> argv_s{TETRABOT_CLI};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
     std::vector<char*> argv;
@@ -281,7 +316,8 @@ class CliTest : public ::testing::Test {
       if (chdir(dir_.c_str()) != 0) _exit(126);
       const int null = open("/dev/null", O_WRONLY);
       dup2(null, STDOUT_FILENO);
-      dup2(null, STDERR_FILENO);
+      dup2(err.empty() ? null : open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+           STDERR_FILENO);
       execv(argv[0], argv.data());
       _exit(127);
     }

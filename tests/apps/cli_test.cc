@@ -331,22 +331,6 @@ TEST_F(CliTest, TrajectoryIsDeterministicAcrossProcesses) {
 
 // ---------------------------------------------------------------- evolve
 
-namespace {
-
-// A small, quick evolution config (real physics, short episodes).
-std::string SmallEvolveConfig(int generations) {
-  return "format: tetrabot-evolve\nversion: 1\nextends: default\nsines_per_motor: 1\n"
-         "duration: 2.0\ncache_capacity: 16\nga:\n  population: 8\n  survivors: 4\n"
-         "stop:\n  max_generations: " +
-         std::to_string(generations) + "\n";
-}
-
-int CountLines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
-}  // namespace
-
 TEST_F(CliTest, EvolveRefusesANonEmptyRunDirectoryAndLeavesItAlone) {
   fs::create_directories(dir_ / "busy");
   Write("busy/notes.txt", "my notes");
@@ -421,10 +405,11 @@ TEST_F(CliTest, EvolveResumeWithAnotherEngineIsRefusedAndTheRunUntouched) {
   EXPECT_NE(r.err.find("--engine"), std::string::npos) << r.err;
   EXPECT_EQ(ReadFile(dir_ / "run/checkpoint.json"), checkpoint);
   EXPECT_EQ(ReadFile(dir_ / "run/history.csv"), history);
-  // a checkpoint that says another engine than the run's config
-  std::string other = checkpoint;
-  other.replace(other.find("\"engine\":\"ode\""), 14, "\"engine\":\"mujoco\"");
-  Write("run/checkpoint.json", other);
+  // a checkpoint that says another engine than the run's config (sealed
+  // again, so that its checksum does not refuse it first)
+  auto other = nlohmann::json::parse(checkpoint);
+  other["engine"] = "mujoco";
+  Write("run/checkpoint.json", Resealed(other));
   r = Run({"evolve", "--resume", "run", "--quiet"});
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
   ExpectOneLine(r.err);
