@@ -282,27 +282,31 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
         throw InputError(e.file + ": differs from " + stored.string() + ", the file the run in " +
                          dir.string() + " began with");
       }
+      // killed between its experiment.yaml and its provenance: not begun,
+      // and nothing to check it against
       const fs::path prov_file = dir / "provenance.json";
-      const records::Provenance prov =
-          records::ParseProvenance(io::ReadTextFile(prov_file.string()), prov_file.string());
-      if (prov.scale != e.scale) {
-        throw InputError("--scale: " + e.scale + " differs from the scale of the run in " +
-                         dir.string() + " (" + prov.scale + ")");
-      }
-      if (prov.engine != options.engine) {
-        throw InputError(std::string("--engine: ") + sim::ToString(options.engine) +
-                         " differs from the engine of the run in " + dir.string() + " (" +
-                         sim::ToString(prov.engine) + ")");
-      }
-      // its runs verified in one engine only: those finished earlier are not
-      // verified again
-      if (e.kind == Kind::kOptimisers && prov.verify_engine != options.verify_engine) {
-        const auto name = [](const std::optional<sim::EngineKind>& v) {
-          return v ? std::string(sim::ToString(*v)) : std::string("none");
-        };
-        throw InputError("--verify-engine: " + name(options.verify_engine) +
-                         " differs from the verify engine of the run in " + dir.string() + " (" +
-                         name(prov.verify_engine) + ")");
+      if (fs::exists(prov_file)) {
+        const records::Provenance prov =
+            records::ParseProvenance(io::ReadTextFile(prov_file.string()), prov_file.string());
+        if (prov.scale != e.scale) {
+          throw InputError("--scale: " + e.scale + " differs from the scale of the run in " +
+                           dir.string() + " (" + prov.scale + ")");
+        }
+        if (prov.engine != options.engine) {
+          throw InputError(std::string("--engine: ") + sim::ToString(options.engine) +
+                           " differs from the engine of the run in " + dir.string() + " (" +
+                           sim::ToString(prov.engine) + ")");
+        }
+        // its runs verified in one engine only: those finished earlier are not
+        // verified again
+        if (e.kind == Kind::kOptimisers && prov.verify_engine != options.verify_engine) {
+          const auto name = [](const std::optional<sim::EngineKind>& v) {
+            return v ? std::string(sim::ToString(*v)) : std::string("none");
+          };
+          throw InputError("--verify-engine: " + name(options.verify_engine) +
+                           " differs from the verify engine of the run in " + dir.string() + " (" +
+                           name(prov.verify_engine) + ")");
+        }
       }
     }
     // the kind's settings, read as the run will read them
@@ -331,6 +335,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
   for (const Experiment& e : ordered) {
     const fs::path dir = fs::path(out) / e.name;
     fs::create_directories(dir);
+    io::RemoveTemporaryFiles(dir);  // of a session killed while it wrote
     const bool begun = fs::exists(dir / "provenance.json");  // by an earlier session
     if (!begun) {
       io::WriteFileAtomically((dir / "experiment.yaml").string(), e.text);

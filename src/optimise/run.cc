@@ -45,8 +45,10 @@ class Run {
   }
 
   void Begin() {
-    io::WriteFileAtomically(dir_ + "/config.yaml", ToYaml(config_));
+    // the robot first: a directory with a config has its robot (a resume
+    // begins a run killed before its first checkpoint again from the two)
     io::WriteFileAtomically(dir_ + "/robot.yaml", model::ToYaml(robot_));
+    io::WriteFileAtomically(dir_ + "/config.yaml", ToYaml(config_));
     UseConditionsOf(0);
     optimiser_->Initialise(cached_);
     Record();
@@ -430,7 +432,10 @@ RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
 
 RunResult ResumeRun(const std::string& dir, const ResumeOverrides& overrides,
                     const RunOptions& options) {
-  EvolveConfig config = LoadRunConfig(dir);
+  // killed before its first checkpoint: nothing of it was recorded, and it
+  // begins again from its config and robot (the same run, bit for bit)
+  const bool unrecorded = !fs::exists(dir + "/checkpoint.json") && fs::exists(dir + "/config.yaml");
+  EvolveConfig config = unrecorded ? LoadEvolveConfig(dir + "/config.yaml") : LoadRunConfig(dir);
   CheckOverrides(dir, config, overrides);
   CheckVerifyEngine(options);
   const model::RobotSpec robot = model::LoadRobotSpec(dir + "/robot.yaml");
@@ -441,9 +446,15 @@ RunResult ResumeRun(const std::string& dir, const ResumeOverrides& overrides,
     if (overrides.eval_budget) config.stop.eval_budget = *overrides.eval_budget;
     Validate(config, "--resume");
   }
-  RemoveTemporaryFiles(dir);
   Run run(dir, robot, config, options);
+  if (unrecorded) {
+    io::RemoveTemporaryFiles(dir);
+    run.Begin();
+    return run.Loop();
+  }
+  // the checkpoint is read and checked before anything in `dir` changes
   run.LoadCheckpoint();
+  io::RemoveTemporaryFiles(dir);
   if (caps) io::WriteFileAtomically(dir + "/config.yaml", ToYaml(config));
   return run.Loop();
 }

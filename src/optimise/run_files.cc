@@ -313,10 +313,4 @@ EvolveConfig LoadRunConfig(const std::string& dir) {
   return LoadEvolveConfig(dir + "/config.yaml");
 }
 
-void RemoveTemporaryFiles(const std::string& dir) {
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path());
-  }
-}
-
 }  // namespace tetrabot::optimise

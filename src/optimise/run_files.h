@@ -63,8 +63,4 @@ std::string CheckpointJson(const Checkpoint& c);
 // an unreadable or malformed file, or a format or version it does not know.
 Checkpoint ReadCheckpoint(const std::string& path);
 
-// Removes the temporary files that a run killed during an atomic write
-// leaves behind in `dir`.
-void RemoveTemporaryFiles(const std::string& dir);
-
 }  // namespace tetrabot::optimise
