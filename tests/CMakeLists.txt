@@ -42,7 +42,7 @@ gtest_discover_tests(tetrabot_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # end-to-end tests of the CLI binary (exit codes, messages, files)
 add_executable(tetrabot_cli_tests apps/cli_test.cc apps/view_cli_test.cc apps/experiment_cli_test.cc
-               apps/results_cli_test.cc apps/robustness_cli_test.cc)
+               apps/results_cli_test.cc apps/robustness_cli_test.cc apps/fault_cli_test.cc)
 # (the library only to read the CLI's files back typed, as their readers do)
 target_link_libraries(tetrabot_cli_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main
                       nlohmann_json::nlohmann_json)
