@@ -80,7 +80,11 @@ inline RunResult RunCli(const std::vector<std::string>& args, const fs::path& cw
     close(out_pipe[1]);
     close(err_pipe[0]);
     close(err_pipe[1]);
+    // the binary opened before the hook: another user runs it by its inode,
+    // whatever the directories above it allow
+    const int exe = open(argv[0], O_RDONLY | O_CLOEXEC);
     if (in_child) in_child();
+    if (exe >= 0) fexecve(exe, argv.data(), environ);
     execv(argv[0], argv.data());
     _exit(127);
   }
