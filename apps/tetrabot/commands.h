@@ -13,6 +13,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitUnhealthy = 3;  // the simulation blew up (reported, not hidden)
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitWriteFailed = 4;  // a full disk, a read-only or deleted directory
+inline constexpr int kExitInternalError = 70;  // a bug: an error no check caught (EX_SOFTWARE)
 
 // A subcommand registers its action here; main runs the one that was chosen.
 using Action = std::function<int()>;

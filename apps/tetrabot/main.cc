@@ -47,5 +47,9 @@ int main(int argc, char** argv) {
     // a directory that could not be made or listed (read-only, deleted)
     std::cerr << "tetrabot: error: " << e.path1().string() << ": " << e.code().message() << "\n";
     return tetrabot::cli::kExitWriteFailed;
+  } catch (const std::exception& e) {
+    // a check this program lacks: one line, never an abort
+    std::cerr << "tetrabot: internal error: " << e.what() << "\n";
+    return tetrabot::cli::kExitInternalError;
   }
 }

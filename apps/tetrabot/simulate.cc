@@ -71,6 +71,7 @@ int Run(const SimulateOptions& o) {
   CheckRange("--duration", o.duration, 0.0, 86400.0, true, "s");
   if (o.dt) model::CheckTimeStep(spec, *o.dt, "--dt");
   model::CheckEpisodeSteps(o.duration, o.dt.value_or(spec.simulation.dt), "--duration");
+  control::CheckResolvedAt(controller, o.dt.value_or(spec.simulation.dt), o.controller);
   if (o.stride < 1) throw io::InputError("--trajectory-stride: must be >= 1");
   if (!o.trajectory.empty()) CheckWritable(o.trajectory);
   if (!o.replay.empty()) {

@@ -33,7 +33,11 @@ EngineStatics MeasureStatics(const model::Model& model, sim::EngineKind engine) 
   // as the ODE test Episode.SagMatchesTheStaticSolution: heavy damping (the
   // statics do not depend on it), frame held, the sphere started at the centroid
   model::RobotSpec spec = model.spec;
-  spec.spring.damping = kSagDamping;
+  // (at most 0.6 of critical damping, which the spec allows: springs softer
+  // than the default's can take less than kSagDamping)
+  const double reduced = spec.frame.mass * spec.sphere.mass / (spec.frame.mass + spec.sphere.mass);
+  spec.spring.damping =
+      std::min(kSagDamping, 0.6 * std::sqrt(3.0 * spec.spring.stiffness * reduced));
   const model::Model damped = model::Compile(spec);
   sim::EpisodeSettings s;
   s.engine = engine;

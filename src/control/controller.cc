@@ -1,10 +1,28 @@
 #include "tetrabot/control/controller.h"
 
+#include <numbers>
 #include <sstream>
 
 #include "tetrabot/io/error.h"
+#include "tetrabot/io/number.h"
 
 namespace tetrabot::control {
+
+void CheckResolvedAt(const Controller& c, double dt, const std::string& source) {
+  const double most = std::numbers::pi / 4.0 / dt;
+  for (int motor = 0; motor < model::kMotors; ++motor) {
+    for (int term = 0; term < c.sines_per_motor; ++term) {
+      const double f = c.genome[GeneIndex(c.sines_per_motor, motor, term, kFrequency)];
+      if (f > most) {
+        throw io::InputError(source + ": field 'terms[" + std::to_string(motor) + "][" +
+                             std::to_string(term) + "].frequency': " + io::Shortest(f) +
+                             " rad/s is too fast for the time step " + io::Shortest(dt) +
+                             " s (8 steps a period at the least), allowed [0, " +
+                             io::Shortest(most) + "] rad/s");
+      }
+    }
+  }
+}
 
 void Validate(const Controller& c, const std::string& source) {
   using io::InputError;

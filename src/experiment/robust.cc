@@ -78,7 +78,7 @@ records::RobustResult RunRobust(Context& c) {
   const int jitter_samples = e.Integer("jitter_samples", 2, 100000);
   optimise::Validate(base, e.file + ": settings");
   const model::RobotSpec robot = model::ResolveRobotSpec(e.robot);
-  robust::CheckAgainst(conditions, robot, e.file);
+  robust::CheckAgainst(conditions, robot, e.file, base.duration);
   if (c.check_only) return {};
 
   std::vector<Unit> units;

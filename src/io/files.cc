@@ -79,10 +79,13 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 }
 
 void RemoveTemporaryFiles(const std::filesystem::path& dir) {
+  // exactly the names WriteFileAtomically gives: NAME.tmp.PID
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) {
-      std::filesystem::remove(e.path());
-    }
+    const std::string name = e.path().filename().string();
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos || at == 0 || at + 5 == name.size()) continue;
+    if (name.find_first_not_of("0123456789", at + 5) != std::string::npos) continue;
+    if (e.is_regular_file()) std::filesystem::remove(e.path());
   }
 }
 

@@ -78,16 +78,20 @@ void Validate(const RobotSpec& s, const std::string& source) {
           Num(s.actuator.angle_max) + " rad leaves out the rest angle, allowed [0, 6.3] rad");
   // a gene whose bounds meet has no range to search (the optimisers scale
   // their steps by it)
-  const auto bounds = [&](double lo, double hi, const char* field, const char* other) {
+  const auto bounds = [&](double lo, double hi, const char* field, const char* other,
+                          double range_min, const char* unit) {
     Require(lo < hi, source, field,
-            Num(lo) + " rad must be < " + other + " (" + Num(hi) + "), allowed below it");
+            Num(lo) + " " + unit + " must be < " + other + " (" + Num(hi) + " " + unit +
+                "), allowed [" + Num(range_min) + ", " + Num(hi) + ") " + unit);
   };
-  bounds(s.genome.offset_min, s.genome.offset_max, "genome.offset_min", "genome.offset_max");
+  bounds(s.genome.offset_min, s.genome.offset_max, "genome.offset_min", "genome.offset_max", -6.3,
+         "rad");
   bounds(s.genome.amplitude_min, s.genome.amplitude_max, "genome.amplitude_min",
-         "genome.amplitude_max");
+         "genome.amplitude_max", -6.3, "rad");
   bounds(s.genome.frequency_min, s.genome.frequency_max, "genome.frequency_min",
-         "genome.frequency_max");
-  bounds(s.genome.phase_min, s.genome.phase_max, "genome.phase_min", "genome.phase_max");
+         "genome.frequency_max", 0.0, "rad/s");
+  bounds(s.genome.phase_min, s.genome.phase_max, "genome.phase_min", "genome.phase_max", -12.6,
+         "rad");
 
   // Springs damped past critical are dashpots. The sphere against the frame
   // (reduced mass m_r) on four springs of a tetrahedron: along any axis they
@@ -100,15 +104,16 @@ void Validate(const RobotSpec& s, const std::string& source) {
           Num(s.spring.damping) + " N*s/m is past critical damping, allowed [0, " +
               Num(critical) + "] N*s/m (sqrt(3 k m_r), m_r the reduced mass)");
 
-  // The robot rests on three vertices; set down at rest it sinks to twice
-  // the static compression (a mass on a spring released at its length), so
-  // a penetration bound below that calls standing still unhealthy.
+  // The robot at rest presses three vertices into the ground by the static
+  // compression (episodes start there); a bound at or below it would call
+  // standing still unhealthy. The rule asks for twice it, a margin for a
+  // gait's dynamic loads (a load arriving at once doubles the depth).
   const double sink = 2.0 * (s.frame.mass + s.sphere.mass) * s.simulation.gravity / 3.0 /
                       s.contact.stiffness;
   Require(s.health.max_penetration > sink, source, "health.max_penetration",
           Num(s.health.max_penetration) +
-              " m is within the depth the robot sinks to at rest (twice the static contact "
-              "compression), allowed (" + Num(sink) + ", 1] m");
+              " m is within twice the robot's static contact compression, allowed (" +
+              Num(sink) + ", 1] m");
 
   if (s.actuator.servo == ServoKind::kDc) {
     // a motor's torque constant cannot exceed its back-EMF constant (energy
@@ -121,15 +126,6 @@ void Validate(const RobotSpec& s, const std::string& source) {
                 " W must be <= rated_voltage x stall_current = " + Num(most) +
                 " W (a motor's torque constant cannot exceed its back-EMF constant), allowed "
                 "[0.01, " + Num(most / s.actuator.no_load_speed) + "] N*m");
-  } else {
-    // the ideal servo's power is its motor's (analysis/power.h): it cannot
-    // turn faster than that motor's no-load speed at the supply
-    const double no_load =
-        s.power.supply_voltage / (s.power.torque_constant * s.power.gear_ratio);
-    Require(s.actuator.max_speed <= no_load, source, "actuator.max_speed",
-            Num(s.actuator.max_speed) +
-                " rad/s is faster than the motor's no-load speed supply_voltage / "
-                "(torque_constant x gear_ratio), allowed [0.1, " + Num(no_load) + "] rad/s");
   }
   CheckTimeStep(s, s.simulation.dt, source + ": field 'simulation.dt'");
 }
@@ -153,19 +149,30 @@ void CheckTimeStep(const RobotSpec& s, double dt, const std::string& what) {
   if (!(std::isfinite(dt) && dt >= kMinTimeStep && dt <= kMaxTimeStep)) {
     refuse(kMaxTimeStep, "is out of range");
   }
-  const double points = s.contact.max_contacts;
-  const double lighter = std::min(s.frame.mass, s.sphere.mass);
-  const double contact = StableStep(s.contact.stiffness * points, s.contact.damping * points,
-                                    lighter);
+  // The frame on its four vertex contacts (one point each in the native
+  // engine, whatever max_contacts): 4k and 4c on the frame's mass bound its
+  // vertical and rocking modes (about 3.9 k/m for the prototype's frame).
+  const double contact =
+      StableStep(4.0 * s.contact.stiffness, 4.0 * s.contact.damping, s.frame.mass);
+  if (contact < kMinTimeStep) {
+    throw io::InputError(what + ": no time step suits this contact (stiffness " +
+                         Num(s.contact.stiffness) + " N/m, damping " + Num(s.contact.damping) +
+                         " N*s/m on a " + Num(s.frame.mass) +
+                         " kg frame would need one below " + Num(kMinTimeStep) +
+                         " s): lower contact.stiffness or contact.damping");
+  }
   if (dt > contact) {
     refuse(contact,
-           "is too long for the contact (stiffness and damping x max_contacts on the lighter "
-           "body: (w dt)^2 + 2 (c/m) dt must be <= 1, a quarter of semi-implicit Euler's "
+           "is too long for the contact (4 vertices' stiffness and damping on the frame's "
+           "mass: (w dt)^2 + 2 (c/m) dt must be <= 1, a quarter of semi-implicit Euler's "
            "limit)");
   }
   const double reduced_mass = s.frame.mass * s.sphere.mass / (s.frame.mass + s.sphere.mass);
   const double springs =
       StableStep(4.0 * s.spring.stiffness, 4.0 * s.spring.damping, reduced_mass);
+  if (springs < kMinTimeStep) {
+    throw io::InputError(what + ": no time step suits these springs: lower spring.stiffness");
+  }
   if (dt > springs) {
     refuse(springs,
            "is too long for the springs (four on the reduced mass: (w dt)^2 + 2 (c/m) dt must "

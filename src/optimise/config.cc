@@ -117,7 +117,7 @@ void Validate(const EvolveConfig& c, const std::string& source) {
 void CheckWithRobot(const EvolveConfig& c, const model::RobotSpec& robot,
                     const std::string& source) {
   model::CheckEpisodeSteps(c.duration, robot.simulation.dt, source + ": field 'duration'");
-  if (c.conditions) robust::CheckAgainst(*c.conditions, robot, source);
+  if (c.conditions) robust::CheckAgainst(*c.conditions, robot, source, c.duration);
 }
 
 EvolveConfig ParseEvolveConfig(const std::string& text, const std::string& source) {

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unistd.h>
+
 #include <filesystem>
 #include <stdexcept>
 #include <unordered_set>
@@ -45,7 +47,8 @@ class Run {
   }
 
   void Begin() {
-    // the robot first: a directory with a config has its robot (a resume
+    // the same two files StartRun put in place (the same bytes again): the
+    // robot first, so a directory with a config has its robot (a resume
     // begins a run killed before its first checkpoint again from the two)
     io::WriteFileAtomically(dir_ + "/robot.yaml", model::ToYaml(robot_));
     io::WriteFileAtomically(dir_ + "/config.yaml", ToYaml(config_));
@@ -422,9 +425,25 @@ RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
   CheckWithRobot(config, robot, "config");
   CheckVerifyEngine(options);
   CheckNewRunDirectory(dir);
+  // The directory appears whole, with its robot and config, or not at all:
+  // they are written into a sibling staging directory that is then renamed
+  // into place (onto `dir` itself if it exists empty). A run killed at any
+  // moment leaves either no run or one that --resume begins again.
+  fs::path target = fs::path(dir).lexically_normal();
+  if (!target.has_filename()) target = target.parent_path();
+  const fs::path staging = target.string() + ".tmp." + std::to_string(::getpid());
   std::error_code ec;
-  fs::create_directories(dir, ec);
+  fs::create_directories(staging, ec);
   if (ec) throw io::WriteError(dir + ": --out: cannot create: " + ec.message());
+  try {
+    io::WriteFileAtomically(staging / "robot.yaml", model::ToYaml(robot));
+    io::WriteFileAtomically(staging / "config.yaml", ToYaml(config));
+    fs::rename(staging, target, ec);
+    if (ec) throw io::WriteError(dir + ": --out: cannot create: " + ec.message());
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
   Run run(dir, robot, config, options);
   run.Begin();
   return run.Loop();

@@ -284,7 +284,7 @@ std::string Inert(const std::string& path, const model::RobotSpec& robot) {
 }  // namespace
 
 void CheckAgainst(const ConditionsSpec& c, const model::RobotSpec& robot,
-                  const std::string& source) {
+                  const std::string& source, double duration) {
   const sim::EpisodeSettings nominal;
   // the varied spec fields' ranges: every corner of their box must be a
   // valid robot (the spec's rules are linear in its fields, so then every
@@ -331,6 +331,9 @@ void CheckAgainst(const ConditionsSpec& c, const model::RobotSpec& robot,
       *model::FindNumberField(drawn, v.parameter)->value = x;
       try {
         model::Validate(drawn, "drawn robot");
+        if (duration > 0.0 && v.parameter == "simulation.dt") {
+          model::CheckEpisodeSteps(duration, x, "the episode");
+        }
       } catch (const InputError& e) {
         throw InputError(source + ": field '" + field + "': its value " + io::Shortest(x) +
                          " makes an invalid robot (" + e.what() + ")");

@@ -119,6 +119,14 @@ TEST_F(CliTest, MeaninglessTimeStepsAndExtremeValuesAreRefused) {
                  {"--duration", "0.1 steps", "allowed [1, 1e+07] steps"});
   ExpectBadInput({"simulate", "--controller", "demo", "--duration", "20000"},
                  {"--duration", "allowed [1, 1e+07] steps"});
+  // a hand-written controller faster than the step resolves (8 steps a
+  // period): pi/4/0.001 = 785 rad/s
+  std::string fast = SourceFile("scenarios/demo.controller.json");
+  const std::string f0 = "\"frequency\": 19.76160713290436";
+  ASSERT_NE(fast.find(f0), std::string::npos);
+  fast.replace(fast.find(f0), f0.size(), "\"frequency\": 3000");
+  BadController("fast.controller.json", fast,
+                {"'terms[0][0].frequency'", "3000 rad/s", "allowed [0, 785.3981633974482] rad/s"});
 }
 
 TEST_F(CliTest, NonexistentControllerFile) {

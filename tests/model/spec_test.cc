@@ -206,15 +206,6 @@ TEST(RobotSpec, PhysicalRulesBetweenFields) {
   s.actuator.no_load_speed = 1.01 * s.actuator.rated_voltage * s.actuator.stall_current /
                              s.actuator.stall_torque;
   EXPECT_TRUE(refused(s, "actuator.stall_torque"));
-  // the ideal servo no faster than its motor's no-load speed (8.65 rad/s)
-  s = RobotSpec{};
-  const double no_load =
-      s.power.supply_voltage / (s.power.torque_constant * s.power.gear_ratio);
-  EXPECT_NEAR(no_load, 8.653, 1e-3);
-  s.actuator.max_speed = no_load * 0.999;
-  EXPECT_NO_THROW(Validate(s, "r.yaml"));
-  s.actuator.max_speed = no_load * 1.001;
-  EXPECT_TRUE(refused(s, "actuator.max_speed"));
 }
 
 // The step against the stiff parts: (w dt)^2 + 2 (c/m) dt <= 1, solved for
@@ -223,8 +214,8 @@ TEST(RobotSpec, TimeStepIsRefusedWhereTheContactOrDriveNeedsFiner) {
   RobotSpec s;
   s.contact.stiffness = 1e6;  // a hard floor
   s.contact.damping = 100;
-  const double m = std::min(s.frame.mass, s.sphere.mass);
-  const double n = s.contact.max_contacts;
+  const double m = s.frame.mass;  // the frame on its four vertices
+  const double n = 4;
   const double a = s.contact.stiffness * n / m, b = 2 * s.contact.damping * n / m;
   const double most = (-b + std::sqrt(b * b + 4 * a)) / (2 * a);  // a h^2 + b h - 1 = 0
   EXPECT_NO_THROW(CheckTimeStep(s, most * 0.999, "--dt"));

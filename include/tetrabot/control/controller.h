@@ -57,6 +57,12 @@ struct Controller {
 // permutation of 0..3.
 void Validate(const Controller& c, const std::string& source);
 
+// Throws io::InputError (naming `source`, the motor and term, and the
+// allowed range) if a sine of `c` is too fast for the time step `dt`: each
+// must take 8 steps a period (frequency dt <= pi/4), the rule
+// model::CheckTimeStep applies to the genome's bounds.
+void CheckResolvedAt(const Controller& c, double dt, const std::string& source);
+
 // Lower and upper bounds of every gene from the robot's genome spec.
 struct GenomeBounds {
   std::vector<double> lower;

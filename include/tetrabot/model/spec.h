@@ -207,8 +207,10 @@ void Validate(const RobotSpec& spec, const std::string& source);
 //   engine's contact, every engine's springs). That is stable while
 //   (w dt)^2 + 2 (c/m) dt < 4, w^2 = k/m; the rule asks for <= 1, a margin of
 //   4 (w dt <= 1 undamped, MuJoCo's "time constant >= 2 steps" is about
-//   w dt <= 0.5). The contact: stiffness and damping times max_contacts on
-//   the lighter body; the springs: four of them on the reduced mass;
+//   w dt <= 0.5). The contact: four vertices' stiffness and damping on the
+//   frame's mass (ODE and MuJoCo solve it implicitly, the native engine
+//   does not; the rule holds in every engine so that a spec means the same
+//   in each); the springs: four of them on the reduced mass;
 // - fine enough for the drive: each sine of the genome's fastest frequency
 //   takes at least 8 steps a period (frequency_max dt <= pi/4).
 // Validate checks simulation.dt with it; the CLI's --dt also goes through it.

@@ -117,9 +117,11 @@ ConditionsSpec ReadConditionsFile(const std::string& path);
 
 // Checks a spec against `robot`: every parameter's extremes (each alone on
 // the nominal robot) must make a valid robot spec, and every engine must be
-// built. Throws io::InputError "SOURCE: field 'conditions.vary.X': ...".
+// built; with a `duration` (s, > 0), an episode at either end of a varied
+// simulation.dt must take 1 to model::kMaxEpisodeSteps steps. Throws
+// io::InputError "SOURCE: field 'conditions.vary.X': ...".
 void CheckAgainst(const ConditionsSpec& c, const model::RobotSpec& robot,
-                  const std::string& source);
+                  const std::string& source, double duration = 0.0);
 // YAML of the section (without the key `conditions:`), each line indented by
 // `indent`; ParseConditions reads it back exactly.
 std::string ToYaml(const ConditionsSpec& c, const std::string& indent);
