@@ -67,6 +67,7 @@ add_library(tetrabot
   ${TETRABOT_BUILD_INFO}
   src/common/parallel.cc
   src/common/statistics.cc
+  src/io/escape.cc
   src/io/files.cc
   src/io/record.cc
   src/records/episode.cc

@@ -4,25 +4,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tetrabot/io/escape.h"
+
 namespace tetrabot::io {
 namespace {
 
 const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
                           "#e377c2", "#17becf"};
-
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string Num(double v) {
   char buf[32];
@@ -102,7 +90,7 @@ std::string ToSvg(const Plot& p) {
          "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   out += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   out += "<text x=\"" + Num(p.width / 2.0) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" +
-         Escape(p.title) + "</text>\n";
+         EscapeXml(p.title) + "</text>\n";
   // ticks and grid
   const double xs = TickStep(x1 - x0, 8), ys = TickStep(y1 - y0, 6);
   for (double v = std::ceil(x0 / xs) * xs; v <= x1 + 1e-12; v += xs) {
@@ -120,17 +108,17 @@ std::string ToSvg(const Plot& p) {
   out += "<rect x=\"" + Num(left) + "\" y=\"" + Num(top) + "\" width=\"" + Num(pw) + "\" height=\"" +
          Num(ph) + "\" fill=\"none\" stroke=\"#333333\"/>\n";
   out += "<text x=\"" + Num(left + pw / 2) + "\" y=\"" + Num(p.height - 12.0) +
-         "\" text-anchor=\"middle\">" + Escape(p.x_label) + "</text>\n";
+         "\" text-anchor=\"middle\">" + EscapeXml(p.x_label) + "</text>\n";
   out += "<text transform=\"translate(16 " + Num(top + ph / 2) +
-         ") rotate(-90)\" text-anchor=\"middle\">" + Escape(p.y_label) + "</text>\n";
+         ") rotate(-90)\" text-anchor=\"middle\">" + EscapeXml(p.y_label) + "</text>\n";
   // markers
   for (const PlotMarker& m : p.markers) {
     if (!std::isfinite(m.x)) continue;
     out += "<line x1=\"" + Num(X(m.x)) + "\" y1=\"" + Num(top) + "\" x2=\"" + Num(X(m.x)) +
-           "\" y2=\"" + Num(top + ph) + "\" stroke=\"" + m.color +
+           "\" y2=\"" + Num(top + ph) + "\" stroke=\"" + EscapeXml(m.color) +
            "\" stroke-dasharray=\"5,4\"/>\n";
-    out += "<text x=\"" + Num(X(m.x) + 3) + "\" y=\"" + Num(top + 12) + "\" fill=\"" + m.color +
-           "\" font-size=\"10\">" + Escape(m.label) + "</text>\n";
+    out += "<text x=\"" + Num(X(m.x) + 3) + "\" y=\"" + Num(top + 12) + "\" fill=\"" + EscapeXml(m.color) +
+           "\" font-size=\"10\">" + EscapeXml(m.label) + "</text>\n";
   }
   // series, with a legend at the top right sized to its longest label
   size_t longest = 0;
@@ -138,7 +126,8 @@ std::string ToSvg(const Plot& p) {
   const double legend_x = left + pw - 30 - 6.6 * static_cast<double>(longest);
   int k = 0;
   for (const PlotSeries& s : p.series) {
-    const std::string color = s.color.empty() ? kPalette[k % 8] : s.color;
+    // colours too are escaped: every attribute value is, wherever it comes from
+    const std::string color = EscapeXml(s.color.empty() ? kPalette[k % 8] : s.color);
     if (s.points) {
       for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
         if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
@@ -167,7 +156,7 @@ std::string ToSvg(const Plot& p) {
     out += "<line x1=\"" + Num(legend_x) + "\" y1=\"" + Num(ly - 4) + "\" x2=\"" +
            Num(legend_x + 20) + "\" y2=\"" + Num(ly - 4) + "\" stroke=\"" + color +
            "\" stroke-width=\"3\"/>\n";
-    out += "<text x=\"" + Num(legend_x + 25) + "\" y=\"" + Num(ly) + "\">" + Escape(s.label) +
+    out += "<text x=\"" + Num(legend_x + 25) + "\" y=\"" + Num(ly) + "\">" + EscapeXml(s.label) +
            "</text>\n";
     ++k;
   }

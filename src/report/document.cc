@@ -1,10 +1,10 @@
 #include "document.h"
 
-#include "tetrabot/viewer/viewer.h"
+#include "tetrabot/io/escape.h"
 
 namespace tetrabot::report {
 
-std::string EscapeHtml(const std::string& s) { return viewer::EscapeHtml(s); }
+std::string EscapeHtml(const std::string& s) { return io::EscapeXml(s); }
 
 namespace {
 
