@@ -1,5 +1,9 @@
 #include "document.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+
 #include "tetrabot/io/escape.h"
 
 namespace tetrabot::report {
@@ -26,6 +30,77 @@ std::string InlineHtml(const std::string& s) {
   out += EscapeHtml(run);
   if (code) out += "</code>";
   return out;
+}
+
+// Text for Markdown, where a renderer would take a tag in it as raw HTML:
+// each '<' outside code spans becomes &lt;. Code spans are found as
+// CommonMark finds them (a run of backticks closed by the next run of the
+// same length; a backslash escapes the punctuation after it), except that a
+// span never crosses a line end here: a backtick this cannot pair is text,
+// and the text after it is escaped (at worst an &lt; shown in a code span,
+// never a tag outside one).
+std::string MarkdownText(const std::string& s) {
+  std::string out;
+  size_t i = 0;
+  while (i < s.size()) {
+    const char c = s[i];
+    if (c == '\\' && i + 1 < s.size() && std::ispunct(static_cast<unsigned char>(s[i + 1]))) {
+      out.append(s, i, 2);  // an escaped character is text, an escaped '<' too
+      i += 2;
+    } else if (c == '`') {
+      size_t end = i;
+      while (end < s.size() && s[end] == '`') ++end;
+      const size_t run = end - i;
+      size_t close = std::string::npos;
+      for (size_t j = end; j < s.size() && s[j] != '\n';) {
+        if (s[j] != '`') {
+          ++j;
+          continue;
+        }
+        size_t k = j;
+        while (k < s.size() && s[k] == '`') ++k;
+        if (k - j == run) {
+          close = j;
+          break;
+        }
+        j = k;
+      }
+      const size_t upto = close == std::string::npos ? end : close + run;
+      out.append(s, i, upto - i);  // a code span's text is shown as it is
+      i = upto;
+    } else {
+      out += c == '<' ? std::string("&lt;") : std::string(1, c);
+      ++i;
+    }
+  }
+  return out;
+}
+
+// a path as a Markdown link's destination: anything but [A-Za-z0-9/._~-]
+// percent-encoded (a space or parenthesis would end it, a '<' start a tag)
+std::string LinkTarget(const std::string& path) {
+  std::string out;
+  for (const char c : path) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '/' || c == '.' || c == '_' || c == '~' || c == '-') {
+      out += c;
+    } else {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", u);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+// a fence longer than any run of backticks in `text`, so no line of it ends the block
+std::string Fence(const std::string& text) {
+  size_t longest = 0, run = 0;
+  for (const char c : text) {
+    run = c == '`' ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  return std::string(std::max<size_t>(3, longest + 1), '`');
 }
 
 std::string Cell(const std::string& s) {
@@ -114,42 +189,47 @@ void Document::Html(const std::string& html, const std::string& markdown) {
 void Document::Code(const std::string& text) { blocks_.push_back(Make(Block::kCode, 0, text)); }
 
 std::string Document::Markdown() const {
-  std::string out = "# " + title_ + "\n\n";
+  // (text from files, escaped for Markdown: MarkdownText, LinkTarget, Fence)
+  std::string out = "# " + MarkdownText(title_) + "\n\n";
   for (const Block& b : blocks_) {
     switch (b.kind) {
       case Block::kHeading:
-        out += std::string(static_cast<size_t>(b.level), '#') + " " + b.text + "\n\n";
+        out += std::string(static_cast<size_t>(b.level), '#') + " " + MarkdownText(b.text) + "\n\n";
         break;
       case Block::kParagraph:
-        out += b.text + "\n\n";
+        out += MarkdownText(b.text) + "\n\n";
         break;
       case Block::kBullets:
-        for (const auto& i : b.items) out += "- " + i + "\n";
+        for (const auto& i : b.items) out += "- " + MarkdownText(i) + "\n";
         out += "\n";
         break;
       case Block::kTable: {
         out += "|";
-        for (const auto& h : b.items) out += " " + Cell(h) + " |";
+        for (const auto& h : b.items) out += " " + Cell(MarkdownText(h)) + " |";
         out += "\n|";
         for (size_t i = 0; i < b.items.size(); ++i) out += "---|";
         out += "\n";
         for (const auto& r : b.rows) {
           out += "|";
-          for (const auto& c : r) out += " " + Cell(c) + " |";
+          for (const auto& c : r) out += " " + Cell(MarkdownText(c)) + " |";
           out += "\n";
         }
         out += "\n";
         break;
       }
-      case Block::kFigure:
-        out += "![" + b.text + "](" + b.extra + ")\n\n*" + b.text + "*\n\n";
+      case Block::kFigure: {
+        const std::string caption = MarkdownText(b.text);
+        out += "![" + caption + "](" + LinkTarget(b.extra) + ")\n\n*" + caption + "*\n\n";
         break;
+      }
       case Block::kHtml:
         if (!b.extra.empty()) out += b.extra + "\n\n";
         break;
-      case Block::kCode:
-        out += "```\n" + b.text + "\n```\n\n";
+      case Block::kCode: {
+        const std::string fence = Fence(b.text);
+        out += fence + "\n" + b.text + "\n" + fence + "\n\n";
         break;
+      }
     }
   }
   return out;
