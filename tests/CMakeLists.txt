@@ -82,3 +82,10 @@ add_test(NAME report_browser
                  --chromium ${TETRABOT_CHROMIUM}
                  --experiments ${PROJECT_SOURCE_DIR}/experiments)
 set_tests_properties(report_browser PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium)
+# text from files (names, paths, notes, labels holding HTML and script) shown
+# as text in the viewer's page and both reports, never run (issue 19)
+add_test(NAME escape_browser
+         COMMAND ${TETRABOT_NODE} ${PROJECT_SOURCE_DIR}/tests/web/escape_test.mjs
+                 --build ${PROJECT_BINARY_DIR} --cli $<TARGET_FILE:tetrabot_cli>
+                 --chromium ${TETRABOT_CHROMIUM} --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(escape_browser PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium)

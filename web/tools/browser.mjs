@@ -30,6 +30,24 @@ export function parseArgs(argv) {
   return out;
 }
 
+// A browser test's start: its options (--build, --cli made absolute,
+// --chromium, which must exist, else exit 1) and a check(ok, what) that
+// prints one line and counts the failures (failures()).
+export function startTest(argv) {
+  const args = parseArgs(argv);
+  if (args.cli) args.cli = path.resolve(args.cli);
+  if (!args.chromium || !fs.existsSync(args.chromium)) {
+    console.error(`chromium not found (${args.chromium}): run scripts/setup (Debian package chromium)`);
+    process.exit(1);
+  }
+  let failed = 0;
+  const check = (ok, what) => {
+    console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+    if (!ok) failed++;
+  };
+  return { args, check, failures: () => failed };
+}
+
 // playwright-core from a build directory (`cmake` installs web/'s packages into BUILD/web).
 export function loadPlaywright(buildDir) {
   const require = createRequire(path.join(path.resolve(buildDir), 'web', 'node_modules', 'x.js'));
