@@ -1,6 +1,7 @@
 #include "tetrabot/control/controller_io.h"
 
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/json.h"
@@ -33,6 +34,33 @@ double Number(const json& j, const std::string& source, const std::string& path,
   return j.get<double>();
 }
 
+// the keys a controller file may hold, at its top level and in a term; the
+// last five are notes for people that the reader skips (evolve's best.json
+// records where and how well it was found, a built-in names its source)
+const std::set<std::string> kTopKeys{"format",     "version", "type",       "motors",
+                                     "sines_per_motor", "units", "terms",   "genome",
+                                     "permutation", "fitness_cm", "healthy", "generation",
+                                     "episode",    "source"};
+const std::set<std::string> kTermKeys{kParamNames, kParamNames + kParamsPerTerm};
+
+std::string List(const std::set<std::string>& keys) {
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+// a misspelt or unknown field is refused, not ignored (a typo would silently
+// leave a parameter out)
+void RefuseUnknownKeys(const json& obj, const std::set<std::string>& allowed,
+                       const std::string& source, const std::string& path) {
+  for (const auto& [key, value] : obj.items()) {
+    if (!allowed.count(key)) {
+      throw InputError(source + ": field '" + (path.empty() ? key : path + "." + key) +
+                       "': unknown field, allowed " + List(allowed));
+    }
+  }
+}
+
 int Integer(const json& j, const std::string& source, const std::string& path, int lo, int hi) {
   if (!j.is_number_integer() || j.get<long long>() < lo || j.get<long long>() > hi) {
     throw InputError(source + ": field '" + path + "': expected an integer in [" +
@@ -47,19 +75,22 @@ Controller ParseController(const std::string& text, const std::string& source) {
   json root;
   try {
     root = io::ParseJson(text, source);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // (a parse error, or a number too large for a double: out_of_range)
     std::string what = e.what();
-    const auto at = what.find("parse error");
-    throw InputError(source + ": malformed JSON: " + (at == std::string::npos ? what : what.substr(at)));
+    const auto at = what.find(']');
+    throw InputError(source + ": malformed JSON: " +
+                     (at == std::string::npos ? what : what.substr(at + 2)));
   }
   if (!root.is_object()) throw InputError(source + ": malformed controller: expected a JSON object");
+  RefuseUnknownKeys(root, kTopKeys, source, "");
   const json& format = Need(root, "format", source, "format", kControllerFormat);
   if (!format.is_string() || format.get<std::string>() != kControllerFormat) {
     throw InputError(source + ": field 'format': expected \"" + std::string(kControllerFormat) +
                      "\", got " + format.dump());
   }
   const json& version = Need(root, "version", source, "version", "1");
-  if (!version.is_number_integer() || version.get<int>() != kControllerFormatVersion) {
+  if (!version.is_number_integer() || version.get<long long>() != kControllerFormatVersion) {
     throw InputError(source + ": field 'version': this program reads version " +
                      std::to_string(kControllerFormatVersion) + ", got " + version.dump());
   }
@@ -68,6 +99,15 @@ Controller ParseController(const std::string& text, const std::string& source) {
     throw InputError(source + ": field 'type': expected \"sine-sum\", got " + type.dump());
   }
   if (root.contains("motors")) Integer(root["motors"], source, "motors", model::kMotors, model::kMotors);
+  // the units, when given, are those the numbers are read in (a file in Hz
+  // or degrees is refused, not misread)
+  if (root.contains("units")) {
+    const json want = {{"offset", "rad"}, {"amplitude", "rad"}, {"frequency", "rad/s"}, {"phase", "rad"}};
+    if (root["units"] != want) {
+      throw InputError(source + ": field 'units': must be " + want.dump() + " (the units read), got " +
+                       root["units"].dump());
+    }
+  }
 
   Controller c;
   c.sines_per_motor = Integer(Need(root, "sines_per_motor", source, "sines_per_motor", "n of equation 5"),
@@ -107,6 +147,7 @@ Controller ParseController(const std::string& text, const std::string& source) {
         const json& term = motor[i];
         const std::string tpath = mpath + "[" + std::to_string(i) + "]";
         if (!term.is_object()) throw InputError(source + ": field '" + tpath + "': expected an object");
+        RefuseUnknownKeys(term, kTermKeys, source, tpath);
         for (int p = 0; p < kParamsPerTerm; ++p) {
           const std::string ppath = tpath + "." + kParamNames[p];
           c.genome[GeneIndex(n, m, i, p)] =

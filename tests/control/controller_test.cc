@@ -120,5 +120,47 @@ TEST(ControllerJson, BadInputNamesFileAndField) {
   }
 }
 
+// Wrong files that were read as if right (issue 19): each is refused with one
+// line naming the file, the field and what is allowed.
+TEST(ControllerJson, StrictRefusalsNameFileFieldAndRange) {
+  const std::string head = R"({"format":"tetrabot-controller","version":1,"type":"sine-sum",)";
+  const std::string genome = R"("genome":[0,1,2,3,0,1,2,3,0,1,2,3,0,1,2,3])";
+  const std::string term = R"({"offset":0,"amplitude":1,"frequency":2,"phase":0)";
+  struct Case {
+    std::string json, expect;
+  };
+  const Case cases[] = {
+      // a number beyond a double: it used to end the program (uncaught out_of_range)
+      {head + R"("sines_per_motor":1,"genome":[0,1e400,2,3,0,1,2,3,0,1,2,3,0,1,2,3]})",
+       "malformed JSON: number overflow parsing '1e400'"},
+      // a misspelt field was skipped
+      {head + R"("sines_per_motor":1,"permutaton":[3,2,1,0],)" + genome + "}",
+       "field 'permutaton': unknown field, allowed"},
+      {head + R"("sines_per_motor":1,"terms":[[)" + term + R"(,"amplitud":5}],[)" + term +
+           "}],[" + term + "}],[" + term + "}]]}",
+       "field 'terms[0][0].amplitud': unknown field, allowed amplitude, frequency, offset, phase"},
+      // units other than those read: the numbers would be misread
+      {head + R"("sines_per_motor":1,"units":{"offset":"rad","amplitude":"rad","frequency":"Hz","phase":"rad"},)" +
+           genome + "}",
+       "field 'units': must be"},
+      // a version that is 1 only in 32 bits
+      {R"({"format":"tetrabot-controller","version":4294967297,"type":"sine-sum","sines_per_motor":1,)" +
+           genome + "}",
+       "field 'version': this program reads version 1"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = ErrorOf([&] { ParseController(c.json, "ctrl.json"); });
+    EXPECT_EQ(e.rfind("ctrl.json: ", 0), 0u) << e;
+    EXPECT_NE(e.find(c.expect), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+  // the notes evolve writes into best.json (and the built-ins' source) are no mistake
+  EXPECT_NO_THROW(ParseController(head + R"("sines_per_motor":1,"fitness_cm":2.5,"healthy":true,)"
+                                         R"("generation":3,"episode":{"engine":"ode"},"source":"x",)" +
+                                      genome + "}",
+                                  "best.json"));
+  EXPECT_EQ(ErrorOf([&] { ParseController(ToJson(ZeroController(2)), "c.json"); }), "");
+}
+
 }  // namespace
 }  // namespace tetrabot::control

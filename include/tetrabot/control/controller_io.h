@@ -4,7 +4,12 @@
 //     "terms": [ [ {"offset": A, "amplitude": B, "frequency": C, "phase": D}, ... n ], ... 4 ],
 //     "permutation": [0, 1, 2, 3] }            (optional)
 // or, instead of "terms", the raw genome: "genome": [ L doubles ] in the
-// order of control/controller.h. Units: rad, rad, rad/s, rad.
+// order of control/controller.h. Units: rad, rad, rad/s, rad; "units", when
+// given, must say so. Besides these, only the notes evolve writes into
+// best.json ("fitness_cm", "healthy", "generation", "episode") and a
+// built-in's "source" may appear: any other field is refused (a typo would
+// silently leave a parameter out). Numbers must be finite; they may lie
+// outside the robot's genome bounds (those bound the search, not a file).
 #pragma once
 
 #include <string>
