@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -146,21 +147,55 @@ class Reader {
     return x;
   }
 
+  // a number in [lo, hi], or (lo, hi] when `open_below`
+  double InRange(const nlohmann::json& obj, const char* key, const std::string& path, double lo,
+                 double hi, bool open_below = false) const {
+    const double x = Number(obj, key, path);
+    if (open_below ? !(x > lo && x <= hi) : !(x >= lo && x <= hi)) {
+      Fail(path, "must be in " + std::string(open_below ? "(" : "[") + io::Shortest(lo) + ", " +
+                     io::Shortest(hi) + "], is " + io::Shortest(x));
+    }
+    return x;
+  }
+
+  // the keys of a version this reader knows are all known: an unknown one is
+  // a mistake (a later minor version may add fields, and is not checked)
+  void Keys(const nlohmann::json& obj, std::initializer_list<const char*> allowed,
+            const std::string& path) const {
+    if (!check_keys_) return;
+    for (const auto& [key, value] : obj.items()) {
+      bool known = false;
+      for (const char* a : allowed) known = known || key == a;
+      if (!known) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        Fail(path.empty() ? key : path + "." + key, "unknown field, allowed " + list);
+      }
+    }
+  }
+  void CheckKeys(bool on) { check_keys_ = on; }
+
   std::string Text(const nlohmann::json& obj, const char* key, const std::string& path) const {
     const nlohmann::json& v = At(obj, key, path);
     if (!v.is_string()) Fail(path, "must be a string");
     return v.get<std::string>();
   }
 
+  // a point or direction of the robot's geometry, in m (or 1): within 100
   Vec3 Vector(const nlohmann::json& v, const std::string& path) const {
     if (!v.is_array() || v.size() != 3) Fail(path, "must be an array of 3 numbers");
     Vec3 out;
     for (int k = 0; k < 3; ++k) {
       if (!v[k].is_number()) Fail(path, "must be an array of 3 numbers");
       out[k] = v[k].get<double>();
+      if (!(std::fabs(out[k]) <= kLargestSize)) {
+        Fail(path, "must be within ±" + io::Shortest(kLargestSize) + ", is " + v[k].dump());
+      }
     }
     return out;
   }
+
+  static constexpr double kLargestSize = 100.0;  // m: no part of the robot is larger
 
   // column `key` of `frames`: exactly per * count integers
   std::vector<long long> Column(const nlohmann::json& frames, const char* key, int per,
@@ -176,14 +211,22 @@ class Reader {
     std::vector<long long> out;
     out.reserve(v.size());
     for (const nlohmann::json& x : v) {
-      if (!x.is_number_integer()) Fail(path, "must be an array of integers");
+      if (!x.is_number_integer() ||
+          (x.is_number_unsigned() && x.get<unsigned long long>() > kLargestStored)) {
+        Fail(path, "must be an array of integers of at most " + std::to_string(kLargestStored) +
+                       " in magnitude");
+      }
       out.push_back(x.get<long long>());
     }
     return out;
   }
 
+  // a stored integer times its scale stays finite and exact enough: 2^53
+  static constexpr unsigned long long kLargestStored = 1ULL << 53;
+
  private:
   std::string source_;
+  bool check_keys_ = true;
 };
 
 }  // namespace
@@ -364,12 +407,18 @@ std::string ReplayJson(const model::Model& model, const std::vector<Sample>& sam
 }
 
 Replay ParseReplay(const std::string& text, const std::string& source) {
-  const Reader rd(source);
+  Reader rd(source);
   nlohmann::json j;
   try {
     j = io::ParseJson(text, source);
   } catch (const nlohmann::json::parse_error&) {
     throw io::InputError(source + ": not a tetrabot replay (not JSON)");
+  } catch (const nlohmann::json::exception& e) {
+    // a number beyond a double's range (1e400): out_of_range
+    const std::string what = e.what();
+    const auto at = what.find(']');
+    throw io::InputError(source + ": malformed JSON: " +
+                         (at == std::string::npos ? what : what.substr(at + 2)));
   }
   if (!j.is_object() || !j.contains("format") || j["format"] != kReplayFormat) {
     throw io::InputError(source + ": not a tetrabot replay (format must be \"" +
@@ -379,12 +428,23 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer()) {
     rd.Fail("version", "must be [major, minor]");
   }
+  if (v[0].get<long long>() != kReplayMajor) {
+    rd.Fail("version", "replay version " + v[0].dump() + "." + v[1].dump() +
+                           " is not supported, this tetrabot reads " +
+                           std::to_string(kReplayMajor) + ".x");
+  }
+  if (v[1].get<long long>() < 0 || v[1].get<long long>() > 1000000) {
+    rd.Fail("version", "the minor version must be in [0, 1000000], is " + v[1].dump());
+  }
   Replay r;
   r.version = {v[0].get<int>(), v[1].get<int>()};
-  if (r.version[0] != kReplayMajor) {
-    rd.Fail("version",
-            "replay version " + std::to_string(r.version[0]) + "." + std::to_string(r.version[1]) +
-                " is not supported, this tetrabot reads " + std::to_string(kReplayMajor) + ".x");
+  rd.CheckKeys(r.version[1] <= kReplayMinor);
+  if (r.version[1] >= 1) {
+    rd.Keys(j, {"format", "version", "title", "robot", "controller", "engine", "fps", "dt",
+                "duration", "status", "reason", "summary", "geometry", "scale", "frames"}, "");
+  } else {
+    rd.Keys(j, {"format", "version", "title", "robot", "controller", "fps", "dt", "duration",
+                "status", "reason", "summary", "geometry", "scale", "frames"}, "");
   }
   r.title = rd.Text(j, "title", "title");
   r.robot = rd.Text(j, "robot", "robot");
@@ -395,26 +455,31 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
     if (!e) rd.Fail("engine", "'" + engine + "' is not an engine, allowed " + sim::kEngineNames.List());
     r.engine = *e;
   }
-  r.fps = rd.Positive(j, "fps", "fps");
-  r.dt_s = rd.Positive(j, "dt", "dt");
-  r.duration_s = rd.Number(j, "duration", "duration");
+  r.fps = rd.InRange(j, "fps", "fps", 0.0, 1000.0, true);  // as MakeReplay allows
+  r.dt_s = rd.InRange(j, "dt", "dt", 0.0, 1.0, true);
+  r.duration_s = rd.InRange(j, "duration", "duration", 0.0, 1e6);
   r.status = rd.Text(j, "status", "status");
   if (!sim::kStatusNames.Parse(r.status)) {
     rd.Fail("status", "'" + r.status + "' is not a status, allowed " + sim::kStatusNames.List());
   }
   r.reason = rd.Text(j, "reason", "reason");
   const nlohmann::json& sum = rd.Object(j, "summary", "summary");
-  r.distance_m = rd.Number(sum, "distance", "summary.distance");
-  r.speed_m_per_min = rd.Number(sum, "speed", "summary.speed");
-  r.heading_deg = rd.Number(sum, "heading", "summary.heading");
-  r.yaw_deg = rd.Number(sum, "yaw", "summary.yaw");
-  r.max_hop_m = rd.Number(sum, "max_hop", "summary.max_hop");
+  rd.Keys(sum, {"distance", "speed", "heading", "yaw", "max_hop", "frame_contact_fraction",
+                "airborne_fraction"}, "summary");
+  constexpr double kHuge = 1e9;  // no episode goes 10^9 m or turns 10^9 degrees
+  r.distance_m = rd.InRange(sum, "distance", "summary.distance", 0.0, kHuge);
+  r.speed_m_per_min = rd.InRange(sum, "speed", "summary.speed", 0.0, kHuge);
+  r.heading_deg = rd.InRange(sum, "heading", "summary.heading", -360.0, 360.0);
+  r.yaw_deg = rd.InRange(sum, "yaw", "summary.yaw", -kHuge, kHuge);
+  r.max_hop_m = rd.InRange(sum, "max_hop", "summary.max_hop", 0.0, kHuge);
   r.frame_contact_fraction =
-      rd.Number(sum, "frame_contact_fraction", "summary.frame_contact_fraction");
-  r.airborne_fraction = rd.Number(sum, "airborne_fraction", "summary.airborne_fraction");
+      rd.InRange(sum, "frame_contact_fraction", "summary.frame_contact_fraction", 0.0, 1.0);
+  r.airborne_fraction = rd.InRange(sum, "airborne_fraction", "summary.airborne_fraction", 0.0, 1.0);
 
   // ---- geometry
   const nlohmann::json& geo = rd.Object(j, "geometry", "geometry");
+  rd.Keys(geo, {"vertices", "edges", "vertex_radius", "tube_radius", "sphere_radius",
+                "spring_rest_length", "spring_stiffness", "mounts"}, "geometry");
   ReplayGeometry& g = r.geometry;
   const nlohmann::json& verts = rd.At(geo, "vertices", "geometry.vertices");
   if (!verts.is_array() || verts.size() != model::kMotors) {
@@ -433,12 +498,19 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
       }
       g.edges[e][k] = p[k].get<int>();
     }
+    if (g.edges[e][0] == g.edges[e][1]) {
+      rd.Fail("geometry.edges", "edge " + std::to_string(e) + " joins vertex " +
+                                    std::to_string(g.edges[e][0]) + " to itself");
+    }
   }
-  g.vertex_radius = rd.Positive(geo, "vertex_radius", "geometry.vertex_radius");
-  g.tube_radius = rd.Positive(geo, "tube_radius", "geometry.tube_radius");
-  g.sphere_radius = rd.Positive(geo, "sphere_radius", "geometry.sphere_radius");
-  g.spring_rest_length = rd.Positive(geo, "spring_rest_length", "geometry.spring_rest_length");
-  g.spring_stiffness = rd.Positive(geo, "spring_stiffness", "geometry.spring_stiffness");
+  const double size = Reader::kLargestSize;
+  g.vertex_radius = rd.InRange(geo, "vertex_radius", "geometry.vertex_radius", 0, size, true);
+  g.tube_radius = rd.InRange(geo, "tube_radius", "geometry.tube_radius", 0, size, true);
+  g.sphere_radius = rd.InRange(geo, "sphere_radius", "geometry.sphere_radius", 0, size, true);
+  g.spring_rest_length =
+      rd.InRange(geo, "spring_rest_length", "geometry.spring_rest_length", 0, size, true);
+  g.spring_stiffness =
+      rd.InRange(geo, "spring_stiffness", "geometry.spring_stiffness", 0, 1e9, true);  // N/m
   const nlohmann::json& mounts = rd.At(geo, "mounts", "geometry.mounts");
   if (!mounts.is_array() || mounts.size() != model::kMotors) {
     rd.Fail("geometry.mounts", "must be 4 mounts");
@@ -446,24 +518,32 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
   for (int i = 0; i < model::kMotors; ++i) {
     const std::string path = "geometry.mounts[" + std::to_string(i) + "]";
     if (!mounts[i].is_object()) rd.Fail(path, "must be an object");
+    rd.Keys(mounts[i], {"centre", "u", "w", "radius"}, path);
     g.mounts[i].centre = rd.Vector(rd.At(mounts[i], "centre", path + ".centre"), path + ".centre");
     g.mounts[i].u = rd.Vector(rd.At(mounts[i], "u", path + ".u"), path + ".u");
     g.mounts[i].w = rd.Vector(rd.At(mounts[i], "w", path + ".w"), path + ".w");
-    g.mounts[i].radius = rd.Positive(mounts[i], "radius", path + ".radius");
+    g.mounts[i].radius = rd.InRange(mounts[i], "radius", path + ".radius", 0, size, true);
   }
 
   // ---- scale and frames
   const nlohmann::json& sc = rd.Object(j, "scale", "scale");
+  rd.Keys(sc, {"time", "position", "orientation", "angle", "force"}, "scale");
   ReplayScale& s = r.scale;
-  s.time = rd.Positive(sc, "time", "scale.time");
-  s.position = rd.Positive(sc, "position", "scale.position");
-  s.orientation = rd.Positive(sc, "orientation", "scale.orientation");
-  s.angle = rd.Positive(sc, "angle", "scale.angle");
-  s.force = rd.Positive(sc, "force", "scale.force");
+  // a quantum is a small step of its unit (a quaternion's above 0.01 could not be one)
+  s.time = rd.InRange(sc, "time", "scale.time", 0.0, 1.0, true);
+  s.position = rd.InRange(sc, "position", "scale.position", 0.0, 1.0, true);
+  s.orientation = rd.InRange(sc, "orientation", "scale.orientation", 0.0, 0.01, true);
+  s.angle = rd.InRange(sc, "angle", "scale.angle", 0.0, 1.0, true);
+  s.force = rd.InRange(sc, "force", "scale.force", 0.0, 1.0, true);
   const nlohmann::json& fr = rd.Object(j, "frames", "frames");
+  rd.Keys(fr, {"count", "t", "frame_position", "frame_orientation", "sphere_position",
+               "sphere_orientation", "spring_vertex", "spring_mount", "spring_force",
+               "motor_angle", "motor_setpoint", "frame_contacts", "sphere_contacts",
+               "vertex_contacts"}, "frames");
   const nlohmann::json& count = rd.At(fr, "count", "frames.count");
-  if (!count.is_number_integer() || count.get<long long>() < 1) {
-    rd.Fail("frames.count", "must be an integer >= 1");
+  if (!count.is_number_integer() || count.get<long long>() < 1 ||
+      count.get<long long>() > 100000000) {
+    rd.Fail("frames.count", "must be an integer in [1, 100000000], is " + count.dump());
   }
   const size_t n = count.get<size_t>();
   const auto t = rd.Column(fr, "t", 1, n);
@@ -479,11 +559,37 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
   const auto fc = rd.Column(fr, "frame_contacts", 1, n);
   const auto spc = rd.Column(fr, "sphere_contacts", 1, n);
   const auto vc = rd.Column(fr, "vertex_contacts", 1, n);
+  // every decoded number within what an episode can reach (a larger stored
+  // integer or scale is a damaged file)
+  const auto bound = [&](const std::vector<long long>& q, double scale, double limit,
+                         const char* field, const char* unit) {
+    for (size_t i = 0; i < q.size(); ++i) {
+      if (!(std::fabs(q[i] * scale) <= limit)) {
+        rd.Fail(std::string("frames.") + field,
+                "value " + std::to_string(i) + " is " + io::Shortest(q[i] * scale) + " " + unit +
+                    ", allowed within ±" + io::Shortest(limit));
+      }
+    }
+  };
+  constexpr double kFar = 1e6;  // m, rad, N
+  bound(fp, s.position, kFar, "frame_position", "m");
+  bound(sp, s.position, kFar, "sphere_position", "m");
+  bound(sv, s.position, kFar, "spring_vertex", "m");
+  bound(sm, s.position, kFar, "spring_mount", "m");
+  bound(sf, s.force, kFar, "spring_force", "N");
+  bound(ma, s.angle, kFar, "motor_angle", "rad");
+  bound(ms, s.angle, kFar, "motor_setpoint", "rad");
   r.frames.resize(n);
   for (size_t k = 0; k < n; ++k) {
     ReplayFrame& f = r.frames[k];
     f.t = t[k] * s.time;
     if (k > 0 && !(f.t > r.frames[k - 1].t)) rd.Fail("frames.t", "must increase");
+    // the frames lie in the episode: from t = 0 to its duration (to a step)
+    if (f.t < -s.time || f.t > r.duration_s + r.dt_s + s.time) {
+      rd.Fail("frames.t", "frame " + std::to_string(k) + " at " + io::Shortest(f.t) +
+                              " s is outside the episode, allowed [0, duration " +
+                              io::Shortest(r.duration_s) + " s]");
+    }
     for (int c = 0; c < 3; ++c) {
       f.frame_position[c] = fp[3 * k + c] * s.position;
       f.sphere_position[c] = sp[3 * k + c] * s.position;
@@ -491,7 +597,13 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
     const auto quat = [&](const std::vector<long long>& q, const char* field) {
       Eigen::Quaterniond out(q[4 * k] * s.orientation, q[4 * k + 1] * s.orientation,
                              q[4 * k + 2] * s.orientation, q[4 * k + 3] * s.orientation);
-      if (!(out.norm() > 0.5)) rd.Fail(std::string("frames.") + field, "not a unit quaternion");
+      // each component is rounded to the quantum, so the norm is 1 to a few of them
+      const double tolerance = 1e-3 + 4 * s.orientation;
+      if (!(std::fabs(out.norm() - 1.0) <= tolerance)) {
+        rd.Fail(std::string("frames.") + field,
+                "frame " + std::to_string(k) + " is not a unit quaternion (norm " +
+                    io::Shortest(out.norm()) + ", allowed 1 ± " + io::Shortest(tolerance) + ")");
+      }
       return out.normalized();
     };
     f.frame_orientation = quat(fo, "frame_orientation");
@@ -505,9 +617,17 @@ Replay ParseReplay(const std::string& text, const std::string& source) {
       f.motor_angle[i] = ma[4 * k + i] * s.angle;
       f.motor_setpoint[i] = ms[4 * k + i] * s.angle;
     }
-    f.frame_contacts = static_cast<int>(fc[k]);
-    f.sphere_contacts = static_cast<int>(spc[k]);
-    f.vertex_contacts = static_cast<int>(vc[k]);
+    const auto contacts = [&](const std::vector<long long>& c, const char* field, long long hi) {
+      if (c[k] < 0 || c[k] > hi) {
+        rd.Fail(std::string("frames.") + field, "frame " + std::to_string(k) + ": " +
+                                                    std::to_string(c[k]) + ", allowed [0, " +
+                                                    std::to_string(hi) + "]");
+      }
+      return static_cast<int>(c[k]);
+    };
+    f.frame_contacts = contacts(fc, "frame_contacts", 1000);
+    f.sphere_contacts = contacts(spc, "sphere_contacts", 1000);
+    f.vertex_contacts = contacts(vc, "vertex_contacts", 15);  // bits 0..3
   }
   return r;
 }

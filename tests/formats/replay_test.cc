@@ -178,7 +178,7 @@ TEST(Replay, ReaderNamesTheFileAndTheField) {
     std::string expect;
   } cases[] = {
       {[](nlohmann::json& j) { j.erase("fps"); }, "r.json: fps: missing"},
-      {[](nlohmann::json& j) { j["fps"] = -1; }, "r.json: fps: must be > 0"},
+      {[](nlohmann::json& j) { j["fps"] = -1; }, "r.json: fps: must be in (0, 1000], is -1"},
       {[](nlohmann::json& j) { j["version"] = "1.0"; }, "r.json: version: must be [major, minor]"},
       {[](nlohmann::json& j) { j["geometry"]["mounts"].erase(1); }, "geometry.mounts: must be 4"},
       {[](nlohmann::json& j) {
@@ -191,13 +191,72 @@ TEST(Replay, ReaderNamesTheFileAndTheField) {
        "frames.t: must be an array of integers"},
       {[](nlohmann::json& j) { j["frames"]["t"][5] = 0; }, "frames.t: must increase"},
       {[](nlohmann::json& j) { j["frames"]["count"] = 0; },
-       "frames.count: must be an integer >= 1"},
+       "frames.count: must be an integer in [1, 100000000], is 0"},
       {[](nlohmann::json& j) { j["summary"].erase("speed"); }, "summary.speed: missing"},
   };
   for (const auto& c : cases) {
     const std::string err = ErrorOf([&] { ParseReplay(Edited(c.edit), "r.json"); });
     EXPECT_NE(err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << err;
   }
+}
+
+// Wrong files that were read as if right, or ended the program (issue 19):
+// each is refused with one line naming the file, the field and the range.
+TEST(Replay, ReaderRefusesWhatNoEpisodeWrites) {
+  const struct {
+    std::function<void(nlohmann::json&)> edit;
+    std::string expect;
+  } cases[] = {
+      {[](nlohmann::json& j) { j["title_typo"] = "x"; },
+       "r.json: title_typo: unknown field, allowed format, version, title"},
+      {[](nlohmann::json& j) { j["summary"]["distanse"] = 1; }, "r.json: summary.distanse: unknown field"},
+      {[](nlohmann::json& j) { j["geometry"]["mounts"][2]["radious"] = 1; },
+       "r.json: geometry.mounts[2].radious: unknown field"},
+      {[](nlohmann::json& j) { j["fps"] = 1e6; }, "r.json: fps: must be in (0, 1000], is 1e+06"},
+      {[](nlohmann::json& j) { j["duration"] = -1; }, "r.json: duration: must be in [0, 1e+06], is -1"},
+      {[](nlohmann::json& j) { j["summary"]["airborne_fraction"] = 7; },
+       "r.json: summary.airborne_fraction: must be in [0, 1], is 7"},
+      {[](nlohmann::json& j) { j["summary"]["distance"] = -0.5; },
+       "r.json: summary.distance: must be in [0, 1e+09], is -0.5"},
+      {[](nlohmann::json& j) { j["version"] = {1, -1}; },
+       "r.json: version: the minor version must be in [0, 1000000], is -1"},
+      {[](nlohmann::json& j) { j["version"] = {4294967297LL, 1}; },
+       "r.json: version: replay version 4294967297.1 is not supported"},
+      {[](nlohmann::json& j) { j["geometry"]["edges"][0] = {1, 1}; },
+       "r.json: geometry.edges: edge 0 joins vertex 1 to itself"},
+      {[](nlohmann::json& j) { j["geometry"]["vertices"][0] = {1e12, 0, 0}; },
+       "r.json: geometry.vertices: must be within ±100"},
+      {[](nlohmann::json& j) { j["scale"]["position"] = 1e300; },
+       "r.json: scale.position: must be in (0, 1]"},
+      {[](nlohmann::json& j) { j["frames"]["frame_position"][0] = 1000000000000000LL; },
+       "r.json: frames.frame_position: value 0 is 1e+11 m, allowed within ±1e+06"},
+      {[](nlohmann::json& j) {
+         for (auto& q : j["frames"]["frame_orientation"]) q = 3 * q.get<long long>();
+       },
+       "r.json: frames.frame_orientation: frame 0 is not a unit quaternion (norm 3"},
+      {[](nlohmann::json& j) {
+         for (auto& t : j["frames"]["t"]) t = 100 * t.get<long long>();
+       },
+       "s is outside the episode, allowed [0, duration 1 s]"},
+      {[](nlohmann::json& j) { j["frames"]["vertex_contacts"][0] = 16; },
+       "r.json: frames.vertex_contacts: frame 0: 16, allowed [0, 15]"},
+      {[](nlohmann::json& j) { j["frames"]["frame_contacts"][3] = -3; },
+       "r.json: frames.frame_contacts: frame 3: -3, allowed [0, 1000]"},
+  };
+  for (const auto& c : cases) {
+    const std::string err = ErrorOf([&] { ParseReplay(Edited(c.edit), "r.json"); });
+    EXPECT_NE(err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << err;
+    EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+  }
+  // a number beyond a double ended the program (an uncaught out_of_range)
+  std::string text = Edited([](nlohmann::json& j) { j["dt"] = 12345; });
+  text.replace(text.find("12345"), 5, "1e400");
+  EXPECT_EQ(ErrorOf([&] { ParseReplay(text, "r.json"); }),
+            "r.json: malformed JSON: number overflow parsing '1e400'");
+  // a 1.0 file has no engine field
+  const std::string v10 = Edited([](nlohmann::json& j) { j["version"] = {1, 0}; });
+  EXPECT_NE(ErrorOf([&] { ParseReplay(v10, "old.json"); }).find("old.json: engine: unknown field"),
+            std::string::npos);
 }
 
 TEST(Replay, MakeReplayRejectsWhatTheCallerShouldHaveChecked) {

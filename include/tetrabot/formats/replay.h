@@ -4,8 +4,9 @@
 // ParseReplay (the round-trip) and by the viewer's page.
 //
 // Format "tetrabot-replay", version [major, minor] = [1, 0]; a reader refuses
-// a major it does not know and ignores fields it does not know (a minor
-// version only adds fields). One JSON object:
+// a major it does not know; a minor version only adds fields, so a reader
+// refuses a field it does not know in a version it knows and ignores it in a
+// later minor. Every number is checked against its range. One JSON object:
 //
 //   format, version        "tetrabot-replay", [1, 0]
 //   title, robot, controller   text, for people
