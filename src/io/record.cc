@@ -1,5 +1,7 @@
 #include "tetrabot/io/record.h"
 
+#include <algorithm>
+
 #include "tetrabot/io/json.h"
 
 namespace tetrabot::io {
@@ -19,6 +21,16 @@ Json ParseRecordFile(const std::string& text, const std::string& file, const std
     }
   }
   return j;
+}
+
+void RefuseUnknownKeys(const Json& j, const std::vector<std::string>& known, const Where& where) {
+  if (!j.is_object()) return;
+  for (const auto& [key, value] : j.items()) {
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    where.At(key).Fail("unknown field, allowed " + list);
+  }
 }
 
 std::string CsvCell(const Json& v) {

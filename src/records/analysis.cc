@@ -98,7 +98,14 @@ const io::Table<PathShapeRecord>& PathShapeFields() {
 const io::Table<PathXY>& PathFields() {
   static const io::Table<PathXY> t{
       io::Member("x_m", "m", "x of the frame centre, from the start", &PathXY::x_m),
-      io::Member("y_m", "m", "y of the frame centre, from the start", &PathXY::y_m),
+      io::Checked<PathXY>(
+          io::Member("y_m", "m", "y of the frame centre, from the start", &PathXY::y_m),
+          [](const PathXY& p, const io::Where& w) {
+            if (p.y_m.size() != p.x_m.size()) {
+              w.Fail("has " + std::to_string(p.y_m.size()) + " values for " +
+                     std::to_string(p.x_m.size()) + " of x_m, allowed one each");
+            }
+          }),
   };
   return t;
 }

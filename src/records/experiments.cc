@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tetrabot/control/controller_io.h"
 #include "tetrabot/records/episode.h"
 #include "tetrabot/records/run.h"
 
@@ -29,13 +30,15 @@ io::Field<R> Group(std::string name, std::string meaning, Table<R> inner) {
       [t](R& r, const Json& j, const Where& w) { r = io::Read<R>(j, *t, w, r); }, false);
 }
 
-// A member holding a whole JSON value (a controller file's object).
+// A member holding a controller file's whole object, read as the controller
+// reader reads a file (a damaged controller in a record is refused there).
 template <class R>
 io::Field<R> Raw(std::string name, std::string meaning, Json R::*m) {
   return Custom<R>(
       std::move(name), "", std::move(meaning), [m](const R& r) { return r.*m; },
       [m](R& r, const Json& j, const Where& w) {
         if (!j.is_object()) w.Fail("expected an object");
+        control::ParseController(j.dump(), w.file + ", in field '" + w.path + "'");
         r.*m = j;
       },
       false);
@@ -48,7 +51,7 @@ const Table<ControllerUsed>& ControllerUsedFields() {
   static const Table<R> t{
       Member("label", "", "as written in the experiment file", &R::label),
       Member("source", "", "built-in name, file, or run directory", &R::source),
-      Member("sines_per_motor", "1", "n of equation (5)", &R::sines_per_motor),
+      io::AtLeastOne(Member("sines_per_motor", "1", "n of equation (5)", &R::sines_per_motor)),
       Raw<R>("controller", "the controller file", &R::controller),
   };
   return t;
@@ -106,7 +109,7 @@ const Table<OptimiserRun>& RunFields() {
       Member("id", "", "run directory under runs/", &R::id),
       io::NamedMember<R>("algorithm", "the evolve config's algorithm", &R::algorithm,
                          optimise::kAlgorithmNames, "not an algorithm"),
-      Member("sines", "1", "sines per motor", &R::sines),
+      io::AtLeastOne(Member("sines", "1", "sines per motor", &R::sines)),
       Member("seed", "1", "the run's seed", &R::seed),
       io::NamedMember<R>("reason", "why the run stopped", &R::reason, optimise::kStopReasonNames,
                          "not a stop reason"),
@@ -141,10 +144,10 @@ const Table<OptimiserRun>& RunFields() {
 const Table<OptimisersSettings>& OptimisersSettingsFields() {
   using R = OptimisersSettings;
   static const Table<R> t{
-      Member("sines", "1", "sines per motor of the runs", &R::sines),
+      io::AtLeastOne(Member("sines", "1", "sines per motor of the runs", &R::sines)),
       Member("seeds", "1", "seeds of the runs", &R::seeds),
-      Member("population", "1", "GA population", &R::population),
-      Member("survivors", "1", "GA survivors", &R::survivors),
+      io::AtLeastOne(Member("population", "1", "GA population", &R::population)),
+      io::AtLeastOne(Member("survivors", "1", "GA survivors", &R::survivors)),
       Member("mutation_rate", "1", "GA mutation rate per gene", &R::mutation_rate),
       Member("convergence_share", "1", "GA convergence share", &R::convergence_share),
       Member("max_generations", "1", "GA generation cap", &R::max_generations),
@@ -157,7 +160,7 @@ const Table<OptimisersSettings>& OptimisersSettingsFields() {
 const Table<SinesSummary>& SummaryFields() {
   using R = SinesSummary;
   static const Table<R> t{
-      Member("sines", "1", "sines per motor", &R::sines),
+      io::AtLeastOne(Member("sines", "1", "sines per motor", &R::sines)),
       Nested<R, Stats>("ga_best_cm", "cm", &R::ga_best_cm, StatsFields),
       Nested<R, Stats>("ga_final_mean_cm", "cm", &R::ga_final_mean_cm, StatsFields),
       Nested<R, Stats>("ga_generations", "1", &R::ga_generations, StatsFields),
@@ -215,7 +218,14 @@ const Table<ResonanceRecord>& ResonanceFields() {
   static const Table<R> t{
       List<R, analysis::NaturalFrequency>("natural", "the natural frequencies", &R::natural,
                                           NaturalFields),
-      List<R, MotorDrive>("motors", "each motor's drive", &R::motors, MotorDriveFields),
+      io::Checked<R>(List<R, MotorDrive>("motors", "each motor's drive", &R::motors,
+                                         MotorDriveFields),
+                     [](const R& r, const Where& w) {
+                       if (r.motors.size() != static_cast<size_t>(model::kMotors)) {
+                         w.Fail("has " + std::to_string(r.motors.size()) +
+                                " motors, allowed 4");
+                       }
+                     }),
       Nested<R, FrequencyMatch>("sphere", "the sphere relative to the frame", &R::sphere,
                                 MatchFields),
       Member("resonant", "", "the rule holds", &R::resonant),
@@ -268,7 +278,20 @@ const Table<FrequencyCandidate>& CandidateFields() {
 const Table<PermutationRun>& PermutationFields() {
   using R = PermutationRun;
   static const Table<R> t{
-      Member("permutation", "", "motor i driven by channel P[i]", &R::permutation),
+      Custom<R>(
+          "permutation", "", "motor i driven by channel P[i]",
+          [](const R& r) { return Json(r.permutation); },
+          [](R& r, const Json& j, const Where& w) {
+            r.permutation = io::detail::FromJsonValue<decltype(r.permutation)>(j, w);
+            std::array<bool, model::kMotors> seen{};
+            for (const int p : r.permutation) {
+              if (p < 0 || p >= model::kMotors || seen[p]) {
+                w.Fail("must be a permutation of 0, 1, 2, 3, is " + j.dump());
+              }
+              seen[p] = true;
+            }
+          },
+          false),
       Member("healthy", "", "the episode stayed healthy", &R::healthy),
       Member("distance_cm", "cm", "distance over the long run", &R::distance_cm),
       Member("speed_m_per_min", "m/min", "speed over the long run", &R::speed_m_per_min),
@@ -584,7 +607,7 @@ const Table<EngineGait>& EngineGaitFields() {
   using R = EngineGait;
   static const Table<R> t{
       Member("run", "", "the optimiser run", &R::run),
-      Member("sines", "1", "its sines per motor", &R::sines),
+      io::AtLeastOne(Member("sines", "1", "its sines per motor", &R::sines)),
       Member("recorded_cm", "cm", "its fitness as the run recorded it", &R::recorded_cm),
       List<R, EngineEpisode>("engines", "its episode in each engine", &R::engines,
                              EngineEpisodeFields),
@@ -634,9 +657,9 @@ const Table<RobustSettings>& RobustSettingsFields() {
   using R = RobustSettings;
   static const Table<R> t{
       Member("seeds", "1", "seeds of the runs (each a nominal and a robust run)", &R::seeds),
-      Member("sines", "1", "sines per motor", &R::sines),
-      Member("population", "1", "GA population", &R::population),
-      Member("survivors", "1", "GA survivors", &R::survivors),
+      io::AtLeastOne(Member("sines", "1", "sines per motor", &R::sines)),
+      io::AtLeastOne(Member("population", "1", "GA population", &R::population)),
+      io::AtLeastOne(Member("survivors", "1", "GA survivors", &R::survivors)),
       Member("simulations", "1", "each run's budget of simulated episodes", &R::simulations),
       Member("duration_s", "s", "episode length", &R::duration_s),
       Member("conditions", "", "the conditions section (YAML)", &R::conditions),
@@ -740,28 +763,41 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
     throw io::InputError(file + ": field 'version': this program reads version " +
                          std::to_string(kExperimentResultVersion));
   }
-  ExperimentResult r = io::Read<ExperimentResult>(j, HeaderFields(), w);
+  ExperimentResult r = io::ReadFields<ExperimentResult>(j, HeaderFields(), w);
+  // the file holds the header's fields and its kind's, nothing else
+  std::vector<std::string> known;
+  io::AddNames(known, HeaderFields());
+  switch (r.kind) {
+    case experiment::Kind::kOptimisers: io::AddNames(known, OptimisersFields()); break;
+    case experiment::Kind::kBestGait: io::AddNames(known, BestGaitFields()); break;
+    case experiment::Kind::kPrototypeGait: io::AddNames(known, PrototypeGaitFields()); break;
+    case experiment::Kind::kSurfaces: io::AddNames(known, SurfacesFields()); break;
+    case experiment::Kind::kRobot: io::AddNames(known, RobotFields()); break;
+    case experiment::Kind::kRobust: io::AddNames(known, RobustFields()); break;
+    case experiment::Kind::kEngines: io::AddNames(known, EnginesFields()); break;
+  }
+  io::RefuseUnknownKeys(j, known, w);
   switch (r.kind) {
     case experiment::Kind::kOptimisers:
-      r.optimisers = io::Read<OptimisersResult>(j, OptimisersFields(), w);
+      r.optimisers = io::ReadFields<OptimisersResult>(j, OptimisersFields(), w);
       break;
     case experiment::Kind::kBestGait:
-      r.best_gait = io::Read<BestGaitResult>(j, BestGaitFields(), w);
+      r.best_gait = io::ReadFields<BestGaitResult>(j, BestGaitFields(), w);
       break;
     case experiment::Kind::kPrototypeGait:
-      r.prototype_gait = io::Read<PrototypeGaitResult>(j, PrototypeGaitFields(), w);
+      r.prototype_gait = io::ReadFields<PrototypeGaitResult>(j, PrototypeGaitFields(), w);
       break;
     case experiment::Kind::kSurfaces:
-      r.surfaces = io::Read<SurfacesResult>(j, SurfacesFields(), w);
+      r.surfaces = io::ReadFields<SurfacesResult>(j, SurfacesFields(), w);
       break;
     case experiment::Kind::kRobot:
-      r.robot_result = io::Read<RobotResult>(j, RobotFields(), w);
+      r.robot_result = io::ReadFields<RobotResult>(j, RobotFields(), w);
       break;
     case experiment::Kind::kRobust:
-      r.robust = io::Read<RobustResult>(j, RobustFields(), w);
+      r.robust = io::ReadFields<RobustResult>(j, RobustFields(), w);
       break;
     case experiment::Kind::kEngines: {
-      r.engines = io::Read<EnginesResult>(j, EnginesFields(), w);
+      r.engines = io::ReadFields<EnginesResult>(j, EnginesFields(), w);
       // every gait has one episode per engine, and each agreement names one
       const EnginesResult& e = *r.engines;
       for (const EngineGait& g : e.gaits) {

@@ -78,7 +78,14 @@ const io::Table<robust::Sweep>& SweepFields() {
       io::Member("parameter", "", "the parameter swept, the others nominal", &R::parameter),
       io::Member("values", "", "its values, low to high, in its unit (engine: its number)",
                  &R::values),
-      CmList<R>("distances_cm", "distance at each value (null: blew up)", &R::distances),
+      io::Checked<R>(CmList<R>("distances_cm", "distance at each value (null: blew up)",
+                               &R::distances),
+                     [](const R& r, const Where& w) {
+                       if (r.distances.size() != r.values.size()) {
+                         w.Fail("has " + std::to_string(r.distances.size()) + " distances for " +
+                                std::to_string(r.values.size()) + " values, allowed one each");
+                       }
+                     }),
       io::Scaled("low_cm", "cm", "shortest healthy distance of the sweep", &R::low_m, kCm),
       io::Scaled("high_cm", "cm", "longest healthy distance of the sweep", &R::high_m, kCm),
   };
@@ -161,9 +168,13 @@ RobustnessRecord ReadRobustness(const std::string& path) {
   if (j.value("version", Json()) != kRobustnessVersion) {
     Where{path, "version"}.Fail("this program reads " + std::to_string(kRobustnessVersion));
   }
+  std::vector<std::string> known{"format", "version"};
+  io::AddNames(known, RobustnessSetupFields());
+  io::AddNames(known, RobustnessReportFields());
+  io::RefuseUnknownKeys(j, known, {path, ""});
   RobustnessRecord r;
-  r.setup = io::Read<RobustnessSetup>(j, RobustnessSetupFields(), {path, ""});
-  r.report = io::Read<robust::RobustnessReport>(j, RobustnessReportFields(), {path, ""});
+  r.setup = io::ReadFields<RobustnessSetup>(j, RobustnessSetupFields(), {path, ""});
+  r.report = io::ReadFields<robust::RobustnessReport>(j, RobustnessReportFields(), {path, ""});
   return r;
 }
 

@@ -15,8 +15,21 @@ const io::Table<optimise::EvaluationCounts>& CountsFields() {
   static const io::Table<R> t{
       io::Member("evaluations", "1", "fitness requests by the algorithm", &R::evaluations),
       io::Member("simulations", "1", "episodes simulated", &R::simulations),
-      io::Member("cache_hits", "1", "requests answered by the cache", &R::cache_hits),
-      io::Member("unhealthy", "1", "simulated episodes that blew up", &R::unhealthy),
+      // (a part is never more than its whole)
+      io::Checked<R>(io::Member("cache_hits", "1", "requests answered by the cache", &R::cache_hits),
+                     [](const R& r, const Where& w) {
+                       if (r.cache_hits > r.evaluations) {
+                         w.Fail("is " + std::to_string(r.cache_hits) + ", allowed at most the " +
+                                std::to_string(r.evaluations) + " evaluations");
+                       }
+                     }),
+      io::Checked<R>(io::Member("unhealthy", "1", "simulated episodes that blew up", &R::unhealthy),
+                     [](const R& r, const Where& w) {
+                       if (r.unhealthy > r.simulations) {
+                         w.Fail("is " + std::to_string(r.unhealthy) + ", allowed at most the " +
+                                std::to_string(r.simulations) + " simulations");
+                       }
+                     }),
   };
   return t;
 }
@@ -24,7 +37,7 @@ const io::Table<optimise::EvaluationCounts>& CountsFields() {
 const io::Table<optimise::VerifiedPopulation>& VerifiedPopulationFields() {
   using R = optimise::VerifiedPopulation;
   static const io::Table<R> t{
-      io::Member("count", "1", "members of the final population", &R::count),
+      io::AtLeastOne(io::Member("count", "1", "members of the final population", &R::count)),
       io::Member("run_healthy", "1", "of them healthy in the run's engine", &R::run_healthy),
       io::Member("healthy", "1", "of them healthy in the verify engine", &R::healthy),
       io::Member("healthy_in_both", "1", "the pairs of the paired statistics", &R::healthy_in_both),
@@ -51,7 +64,7 @@ const io::Table<optimise::VerifiedPopulation>& VerifiedPopulationFields() {
 const io::Table<optimise::VerifiedFittest>& VerifiedFittestFields() {
   using R = optimise::VerifiedFittest;
   static const io::Table<R> t{
-      io::Member("count", "1", "distinct genomes, the fittest of the final population", &R::count),
+      io::AtLeastOne(io::Member("count", "1", "distinct genomes, the fittest of the final population", &R::count)),
       io::Member("healthy", "1", "of them healthy in the verify engine", &R::healthy),
       io::Scaled("run_mean_fitness_cm", "cm", "their mean fitness in the run's engine",
                  &R::run_mean, 100.0),
@@ -161,7 +174,10 @@ RunResultRecord ReadRunResult(const std::string& path) {
   } else if (version != kRunResultVersion) {
     Where{path, "version"}.Fail("this program reads 1 and " + std::to_string(kRunResultVersion));
   }
-  return io::Read<RunResultRecord>(j, RunResultFields(), {path, ""});
+  std::vector<std::string> known{"format", "version"};
+  io::AddNames(known, RunResultFields());
+  io::RefuseUnknownKeys(j, known, {path, ""});
+  return io::ReadFields<RunResultRecord>(j, RunResultFields(), {path, ""});
 }
 
 std::string VerifyJson(const optimise::Verification& v) {
@@ -175,7 +191,10 @@ optimise::Verification ReadVerify(const std::string& path) {
   if (j.value("version", Json()) != kVerifyVersion) {
     Where{path, "version"}.Fail("this program reads " + std::to_string(kVerifyVersion));
   }
-  return io::Read<optimise::Verification>(j, VerifyFileFields(), {path, ""});
+  std::vector<std::string> known{"format", "version"};
+  io::AddNames(known, VerifyFileFields());
+  io::RefuseUnknownKeys(j, known, {path, ""});
+  return io::ReadFields<optimise::Verification>(j, VerifyFileFields(), {path, ""});
 }
 
 }  // namespace tetrabot::records

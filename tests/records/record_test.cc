@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 
 #include "../input_error.h"
 #include "tetrabot/control/controller_io.h"
@@ -11,6 +12,7 @@
 #include "tetrabot/io/record.h"
 #include "tetrabot/records/episode.h"
 #include "tetrabot/records/experiments.h"
+#include "tetrabot/records/run.h"
 
 namespace tetrabot::records {
 namespace {
@@ -109,6 +111,7 @@ TEST(Record, AnOptionalFieldIsWrittenOnlyWhereItIsPresent) {
   EXPECT_FALSE(io::Read<FrequencyMatch>(j, MatchFields(), {"m.json", ""}).natural.has_value());
   FrequencyMatch some = none;
   some.natural = "vertical";
+  some.index = 0;  // matched: its place among the natural frequencies
   some.natural_hz = 3.3;
   some.ratio = 3.5 / 3.3;
   const Json k = io::Write(some, MatchFields());
@@ -238,6 +241,115 @@ TEST(ExperimentRecord, AResultOfAnotherFormatOrAnUnknownKindIsRefused) {
               ParseExperimentResult(unknown, "r.json");
             }).find("r.json: field 'kind': not a kind, allowed optimisers, best-gait"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace tetrabot::records
+
+namespace tetrabot::records {
+namespace {
+
+// A committed result, edited; the message of reading it back.
+std::string ResultError(const std::string& experiment,
+                        const std::function<void(io::Json&)>& edit) {
+  const fs::path file =
+      fs::path(TETRABOT_SOURCE_DIR) / "docs" / "results" / "quick" / experiment / "result.json";
+  io::Json j = io::Json::parse(io::ReadTextFile(file.string()));
+  edit(j);
+  return ErrorOf([&] { ParseExperimentResult(j.dump(1), "r.json"); });
+}
+
+// Wrong records that were read as if right (issue 19): each is refused with
+// one line naming the file, the field and what is allowed.
+TEST(ExperimentRecord, AnUnknownFieldIsRefusedAtEveryLevel) {
+  EXPECT_EQ(ResultError("best-gait", [](io::Json& j) { j["tittle"] = "x"; }).rfind(
+                "r.json: field 'tittle': unknown field, allowed format, version, experiment", 0),
+            0u);
+  EXPECT_NE(ResultError("best-gait", [](io::Json& j) {
+              j["episode"]["distanse_cm"] = 1;
+            }).find("r.json: field 'episode.distanse_cm': unknown field, allowed duration_s"),
+            std::string::npos);
+  // a field of another kind of experiment is no field of this one
+  EXPECT_NE(ResultError("best-gait", [](io::Json& j) { j["runs"] = io::Json::array(); })
+                .find("field 'runs': unknown field"),
+            std::string::npos);
+  // the committed records still read (every field known)
+  EXPECT_EQ(ResultError("robust", [](io::Json&) {}), "");
+  EXPECT_EQ(ResultError("optimisers", [](io::Json&) {}), "");
+}
+
+TEST(ExperimentRecord, ACountIsNotNegativeAndAShareIsInZeroToOne) {
+  const std::string count = ResultError("robust", [](io::Json& j) { j["settings"]["sines"] = -1; });
+  EXPECT_EQ(count, "r.json: field 'settings.sines': must be >= 1, is -1") << count;
+  const std::string zero = ResultError("robust", [](io::Json& j) { j["settings"]["population"] = 0; });
+  EXPECT_EQ(zero, "r.json: field 'settings.population': must be >= 1, is 0") << zero;
+  const std::string seed = ResultError("robust", [](io::Json& j) { j["settings"]["seeds"][1] = -3; });
+  EXPECT_EQ(seed, "r.json: field 'settings.seeds[1]': must be an integer >= 0, is -3") << seed;
+  const std::string share = ResultError("engines", [](io::Json& j) {
+    j["agreement"][0]["share_at_least_half"] = 1.5;
+  });
+  EXPECT_EQ(share, "r.json: field 'agreement[0].share_at_least_half': a share, must be in [0, 1], is 1.5")
+      << share;
+  const std::string fraction = ResultError("best-gait", [](io::Json& j) {
+    j["episode"]["airborne_fraction"] = -0.25;
+  });
+  EXPECT_EQ(fraction, "r.json: field 'episode.airborne_fraction': a share, must be in [0, 1], is -0.25")
+      << fraction;
+}
+
+TEST(ExperimentRecord, ListsThatGoTogetherHaveOneValueEach) {
+  const std::string path = ResultError("prototype-gait", [](io::Json& j) {
+    j["permutations"][0]["path"]["y_m"].push_back(0.5);
+  });
+  EXPECT_NE(path.find("r.json: field 'permutations[0].path.y_m': has "), std::string::npos) << path;
+  EXPECT_NE(path.find("allowed one each"), std::string::npos) << path;
+  const std::string motors = ResultError("best-gait", [](io::Json& j) {
+    j["resonance"]["motors"].push_back(j["resonance"]["motors"][0]);
+  });
+  EXPECT_EQ(motors, "r.json: field 'resonance.motors': has 5 motors, allowed 4") << motors;
+  const std::string sweep = ResultError("robust", [](io::Json& j) {
+    j["runs"][0]["robustness"]["sweeps"][0]["distances_cm"].push_back(1.0);
+  });
+  EXPECT_NE(sweep.find("field 'runs[0].robustness.sweeps[0].distances_cm': has "), std::string::npos)
+      << sweep;
+}
+
+TEST(RunRecord, AnUnknownFieldInResultJsonIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "tetrabot-record-test-run";
+  fs::create_directories(dir);
+  const std::string file = (dir / "result.json").string();
+  RunResultRecord record;
+  record.counts.evaluations = 8;
+  io::Json j = io::Write(record, RunResultFields());
+  j["format"] = "tetrabot-result";
+  j["version"] = kRunResultVersion;
+  ASSERT_EQ(ErrorOf([&] {
+              io::WriteFileAtomically(file, j.dump(1));
+              ReadRunResult(file);
+            }),
+            "");
+  j["counts"]["simulatons"] = 3;
+  io::WriteFileAtomically(file, j.dump(1));
+  EXPECT_EQ(ErrorOf([&] { ReadRunResult(file); }).rfind(
+                file + ": field 'counts.simulatons': unknown field, allowed evaluations", 0),
+            0u);
+  j["counts"].erase("simulatons");
+  j["finishd"] = true;
+  io::WriteFileAtomically(file, j.dump(1));
+  EXPECT_EQ(ErrorOf([&] { ReadRunResult(file); }).rfind(file + ": field 'finishd': unknown field", 0),
+            0u);
+  j.erase("finishd");
+  j["counts"]["unhealthy"] = -2;
+  io::WriteFileAtomically(file, j.dump(1));
+  EXPECT_EQ(ErrorOf([&] { ReadRunResult(file); }),
+            file + ": field 'counts.unhealthy': must be an integer >= 0, is -2");
+  // a part is never more than its whole
+  j["counts"]["simulations"] = 3;
+  j["counts"]["unhealthy"] = 5;
+  io::WriteFileAtomically(file, j.dump(1));
+  EXPECT_EQ(ErrorOf([&] { ReadRunResult(file); }),
+            file + ": field 'counts.unhealthy': is 5, allowed at most the 3 simulations");
+  fs::remove_all(dir);
 }
 
 }  // namespace

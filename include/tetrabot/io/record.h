@@ -119,15 +119,37 @@ T FromJsonValue(const Json& j, const Where& w) {
 template <class T>
 constexpr bool kIsScalar = std::is_arithmetic_v<T> || std::is_same_v<T, std::string>;
 
+// The range a field's name and unit give it: an integer in unit "1" (a
+// count, a seed) is >= 0, a share (unit "1", named *_fraction or share_*) is
+// in [0, 1]; in a list, each of its values.
+template <class T>
+void CheckRange(const T& v, const std::string& name, const std::string& unit, const Where& w) {
+  if (unit != "1") return;
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    if constexpr (std::is_signed_v<T>) {
+      if (v < 0) w.Fail("must be an integer >= 0, is " + std::to_string(v));
+    }
+  } else if constexpr (std::is_floating_point_v<T>) {
+    const bool share = name.starts_with("share_") || name.ends_with("_fraction");
+    if (share && !(v >= 0 && v <= 1)) w.Fail("a share, must be in [0, 1], is " + Json(v).dump());
+  } else if constexpr (requires { typename T::value_type; } && !std::is_same_v<T, std::string>) {
+    for (size_t i = 0; i < v.size(); ++i) CheckRange(v[i], name, unit, w.At(i));  // a list of them
+  }
+}
+
 }  // namespace detail
 
-// A member written as it is.
+// A member written as it is. Read back within the range its name and unit
+// give it (detail::CheckRange).
 template <class R, class T>
 Field<R> Member(std::string name, std::string unit, std::string meaning, T R::*m) {
   Field<R> f{std::move(name),     std::move(unit), std::move(meaning), {}, {}, {},
              detail::kIsScalar<T>};
   f.write = [m](const R& r) { return detail::ToJsonValue(r.*m); };
-  f.read = [m](R& r, const Json& j, const Where& w) { r.*m = detail::FromJsonValue<T>(j, w); };
+  f.read = [m, name = f.name, unit = f.unit](R& r, const Json& j, const Where& w) {
+    r.*m = detail::FromJsonValue<T>(j, w);
+    detail::CheckRange(r.*m, name, unit, w);
+  };
   return f;
 }
 
@@ -203,6 +225,37 @@ Field<R> OptionalMember(std::string name, std::string unit, std::string meaning,
   return f;
 }
 
+// A count that is at least 1 (a population, sines per motor): 0 refused too.
+// For a list, each of its values.
+template <class R>
+Field<R> AtLeastOne(Field<R> f) {
+  f.read = [read = std::move(f.read)](R& r, const Json& j, const Where& w) {
+    const auto check = [](const Json& v, const Where& at) {
+      if (v.is_number() && !(v.get<double>() >= 1)) at.Fail("must be >= 1, is " + v.dump());
+    };
+    if (j.is_array()) {
+      for (size_t i = 0; i < j.size(); ++i) check(j[i], w.At(i));
+    } else {
+      check(j, w);
+    }
+    read(r, j, w);
+  };
+  return f;
+}
+
+// The field, then `check` on the record read so far (the fields before it
+// in the table and this one): for what ties fields together (as many
+// distances as values). `check` calls Where::Fail, given the field's place.
+template <class R>
+Field<R> Checked(Field<R> f, std::function<void(const R&, const Where&)> check) {
+  f.read = [read = std::move(f.read), check = std::move(check)](R& r, const Json& j,
+                                                                const Where& w) {
+    read(r, j, w);
+    check(r, w);
+  };
+  return f;
+}
+
 // The field only where `present` says so; a file without it leaves the
 // member as it is.
 template <class R>
@@ -221,10 +274,22 @@ Json Write(const R& r, const Table<R>& table) {
   return j;
 }
 
-// Throws io::InputError naming the file and the field when a field is
-// missing or of the wrong type, or the value is not an object.
+// The names of a table's fields (what a file may hold for it).
 template <class R>
-R Read(const Json& j, const Table<R>& table, const Where& where, R r = R{}) {
+void AddNames(std::vector<std::string>& names, const Table<R>& table) {
+  for (const Field<R>& f : table) names.push_back(f.name);
+}
+
+// Throws io::InputError "FILE: field 'PATH.KEY': unknown field, allowed ..."
+// for a key of the object `j` not in `known`: a misspelt field is refused,
+// never skipped.
+void RefuseUnknownKeys(const Json& j, const std::vector<std::string>& known, const Where& where);
+
+// Reads the fields of `table` from `j`, ignoring its other keys (for an
+// object that holds several tables' fields; its reader refuses the rest
+// with RefuseUnknownKeys). Throws as Read.
+template <class R>
+R ReadFields(const Json& j, const Table<R>& table, const Where& where, R r = R{}) {
   if (!j.is_object()) where.Fail("expected an object");
   for (const Field<R>& f : table) {
     if (!f.read) continue;
@@ -237,7 +302,30 @@ R Read(const Json& j, const Table<R>& table, const Where& where, R r = R{}) {
     }
     f.read(r, *it, where.At(f.name));
   }
+  // a derived field in the file must be what the record gives (it is not
+  // read: a wrong one would otherwise pass unseen)
+  for (const Field<R>& f : table) {
+    if (f.read || !f.write) continue;
+    const auto it = j.find(f.name);
+    if (it == j.end() || (f.present && !f.present(r))) continue;
+    const Json want = f.write(r);
+    if (want != *it) {
+      where.At(f.name).Fail("is " + it->dump() + ", the record's other fields give " + want.dump());
+    }
+  }
   return r;
+}
+
+// Throws io::InputError naming the file and the field when a field is
+// missing or of the wrong type, out of its range, or not one of the table's,
+// or the value is not an object.
+template <class R>
+R Read(const Json& j, const Table<R>& table, const Where& where, R r = R{}) {
+  if (!j.is_object()) where.Fail("expected an object");
+  std::vector<std::string> known;
+  AddNames(known, table);
+  RefuseUnknownKeys(j, known, where);
+  return ReadFields(j, table, where, std::move(r));
 }
 
 // A record nested in another.
