@@ -97,7 +97,14 @@ const Table<LocalMaximum>& LocalMaximumFields() {
 const Table<BestCurve>& CurveFields() {
   static const Table<BestCurve> t{
       Member("simulations", "1", "simulations at each change", &BestCurve::simulations),
-      Member("best_cm", "cm", "best fitness from there", &BestCurve::best_cm),
+      io::Checked<BestCurve>(Member("best_cm", "cm", "best fitness from there", &BestCurve::best_cm),
+                             [](const BestCurve& c, const Where& w) {
+                               if (c.best_cm.size() != c.simulations.size()) {
+                                 w.Fail("has " + std::to_string(c.best_cm.size()) +
+                                        " values for " + std::to_string(c.simulations.size()) +
+                                        " of simulations, allowed one each");
+                               }
+                             }),
   };
   return t;
 }
@@ -764,19 +771,6 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
                          std::to_string(kExperimentResultVersion));
   }
   ExperimentResult r = io::ReadFields<ExperimentResult>(j, HeaderFields(), w);
-  // the file holds the header's fields and its kind's, nothing else
-  std::vector<std::string> known;
-  io::AddNames(known, HeaderFields());
-  switch (r.kind) {
-    case experiment::Kind::kOptimisers: io::AddNames(known, OptimisersFields()); break;
-    case experiment::Kind::kBestGait: io::AddNames(known, BestGaitFields()); break;
-    case experiment::Kind::kPrototypeGait: io::AddNames(known, PrototypeGaitFields()); break;
-    case experiment::Kind::kSurfaces: io::AddNames(known, SurfacesFields()); break;
-    case experiment::Kind::kRobot: io::AddNames(known, RobotFields()); break;
-    case experiment::Kind::kRobust: io::AddNames(known, RobustFields()); break;
-    case experiment::Kind::kEngines: io::AddNames(known, EnginesFields()); break;
-  }
-  io::RefuseUnknownKeys(j, known, w);
   switch (r.kind) {
     case experiment::Kind::kOptimisers:
       r.optimisers = io::ReadFields<OptimisersResult>(j, OptimisersFields(), w);
@@ -815,6 +809,20 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
       break;
     }
   }
+  // the file holds the header's fields and its kind's, nothing else (checked
+  // after them: a misspelt field is reported as the field missing)
+  std::vector<std::string> known;
+  io::AddNames(known, HeaderFields());
+  switch (r.kind) {
+    case experiment::Kind::kOptimisers: io::AddNames(known, OptimisersFields()); break;
+    case experiment::Kind::kBestGait: io::AddNames(known, BestGaitFields()); break;
+    case experiment::Kind::kPrototypeGait: io::AddNames(known, PrototypeGaitFields()); break;
+    case experiment::Kind::kSurfaces: io::AddNames(known, SurfacesFields()); break;
+    case experiment::Kind::kRobot: io::AddNames(known, RobotFields()); break;
+    case experiment::Kind::kRobust: io::AddNames(known, RobustFields()); break;
+    case experiment::Kind::kEngines: io::AddNames(known, EnginesFields()); break;
+  }
+  io::RefuseUnknownKeys(j, known, w);
   return r;
 }
 

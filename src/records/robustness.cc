@@ -168,13 +168,13 @@ RobustnessRecord ReadRobustness(const std::string& path) {
   if (j.value("version", Json()) != kRobustnessVersion) {
     Where{path, "version"}.Fail("this program reads " + std::to_string(kRobustnessVersion));
   }
+  RobustnessRecord r;
+  r.setup = io::ReadFields<RobustnessSetup>(j, RobustnessSetupFields(), {path, ""});
+  r.report = io::ReadFields<robust::RobustnessReport>(j, RobustnessReportFields(), {path, ""});
   std::vector<std::string> known{"format", "version"};
   io::AddNames(known, RobustnessSetupFields());
   io::AddNames(known, RobustnessReportFields());
   io::RefuseUnknownKeys(j, known, {path, ""});
-  RobustnessRecord r;
-  r.setup = io::ReadFields<RobustnessSetup>(j, RobustnessSetupFields(), {path, ""});
-  r.report = io::ReadFields<robust::RobustnessReport>(j, RobustnessReportFields(), {path, ""});
   return r;
 }
 

@@ -174,10 +174,11 @@ RunResultRecord ReadRunResult(const std::string& path) {
   } else if (version != kRunResultVersion) {
     Where{path, "version"}.Fail("this program reads 1 and " + std::to_string(kRunResultVersion));
   }
+  const RunResultRecord r = io::ReadFields<RunResultRecord>(j, RunResultFields(), {path, ""});
   std::vector<std::string> known{"format", "version"};
   io::AddNames(known, RunResultFields());
   io::RefuseUnknownKeys(j, known, {path, ""});
-  return io::ReadFields<RunResultRecord>(j, RunResultFields(), {path, ""});
+  return r;
 }
 
 std::string VerifyJson(const optimise::Verification& v) {
@@ -191,10 +192,12 @@ optimise::Verification ReadVerify(const std::string& path) {
   if (j.value("version", Json()) != kVerifyVersion) {
     Where{path, "version"}.Fail("this program reads " + std::to_string(kVerifyVersion));
   }
+  const optimise::Verification v =
+      io::ReadFields<optimise::Verification>(j, VerifyFileFields(), {path, ""});
   std::vector<std::string> known{"format", "version"};
   io::AddNames(known, VerifyFileFields());
   io::RefuseUnknownKeys(j, known, {path, ""});
-  return io::ReadFields<optimise::Verification>(j, VerifyFileFields(), {path, ""});
+  return v;
 }
 
 }  // namespace tetrabot::records

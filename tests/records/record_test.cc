@@ -307,6 +307,10 @@ TEST(ExperimentRecord, ListsThatGoTogetherHaveOneValueEach) {
     j["resonance"]["motors"].push_back(j["resonance"]["motors"][0]);
   });
   EXPECT_EQ(motors, "r.json: field 'resonance.motors': has 5 motors, allowed 4") << motors;
+  const std::string curve = ResultError("optimisers", [](io::Json& j) {
+    j["runs"][0]["curve"]["simulations"].erase(0);
+  });
+  EXPECT_NE(curve.find("r.json: field 'runs[0].curve.best_cm': has "), std::string::npos) << curve;
   const std::string sweep = ResultError("robust", [](io::Json& j) {
     j["runs"][0]["robustness"]["sweeps"][0]["distances_cm"].push_back(1.0);
   });

@@ -322,10 +322,12 @@ R ReadFields(const Json& j, const Table<R>& table, const Where& where, R r = R{}
 template <class R>
 R Read(const Json& j, const Table<R>& table, const Where& where, R r = R{}) {
   if (!j.is_object()) where.Fail("expected an object");
+  r = ReadFields(j, table, where, std::move(r));
+  // (after the fields: a misspelt one is reported as the field missing)
   std::vector<std::string> known;
   AddNames(known, table);
   RefuseUnknownKeys(j, known, where);
-  return ReadFields(j, table, where, std::move(r));
+  return r;
 }
 
 // A record nested in another.
