@@ -195,9 +195,13 @@ std::string CheckpointJson(const Checkpoint& c) {
 }
 
 Checkpoint ReadCheckpoint(const std::string& path) {
+  return ParseCheckpoint(io::ReadTextFile(path), path);
+}
+
+Checkpoint ParseCheckpoint(const std::string& text, const std::string& path) {
   json j;
   try {
-    j = io::ParseJson(io::ReadTextFile(path), path);
+    j = io::ParseJson(text, path);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
   }

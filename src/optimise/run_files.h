@@ -62,6 +62,8 @@ std::string CheckpointJson(const Checkpoint& c);
 // Reads the checkpoint at `path`; throws io::InputError naming the file for
 // an unreadable or malformed file, or a format or version it does not know.
 Checkpoint ReadCheckpoint(const std::string& path);
+// ReadCheckpoint of a checkpoint's text; `source` names it in messages.
+Checkpoint ParseCheckpoint(const std::string& text, const std::string& source);
 
 // Removes the temporary files that a run killed during an atomic write
 // leaves behind in `dir`.

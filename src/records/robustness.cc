@@ -157,7 +157,11 @@ std::string RobustnessJson(const robust::RobustnessReport& report, const Robustn
 }
 
 RobustnessRecord ReadRobustness(const std::string& path) {
-  const Json j = io::ParseRecordFile(io::ReadTextFile(path), path, kRobustnessFormat);
+  return ParseRobustness(io::ReadTextFile(path), path);
+}
+
+RobustnessRecord ParseRobustness(const std::string& text, const std::string& path) {
+  const Json j = io::ParseRecordFile(text, path, kRobustnessFormat);
   if (j.value("version", Json()) != kRobustnessVersion) {
     Where{path, "version"}.Fail("this program reads " + std::to_string(kRobustnessVersion));
   }

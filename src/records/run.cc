@@ -153,7 +153,11 @@ const io::Table<RunResultRecord>& RunResultFields() {
 }
 
 RunResultRecord ReadRunResult(const std::string& path) {
-  Json j = io::ParseRecordFile(io::ReadTextFile(path), path, "tetrabot-result");
+  return ParseRunResult(io::ReadTextFile(path), path);
+}
+
+RunResultRecord ParseRunResult(const std::string& text, const std::string& path) {
+  Json j = io::ParseRecordFile(text, path, "tetrabot-result");
   const Json version = j.value("version", Json());
   if (version == 1) {
     if (j.contains("engine")) Where{path, "engine"}.Fail("unknown field in version 1");
@@ -171,7 +175,11 @@ std::string VerifyJson(const optimise::Verification& v) {
 }
 
 optimise::Verification ReadVerify(const std::string& path) {
-  const Json j = io::ParseRecordFile(io::ReadTextFile(path), path, kVerifyFormat);
+  return ParseVerify(io::ReadTextFile(path), path);
+}
+
+optimise::Verification ParseVerify(const std::string& text, const std::string& path) {
+  const Json j = io::ParseRecordFile(text, path, kVerifyFormat);
   if (j.value("version", Json()) != kVerifyVersion) {
     Where{path, "version"}.Fail("this program reads " + std::to_string(kVerifyVersion));
   }

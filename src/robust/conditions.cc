@@ -234,7 +234,11 @@ ConditionsSpec ParseConditionsText(const std::string& text, const std::string& s
 }
 
 ConditionsSpec ReadConditionsFile(const std::string& path) {
-  const YAML::Node root = io::yaml::LoadMap(io::ReadTextFile(path), path);
+  return ParseConditionsFile(io::ReadTextFile(path), path);
+}
+
+ConditionsSpec ParseConditionsFile(const std::string& text, const std::string& path) {
+  const YAML::Node root = io::yaml::LoadMap(text, path);
   const YAML::Node f = root["format"];
   const std::string format = f && f.IsScalar() ? f.Scalar() : "";
   if (format != kConditionsFormat) {

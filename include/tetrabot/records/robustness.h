@@ -70,5 +70,7 @@ std::string RobustnessJson(const robust::RobustnessReport& report, const Robustn
 // field for a malformed file, another format, another version or a missing
 // or mistyped field.
 RobustnessRecord ReadRobustness(const std::string& path);
+// ReadRobustness of a robustness.json's text; `file` names it in messages.
+RobustnessRecord ParseRobustness(const std::string& text, const std::string& file);
 
 }  // namespace tetrabot::records

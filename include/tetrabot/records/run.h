@@ -44,6 +44,8 @@ inline constexpr int kRunResultVersion = 2;
 
 // Reads DIR/result.json; throws io::InputError naming the file and the field.
 RunResultRecord ReadRunResult(const std::string& path);
+// ReadRunResult of a result.json's text; `file` names it in messages.
+RunResultRecord ParseRunResult(const std::string& text, const std::string& file);
 
 // verify.json: both engines' fitness of every member of the final
 // population (fitness in cm in the file, m in the struct).
@@ -58,5 +60,7 @@ std::string VerifyJson(const optimise::Verification& v);
 // the summary is result.json's). Throws io::InputError naming the file and
 // the field.
 optimise::Verification ReadVerify(const std::string& path);
+// ReadVerify of a verify.json's text; `file` names it in messages.
+optimise::Verification ParseVerify(const std::string& text, const std::string& file);
 
 }  // namespace tetrabot::records

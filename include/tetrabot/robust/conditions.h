@@ -114,6 +114,8 @@ ConditionsSpec ParseConditionsText(const std::string& text, const std::string& s
 inline constexpr const char* kConditionsFormat = "tetrabot-conditions";
 inline constexpr int kConditionsVersion = 1;
 ConditionsSpec ReadConditionsFile(const std::string& path);
+// ReadConditionsFile of a conditions file's text; `source` names it in messages.
+ConditionsSpec ParseConditionsFile(const std::string& text, const std::string& source);
 
 // Checks a spec against `robot`: every parameter's extremes (each alone on
 // the nominal robot) must make a valid robot spec, and every engine must be
