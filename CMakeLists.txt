@@ -43,6 +43,18 @@ if(TETRABOT_SANITIZE)
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(tetrabot_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+# libFuzzer harnesses of the file readers (fuzz/, run by scripts/fuzz): clang
+# only; everything is built instrumented for the fuzzer (its coverage) with
+# AddressSanitizer + UndefinedBehaviorSanitizer, the harnesses link libFuzzer
+option(TETRABOT_FUZZ "Build the libFuzzer harnesses of the file readers (clang)" OFF)
+if(TETRABOT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TETRABOT_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---- scenarios/ embedded into the library: one source for CLI, tests, benchmarks
 file(GLOB TETRABOT_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*)
@@ -270,4 +282,7 @@ if(TETRABOT_BUILD_TESTS)
 endif()
 if(TETRABOT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(TETRABOT_FUZZ)
+  add_subdirectory(fuzz)
 endif()
