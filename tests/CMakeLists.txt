@@ -27,11 +27,15 @@ add_executable(tetrabot_tests
   analysis/gait_test.cc
   io/svg_test.cc
   io/json_test.cc
+  io/fuzz_regression_test.cc
+  ${PROJECT_SOURCE_DIR}/fuzz/readers.cc
   records/record_test.cc
   robust/conditions_test.cc
   robust/robustness_test.cc
 )
 target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
+# (the root, for fuzz/readers.h: the fuzzers' readers, which replay their findings)
+target_include_directories(tetrabot_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tetrabot_tests PRIVATE TETRABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tetrabot_tests DISCOVERY_TIMEOUT 60)
 

@@ -11,7 +11,27 @@ namespace tetrabot::io {
 
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // A line break in `message` (from the file's own text that the message
+  // quotes: a key, a value, YAML's parser's words) is written as \n or \r, so
+  // that the message stays one line.
+  explicit InputError(const std::string& message) : std::runtime_error(OneLine(message)) {}
+  explicit InputError(const char* message) : InputError(std::string(message)) {}
+
+ private:
+  static std::string OneLine(const std::string& message) {
+    std::string line;
+    line.reserve(message.size());
+    for (const char c : message) {
+      if (c == '\n') {
+        line += "\\n";
+      } else if (c == '\r') {
+        line += "\\r";
+      } else {
+        line += c;
+      }
+    }
+    return line;
+  }
 };
 
 }  // namespace tetrabot::io

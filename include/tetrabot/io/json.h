@@ -14,8 +14,9 @@ namespace tetrabot::io {
 
 // The JSON of `text` (as J: nlohmann::json, or ordered_json to keep the
 // file's key order). Throws io::InputError "SOURCE: key 'k' appears twice
-// (in 'a.b')" for a duplicated key, and J::parse_error for text that is not
-// JSON (each reader words that one itself).
+// (in 'a.b')" for a duplicated key, "SOURCE: malformed JSON: a number beyond
+// the range of a double (...)" for a number such as 1e400, and J::parse_error
+// for text that is not JSON (each reader words that one itself).
 template <class J = nlohmann::json>
 J ParseJson(const std::string& text, const std::string& source) {
   using Event = typename J::parse_event_t;
@@ -27,39 +28,46 @@ J ParseJson(const std::string& text, const std::string& source) {
     std::string last;
   };
   std::vector<Frame> open;
-  return J::parse(text, [&](int, Event event, J& parsed) {
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start: {
-        Frame f;
-        f.object = event == Event::object_start;
-        if (!open.empty()) {
-          const Frame& up = open.back();
-          f.path = !up.object         ? up.path + "[]"
-                   : up.path.empty() ? up.last
-                                     : up.path + "." + up.last;
+  // (a number beyond a double's range is the parser's out_of_range, not its
+  // parse_error: it is refused here, as a duplicated key)
+  try {
+    return J::parse(text, [&](int, Event event, J& parsed) {
+      switch (event) {
+        case Event::object_start:
+        case Event::array_start: {
+          Frame f;
+          f.object = event == Event::object_start;
+          if (!open.empty()) {
+            const Frame& up = open.back();
+            f.path = !up.object         ? up.path + "[]"
+                     : up.path.empty() ? up.last
+                                       : up.path + "." + up.last;
+          }
+          open.push_back(std::move(f));
+          break;
         }
-        open.push_back(std::move(f));
-        break;
-      }
-      case Event::object_end:
-      case Event::array_end:
-        if (!open.empty()) open.pop_back();
-        break;
-      case Event::key: {
-        Frame& f = open.back();
-        f.last = parsed.template get<std::string>();
-        if (!f.keys.insert(f.last).second) {
-          throw InputError(source + ": key '" + f.last + "' appears twice" +
-                           (f.path.empty() ? std::string() : " (in '" + f.path + "')"));
+        case Event::object_end:
+        case Event::array_end:
+          if (!open.empty()) open.pop_back();
+          break;
+        case Event::key: {
+          Frame& f = open.back();
+          f.last = parsed.template get<std::string>();
+          if (!f.keys.insert(f.last).second) {
+            throw InputError(source + ": key '" + f.last + "' appears twice" +
+                             (f.path.empty() ? std::string() : " (in '" + f.path + "')"));
+          }
+          break;
         }
-        break;
+        case Event::value:
+          break;
       }
-      case Event::value:
-        break;
-    }
-    return true;
-  });
+      return true;
+    });
+  } catch (const typename J::out_of_range& e) {
+    throw InputError(source + ": malformed JSON: a number beyond the range of a double (" +
+                     e.what() + ")");
+  }
 }
 
 }  // namespace tetrabot::io
