@@ -267,7 +267,8 @@ void CheckKeys(const YAML::Node& root, const std::string& source, const std::str
   S names_only{};
   visit(known, names_only);
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    // (a key that is a map or a list, `? {a: 1}`, is no field: named '')
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
     if (key == "format" || key == "version") continue;
     bool extra = false;
     for (const char* e : extra_keys) extra = extra || key == e;
@@ -279,7 +280,7 @@ void CheckKeys(const YAML::Node& root, const std::string& source, const std::str
       throw InputError(At(source, kv.second) + ": field '" + key + "': expected a map of fields");
     }
     for (const auto& f2 : kv.second) {
-      const std::string path = key + "." + f2.first.as<std::string>();
+      const std::string path = key + "." + (f2.first.IsScalar() ? f2.first.Scalar() : "");
       if (!known.fields.count(path)) {
         throw InputError(At(source, f2.first) + ": unknown field '" + path + "'");
       }
