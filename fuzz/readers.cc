@@ -22,14 +22,16 @@
 namespace tetrabot::fuzz {
 namespace {
 
-// Reads `written` (a value's text, written back) with `read`: any error is a
-// RoundTripError, whose message also gives the text.
-template <class Fn>
-void ReadBack(const std::string& what, const std::string& written, Fn read) {
+// Reads `text` as `file` with `parse`, writes the value with `write` and
+// reads that again: an error of the second read is a RoundTripError, whose
+// message also gives the written text.
+template <class Parse, class Write>
+void ReadAndBack(const std::string& text, const std::string& file, Parse parse, Write write) {
+  const std::string written = write(parse(text, file));
   try {
-    read(written, "written " + what);
+    parse(written, "written " + file);
   } catch (const std::exception& e) {
-    throw RoundTripError(what + " does not read back: " + e.what() + "\n" + written);
+    throw RoundTripError(file + " does not read back: " + e.what() + "\n" + written);
   }
 }
 
@@ -44,81 +46,71 @@ void MayRefuse(Fn read) {
   }
 }
 
+// (the writers, as callables: several are overloaded)
+const auto kRobotYaml = [](const model::RobotSpec& s) { return model::ToYaml(s); };
+const auto kConfigYaml = [](const optimise::EvolveConfig& c) { return optimise::ToYaml(c); };
+const auto kConditionsYaml = [](const robust::ConditionsSpec& c) { return robust::ToYaml(c, "  "); };
+const auto kConditionsFile = [](const robust::ConditionsSpec& c) {
+  return std::string("format: ") + robust::kConditionsFormat + "\nversion: " +
+         std::to_string(robust::kConditionsVersion) + "\nconditions:\n" + robust::ToYaml(c, "  ");
+};
+const auto kControllerJson = [](const control::Controller& c) { return control::ToJson(c); };
+const auto kReplayJson = [](const formats::Replay& r) { return formats::ToJson(r); };
+const auto kRecordJson = [](const auto& r) { return records::ToJson(r); };
+const auto kRobustnessJson = [](const records::RobustnessRecord& r) {
+  return records::RobustnessJson(r.report, r.setup);
+};
+const auto kConditionsSection = [](const std::string& text, const std::string& source) {
+  return robust::ParseConditionsText(text, source, "conditions");
+};
+
 using ReadFn = std::function<void(const std::string&)>;
 
 const std::map<std::string, ReadFn>& Readers() {
   static const std::map<std::string, ReadFn> readers = {
       {"robot_spec",
-       [](const std::string& text) {
-         const auto spec = model::ParseRobotSpec(text, "robot.yaml");
-         ReadBack("robot.yaml", model::ToYaml(spec), model::ParseRobotSpec);
-       }},
+       [](const std::string& t) { ReadAndBack(t, "robot.yaml", model::ParseRobotSpec, kRobotYaml); }},
       {"evolve_config",
-       [](const std::string& text) {
-         const auto config = optimise::ParseEvolveConfig(text, "evolve.yaml");
-         ReadBack("evolve.yaml", optimise::ToYaml(config), optimise::ParseEvolveConfig);
+       [](const std::string& t) {
+         ReadAndBack(t, "evolve.yaml", optimise::ParseEvolveConfig, kConfigYaml);
        }},
+      // (no writer: an experiment keeps the file's bytes as they are)
       {"experiment",
-       [](const std::string& text) {
-         // (no writer: the file's bytes are kept as they are)
-         experiment::ParseExperiment(text, "experiment.yaml", "quick");
-       }},
+       [](const std::string& t) { experiment::ParseExperiment(t, "experiment.yaml", "quick"); }},
+      // a conditions file, and the same bytes as an evolve config's section
       {"conditions",
-       [](const std::string& text) {
-         // a conditions file, and the same bytes as an evolve config's section
-         auto read_section = [](const std::string& t, const std::string& source) {
-           return robust::ParseConditionsText(t, source, "conditions");
-         };
+       [](const std::string& t) {
          MayRefuse([&] {
-           const auto file = robust::ParseConditionsFile(text, "conditions.yaml");
-           ReadBack("conditions.yaml", robust::ToYaml(file, ""), read_section);
+           ReadAndBack(t, "conditions.yaml", robust::ParseConditionsFile, kConditionsFile);
          });
-         const auto section = read_section(text, "evolve.yaml");
-         ReadBack("conditions section", robust::ToYaml(section, "  "), read_section);
+         ReadAndBack(t, "evolve.yaml", kConditionsSection, kConditionsYaml);
        }},
       {"controller",
-       [](const std::string& text) {
-         const auto c = control::ParseController(text, "controller.json");
-         ReadBack("controller.json", control::ToJson(c), control::ParseController);
+       [](const std::string& t) {
+         ReadAndBack(t, "controller.json", control::ParseController, kControllerJson);
        }},
       {"replay",
-       [](const std::string& text) {
-         const auto r = formats::ParseReplay(text, "replay.json");
-         ReadBack("replay.json", formats::ToJson(r), formats::ParseReplay);
-       }},
+       [](const std::string& t) { ReadAndBack(t, "replay.json", formats::ParseReplay, kReplayJson); }},
       {"checkpoint",
-       [](const std::string& text) {
-         const auto c = optimise::ParseCheckpoint(text, "checkpoint.json");
-         ReadBack("checkpoint.json", optimise::CheckpointJson(c), optimise::ParseCheckpoint);
+       [](const std::string& t) {
+         ReadAndBack(t, "checkpoint.json", optimise::ParseCheckpoint, optimise::CheckpointJson);
        }},
+      // result.json (its writer takes a whole run: no round trip), verify.json
       {"run_result",
-       [](const std::string& text) {
-         // result.json (its writer takes a whole run: no round trip), verify.json
-         MayRefuse([&] {
-           records::ParseRunResult(text, "result.json");
-         });
-         const auto v = records::ParseVerify(text, "verify.json");
-         ReadBack("verify.json", records::VerifyJson(v), records::ParseVerify);
+       [](const std::string& t) {
+         MayRefuse([&] { records::ParseRunResult(t, "result.json"); });
+         ReadAndBack(t, "verify.json", records::ParseVerify, records::VerifyJson);
        }},
+      // an experiment's result.json, provenance.json and timing.json
       {"experiment_result",
-       [](const std::string& text) {
-         // an experiment's result.json, provenance.json and timing.json
-         MayRefuse([&] {
-           const auto p = records::ParseProvenance(text, "provenance.json");
-           ReadBack("provenance.json", records::ToJson(p), records::ParseProvenance);
-         });
-         MayRefuse([&] {
-           const auto t = records::ParseTiming(text, "timing.json");
-           ReadBack("timing.json", records::ToJson(t), records::ParseTiming);
-         });
-         const auto r = records::ParseExperimentResult(text, "result.json");
-         ReadBack("result.json", records::ToJson(r), records::ParseExperimentResult);
+       [](const std::string& t) {
+         MayRefuse([&] { ReadAndBack(t, "provenance.json", records::ParseProvenance, kRecordJson); });
+         MayRefuse([&] { ReadAndBack(t, "timing.json", records::ParseTiming, kRecordJson); });
+         ReadAndBack(t, "result.json", records::ParseExperimentResult, kRecordJson);
        }},
       {"robustness",
-       [](const std::string& text) {
-         const auto r = records::ParseRobustness(text, "robustness.json");
-         ReadBack("robustness.json", records::RobustnessJson(r.report, r.setup),
-                  records::ParseRobustness);
+       [](const std::string& t) {
+         ReadAndBack(t, "robustness.json", records::ParseRobustness, kRobustnessJson);
        }},
   };
   return readers;
