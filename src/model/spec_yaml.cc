@@ -101,7 +101,11 @@ std::string ToYaml(const RobotSpec& spec) {
       << "# Edit a copy, or start a file with 'extends: default' and give only what changes.\n"
       << "format: " << kRobotFormat << "\n"
       << "version: " << kRobotFormatVersion << "\n"
-      << "name: " << spec.name << "\n";
+      << "name: ";
+  // (quoted where the name needs it, so that "a: b" or "x # y" reads back)
+  YAML::Emitter name;
+  name << spec.name;
+  out << name.c_str() << "\n";
   io::yaml::Writer writer{out};
   detail::VisitSpecFields(writer, spec);
   return out.str();
