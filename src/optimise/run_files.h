@@ -62,5 +62,7 @@ std::string CheckpointJson(const Checkpoint& c);
 // Reads the checkpoint at `path`; throws io::InputError naming the file for
 // an unreadable or malformed file, or a format or version it does not know.
 Checkpoint ReadCheckpoint(const std::string& path);
+// ReadCheckpoint of a checkpoint's text; `source` names it in messages.
+Checkpoint ParseCheckpoint(const std::string& text, const std::string& source);
 
 }  // namespace tetrabot::optimise
