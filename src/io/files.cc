@@ -78,14 +78,38 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
   }
 }
 
+namespace {
+
+// whether `name` is BASE.tmp.PID for some BASE (any when `base` is empty)
+bool IsTemporaryName(const std::string& name, const std::string& base) {
+  const auto at = name.rfind(".tmp.");
+  if (at == std::string::npos || at == 0 || at + 5 == name.size()) return false;
+  if (!base.empty() && name.compare(0, at, base) != 0) return false;
+  if (!base.empty() && at != base.size()) return false;
+  return name.find_first_not_of("0123456789", at + 5) == std::string::npos;
+}
+
+}  // namespace
+
 void RemoveTemporaryFiles(const std::filesystem::path& dir) {
   // exactly the names WriteFileAtomically gives: NAME.tmp.PID
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    const auto at = name.rfind(".tmp.");
-    if (at == std::string::npos || at == 0 || at + 5 == name.size()) continue;
-    if (name.find_first_not_of("0123456789", at + 5) != std::string::npos) continue;
-    if (e.is_regular_file()) std::filesystem::remove(e.path());
+    if (e.is_regular_file() && IsTemporaryName(e.path().filename().string(), "")) {
+      std::filesystem::remove(e.path());
+    }
+  }
+}
+
+void RemoveStagingDirectories(const std::filesystem::path& dir) {
+  const std::filesystem::path parent =
+      dir.has_parent_path() ? dir.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(parent, ec)) return;
+  const std::string base = dir.filename().string();
+  for (const auto& e : std::filesystem::directory_iterator(parent)) {
+    if (e.is_directory() && IsTemporaryName(e.path().filename().string(), base)) {
+      std::filesystem::remove_all(e.path());
+    }
   }
 }
 

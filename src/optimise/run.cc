@@ -433,6 +433,7 @@ RunResult StartRun(const model::RobotSpec& robot, const EvolveConfig& config,
   if (!target.has_filename()) target = target.parent_path();
   const fs::path staging = target.string() + ".tmp." + std::to_string(::getpid());
   std::error_code ec;
+  io::RemoveStagingDirectories(target);  // what a start killed before its rename left
   fs::create_directories(staging, ec);
   if (ec) throw io::WriteError(dir + ": --out: cannot create: " + ec.message());
   try {

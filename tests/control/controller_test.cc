@@ -132,7 +132,7 @@ TEST(ControllerJson, StrictRefusalsNameFileFieldAndRange) {
   const Case cases[] = {
       // a number beyond a double: it used to end the program (uncaught out_of_range)
       {head + R"("sines_per_motor":1,"genome":[0,1e400,2,3,0,1,2,3,0,1,2,3,0,1,2,3]})",
-       "malformed JSON: number overflow parsing '1e400'"},
+       "malformed JSON: a number beyond the range of a double"},
       // a misspelt field was skipped
       {head + R"("sines_per_motor":1,"permutaton":[3,2,1,0],)" + genome + "}",
        "field 'permutaton': unknown field, allowed"},

@@ -252,7 +252,8 @@ TEST(Replay, ReaderRefusesWhatNoEpisodeWrites) {
   std::string text = Edited([](nlohmann::json& j) { j["dt"] = 12345; });
   text.replace(text.find("12345"), 5, "1e400");
   EXPECT_EQ(ErrorOf([&] { ParseReplay(text, "r.json"); }),
-            "r.json: malformed JSON: number overflow parsing '1e400'");
+            "r.json: malformed JSON: a number beyond the range of a double "
+            "([json.exception.out_of_range.406] number overflow parsing '1e400')");
   // a 1.0 file has no engine field
   const std::string v10 = Edited([](nlohmann::json& j) { j["version"] = {1, 0}; });
   EXPECT_NE(ErrorOf([&] { ParseReplay(v10, "old.json"); }).find("old.json: engine: unknown field"),

@@ -23,4 +23,8 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 // WriteFileAtomically leaves behind in `dir` (not in its subdirectories).
 void RemoveTemporaryFiles(const std::filesystem::path& dir);
 
+// Removes the staging directories "DIR.tmp.PID" beside `dir` that a process
+// killed while making `dir` whole left behind (optimise::StartRun).
+void RemoveStagingDirectories(const std::filesystem::path& dir);
+
 }  // namespace tetrabot::io
