@@ -61,9 +61,27 @@ RobotSpec ParseWithDepth(const std::string& text, const std::string& source, int
   const YAML::Node extends = in["extends"];
   if (extends) {
     if (depth > 4) throw InputError(source + ": field 'extends': too deeply nested");
-    spec = Builtin(extends.IsScalar() ? extends.Scalar() : "", depth);
+    const std::string base = extends.IsScalar() && !extends.IsNull() ? extends.Scalar() : "";
+    bool known = false;
+    std::string names;
+    for (const std::string& n : BuiltinRobotNames()) {
+      known = known || n == base;
+      names += (names.empty() ? "" : ", ") + n;
+    }
+    if (!known) {
+      throw InputError(io::yaml::At(source, extends) + ": field 'extends': '" + base +
+                       "' is not a built-in robot, allowed " + names);
+    }
+    spec = Builtin(base, depth);
   }
-  if (in["name"] && in["name"].IsScalar()) spec.name = in["name"].Scalar();
+  if (const YAML::Node name = in["name"]) {
+    // a name is text: a list, a map or null would be dropped silently
+    if (!name.IsScalar() || name.IsNull() || name.Scalar().empty()) {
+      throw InputError(io::yaml::At(source, name) +
+                       ": field 'name': expected a text of one or more characters");
+    }
+    spec.name = name.Scalar();
+  }
   io::yaml::Reader reader{in, source, !extends,
                           "; give it, or start the file with 'extends: default'"};
   detail::VisitSpecFields(reader, spec);

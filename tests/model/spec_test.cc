@@ -254,6 +254,24 @@ TEST(RobotSpec, TheCommittedRangesPageIsTheTables) {
   EXPECT_EQ(io::ReadTextFile(TETRABOT_SOURCE_DIR "/docs/robot-ranges.md"), RangesMarkdown());
 }
 
+// scripts/mutants found these accepted silently, or refused without the file
+TEST(RobotSpec, NameAndExtendsAreCheckedNamingTheFileAndField) {
+  const std::string head = "format: tetrabot-robot\nversion: 2\nextends: default\n";
+  for (const char* bad : {"name: [1, 2]\n", "name: ~\n", "name: {a: 1}\n"}) {
+    const std::string e = ErrorOf([&] { ParseRobotSpec(head + bad, "r.yaml"); });
+    EXPECT_NE(e.find("r.yaml:4: field 'name': expected a text"), std::string::npos) << bad << e;
+  }
+  EXPECT_EQ(ParseRobotSpec(head + "name: 12\n", "r.yaml").name, "12");
+  for (const char* bad : {"12", "[1, 2]", "~", "bogus"}) {
+    const std::string e = ErrorOf([&] {
+      ParseRobotSpec("format: tetrabot-robot\nversion: 2\nextends: " + std::string(bad) + "\n",
+                     "r.yaml");
+    });
+    EXPECT_NE(e.find("r.yaml:3: field 'extends': '"), std::string::npos) << bad << ": " << e;
+    EXPECT_NE(e.find("is not a built-in robot, allowed default, "), std::string::npos) << e;
+  }
+}
+
 TEST(RobotSpec, RelationsBetweenFieldsAreChecked) {
   RobotSpec s;
   s.spring.rest_length = 0.5;  // longer than the spring can ever be: it would never pull
