@@ -1,5 +1,6 @@
 #include "run_files.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -229,6 +230,31 @@ Checkpoint ReadCheckpoint(const std::string& path) {
   return ParseCheckpoint(io::ReadTextFile(path), path);
 }
 
+namespace {
+
+// No number a checkpoint writes reaches 2^31 as a float (genes, fitness and
+// times are far smaller; counts are integers): a float beyond it would make
+// the integer fields' conversion undefined behaviour (found by the fuzzer).
+void RefuseHugeFloats(const json& j, const std::string& path, const std::string& where) {
+  if (j.is_number_float()) {
+    const double x = j.get<double>();
+    if (!(std::fabs(x) < 2147483648.0)) {
+      throw InputError(path + ": field '" + where + "': " + io::Shortest(x) +
+                       " is out of range, allowed (-2147483648, 2147483648)");
+    }
+  } else if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      RefuseHugeFloats(it.value(), path, where.empty() ? it.key() : where + "." + it.key());
+    }
+  } else if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i) {
+      RefuseHugeFloats(j[i], path, where + "[" + std::to_string(i) + "]");
+    }
+  }
+}
+
+}  // namespace
+
 Checkpoint ParseCheckpoint(const std::string& text, const std::string& path) {
   json j;
   try {
@@ -236,6 +262,7 @@ Checkpoint ParseCheckpoint(const std::string& text, const std::string& path) {
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
   }
+  RefuseHugeFloats(j, path, "");
   Checkpoint c;
   try {
     const int version = j.at("version").get<int>();
