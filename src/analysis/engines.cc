@@ -35,9 +35,7 @@ EngineStatics MeasureStatics(const model::Model& model, sim::EngineKind engine) 
   model::RobotSpec spec = model.spec;
   // (at most 0.6 of critical damping, which the spec allows: springs softer
   // than the default's can take less than kSagDamping)
-  const double reduced = spec.frame.mass * spec.sphere.mass / (spec.frame.mass + spec.sphere.mass);
-  spec.spring.damping =
-      std::min(kSagDamping, 0.6 * std::sqrt(3.0 * spec.spring.stiffness * reduced));
+  spec.spring.damping = std::min(kSagDamping, 0.6 * model::CriticalSpringDamping(spec));
   const model::Model damped = model::Compile(spec);
   sim::EpisodeSettings s;
   s.engine = engine;

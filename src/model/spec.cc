@@ -93,13 +93,8 @@ void Validate(const RobotSpec& s, const std::string& source) {
   bounds(s.genome.phase_min, s.genome.phase_max, "genome.phase_min", "genome.phase_max", -12.6,
          "rad");
 
-  // Springs damped past critical are dashpots. The sphere against the frame
-  // (reduced mass m_r) on four springs of a tetrahedron: along any axis they
-  // give 4k/3 and 4c/3 (the sum of n n^T over the four directions is 4/3 I;
-  // the tension's stiffness left out), so the damping ratio is
-  // c / sqrt(3 k m_r).
-  const double reduced_mass = s.frame.mass * s.sphere.mass / (s.frame.mass + s.sphere.mass);
-  const double critical = std::sqrt(3.0 * s.spring.stiffness * reduced_mass);
+  // springs damped past critical are dashpots
+  const double critical = CriticalSpringDamping(s);
   Require(s.spring.damping <= critical, source, "spring.damping",
           Num(s.spring.damping) + " N*s/m is past critical damping, allowed [0, " +
               Num(critical) + "] N*s/m (sqrt(3 k m_r), m_r the reduced mass)");
@@ -141,6 +136,14 @@ double StableStep(double k, double c, double m) {
 
 }  // namespace
 
+double ReducedMass(const RobotSpec& s) {
+  return s.frame.mass * s.sphere.mass / (s.frame.mass + s.sphere.mass);
+}
+
+double CriticalSpringDamping(const RobotSpec& s) {
+  return std::sqrt(3.0 * s.spring.stiffness * ReducedMass(s));
+}
+
 void CheckTimeStep(const RobotSpec& s, double dt, const std::string& what) {
   const auto refuse = [&](double most, const std::string& why) {
     throw io::InputError(what + ": " + Num(dt) + " s " + why +
@@ -167,9 +170,8 @@ void CheckTimeStep(const RobotSpec& s, double dt, const std::string& what) {
            "mass: (w dt)^2 + 2 (c/m) dt must be <= 1, a quarter of semi-implicit Euler's "
            "limit)");
   }
-  const double reduced_mass = s.frame.mass * s.sphere.mass / (s.frame.mass + s.sphere.mass);
   const double springs =
-      StableStep(4.0 * s.spring.stiffness, 4.0 * s.spring.damping, reduced_mass);
+      StableStep(4.0 * s.spring.stiffness, 4.0 * s.spring.damping, ReducedMass(s));
   if (springs < kMinTimeStep) {
     throw io::InputError(what + ": no time step suits these springs: lower spring.stiffness");
   }

@@ -198,6 +198,14 @@ std::vector<std::string> NumberFieldPaths();
 // for bounds that contradict each other. Returns normally for a valid spec.
 void Validate(const RobotSpec& spec, const std::string& source);
 
+// The sphere against the frame: their reduced mass (kg), and the spring
+// damping (N*s/m) that damps their relative motion critically. Four springs
+// of a tetrahedron give 4k/3 and 4c/3 along any axis (the sum of n n^T over
+// the four directions is 4/3 I; the tension's stiffness left out), so the
+// damping ratio is c / sqrt(3 k m_r). Validate refuses more than critical.
+double ReducedMass(const RobotSpec& spec);
+double CriticalSpringDamping(const RobotSpec& spec);
+
 // Throws io::InputError ("WHAT: ...", with the allowed range; WHAT names the
 // file and field, "FILE: field 'simulation.dt'", or the option, "--dt")
 // unless the step `dt` suits `spec`:
