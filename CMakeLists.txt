@@ -22,6 +22,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+# pagmo2's optimisers (src/optimise/pagmo/): Debian's libpagmo-dev
+find_package(pagmo 2.18 REQUIRED)
 if(TETRABOT_MPI)
   find_package(MPI COMPONENTS CXX)
   if(NOT MPI_CXX_FOUND)
@@ -108,6 +110,8 @@ add_library(tetrabot
   src/optimise/ga.cc
   src/optimise/hill_climber.cc
   src/optimise/registry.cc
+  src/optimise/pagmo/adapter.cc
+  src/optimise/pagmo/algorithms.cc
   src/optimise/run.cc
   src/optimise/run_files.cc
   src/analysis/spectrum.cc
@@ -200,7 +204,7 @@ endif()
 target_include_directories(tetrabot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetrabot
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE tetrabot_warnings PkgConfig::ODE yaml-cpp TBB::tbb)
+  PRIVATE tetrabot_warnings PkgConfig::ODE yaml-cpp TBB::tbb Pagmo::pagmo)
 
 # ---- the 3D viewer (web/): npm packages installed from the lock file into this
 # build directory (never into the source tree, so two build directories do not

@@ -18,6 +18,7 @@ add_executable(tetrabot_tests
   optimise/run_test.cc
   optimise/config_test.cc
   optimise/verify_test.cc
+  optimise/pagmo_test.cc
   analysis/modes_test.cc
   analysis/directions_test.cc
   analysis/rolling_test.cc
@@ -34,7 +35,8 @@ add_executable(tetrabot_tests
   robust/conditions_test.cc
   robust/robustness_test.cc
 )
-target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main)
+target_link_libraries(tetrabot_tests PRIVATE tetrabot tetrabot_warnings GTest::gtest_main
+                      Pagmo::pagmo)  # pagmo_test.cc reaches src/optimise/pagmo/adapter.h
 # (the root, for fuzz/readers.h: the fuzzers' readers, which replay their findings)
 target_include_directories(tetrabot_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tetrabot_tests PRIVATE TETRABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

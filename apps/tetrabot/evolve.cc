@@ -73,12 +73,16 @@ optimise::ProgressFn MakeProgress(bool quiet) {
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   return [tty](const optimise::Progress& p) {
     char cap[32] = "";
+    char converged[32] = "";
+    if (p.summary.converged) {
+      std::snprintf(converged, sizeof converged, "  converged %.0f%%", *p.summary.converged * 100);
+    }
     if (p.max_generations > 0) std::snprintf(cap, sizeof cap, "/%d", p.max_generations);
     std::fprintf(stderr,
-                 "%sgen %d%s  best %.2f cm  mean %.2f cm  converged %.0f%%  %.1f sims/s (%d "
+                 "%sgen %d%s  best %.2f cm  mean %.2f cm%s  %.1f sims/s (%d "
                  "workers)  elapsed %s  left %s%s",
                  tty ? "\r\033[K" : "", p.generation, cap, p.summary.best * 100,
-                 p.summary.mean * 100, p.summary.converged * 100, p.simulations_per_s, p.workers,
+                 p.summary.mean * 100, converged, p.simulations_per_s, p.workers,
                  Clock(p.elapsed_s).c_str(), Clock(p.eta_s).c_str(), tty ? "" : "\n");
     std::fflush(stderr);
   };

@@ -164,7 +164,7 @@ records::OptimisersResult RunOptimisers(Context& c) {
     run.unhealthy = r.counts.unhealthy;
     run.best_cm = r.best_fitness_cm;
     run.final_mean_cm = h.back().mean_cm;
-    run.final_converged = h.back().converged;
+    run.final_converged = h.back().converged;  // none for pagmo's algorithms
     run.best = "runs/" + u.id + "/best.json";
     run.verify = r.verify;
     if (u.pair >= 0) {

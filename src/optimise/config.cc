@@ -65,6 +65,33 @@ void UpgradeFromVersion2(YAML::Node& root, const std::string& source) {
   root["engine"] = sim::ToString(sim::EngineKind::kOde);
 }
 
+// Sections new in a later version than the file's (pagmo2's algorithms, new
+// in version 4): refused if the file gives one, else taken from the
+// defaults, so that an older file's run is what it was.
+void AddSectionsNewerThan(YAML::Node& root, int version, const std::string& source) {
+  const YAML::Node& in = root;
+  std::ostringstream out;
+  io::yaml::Writer writer{out};
+  EvolveConfig defaults;
+  for (const AlgorithmEntry* a : Algorithms()) {
+    if (a->since_version <= version) continue;
+    out.str("");
+    a->section.Visit(writer, defaults);
+    const YAML::Node written = YAML::Load(out.str());
+    for (const auto& kv : written) {
+      const std::string key = kv.first.Scalar();
+      for (const auto& given : in) {
+        if (given.first.IsScalar() && given.first.Scalar() == key) {
+          throw InputError(io::yaml::At(source, given.first) + ": unknown field '" + key +
+                           "' (new in version " + std::to_string(a->since_version) +
+                           ": give version: " + std::to_string(a->since_version) + ")");
+        }
+      }
+      root[key] = kv.second;
+    }
+  }
+}
+
 }  // namespace
 
 sim::EpisodeSettings EpisodeSettingsOf(const EvolveConfig& c) {
@@ -126,13 +153,15 @@ EvolveConfig ParseEvolveConfig(const std::string& text, const std::string& sourc
   // (whose check then names what the file says)
   const YAML::Node& in = root;
   const YAML::Node v = in["version"];
-  const int version = v && v.IsScalar() && (v.Scalar() == "1" || v.Scalar() == "2")
-                          ? std::stoi(v.Scalar())
-                          : kEvolveFormatVersion;
+  const int version =
+      v && v.IsScalar() && (v.Scalar() == "1" || v.Scalar() == "2" || v.Scalar() == "3")
+          ? std::stoi(v.Scalar())
+          : kEvolveFormatVersion;
   io::yaml::CheckKeys<EvolveConfig>(root, source, kEvolveFormat, version,
                                     {"extends", "conditions"}, Visit);
   if (version == 1) UpgradeFromVersion1(root, source);
   if (version <= 2) UpgradeFromVersion2(root, source);
+  AddSectionsNewerThan(root, version, source);
   EvolveConfig c;
   const YAML::Node extends = in["extends"];
   if (extends && !(extends.IsScalar() && extends.Scalar() == "default")) {

@@ -7,7 +7,8 @@ namespace tetrabot::optimise {
 std::span<const AlgorithmEntry* const> Algorithms() {
   // one line per algorithm; every value of Algorithm must be here
   static const std::array<const AlgorithmEntry*, kAlgorithmNames.size()> entries{
-      &GeneticAlgorithmEntry(), &HillClimberEntry()};
+      &GeneticAlgorithmEntry(), &HillClimberEntry(), &CmaesEntry(), &XnesEntry(),
+      &DeEntry(),         &SadeEntry(),        &PsoGenEntry()};
   return entries;
 }
 

@@ -54,11 +54,19 @@ struct AlgorithmEntry {
   // a new optimiser of `c` over `problem` (which must outlive it), before
   // Initialise; `c` has been validated
   std::unique_ptr<Optimiser> (*make)(const EvolveConfig& c, const Problem& problem);
+  // the config version its section is new in: an older file's run takes
+  // the section's defaults
+  int since_version = 1;
 };
 
 // The entries, defined in each algorithm's .cc.
 const AlgorithmEntry& GeneticAlgorithmEntry();  // ga.cc
 const AlgorithmEntry& HillClimberEntry();       // hill_climber.cc
+const AlgorithmEntry& CmaesEntry();             // pagmo/algorithms.cc, as the four below
+const AlgorithmEntry& XnesEntry();
+const AlgorithmEntry& DeEntry();
+const AlgorithmEntry& SadeEntry();
+const AlgorithmEntry& PsoGenEntry();
 
 // Every registered algorithm, in the order their sections are written.
 std::span<const AlgorithmEntry* const> Algorithms();

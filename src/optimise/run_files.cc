@@ -73,7 +73,7 @@ EvaluationCounts CountsFromJson(const json& j) {
 
 json SummaryJson(const Summary& s) {
   return {{"best", s.best},   {"mean", s.mean},           {"median", s.median},
-          {"worst", s.worst}, {"converged", s.converged}, {"unhealthy", s.unhealthy}};
+          {"worst", s.worst}, {"converged", s.converged ? json(*s.converged) : json(nullptr)}, {"unhealthy", s.unhealthy}};
 }
 
 Summary SummaryFromJson(const json& j) {
@@ -82,7 +82,8 @@ Summary SummaryFromJson(const json& j) {
   s.mean = j.at("mean").get<double>();
   s.median = j.at("median").get<double>();
   s.worst = j.at("worst").get<double>();
-  s.converged = j.at("converged").get<double>();
+  const json& converged = j.at("converged");
+  s.converged = converged.is_null() ? std::nullopt : std::optional(converged.get<double>());
   s.unhealthy = j.at("unhealthy").get<int>();
   return s;
 }
@@ -100,7 +101,8 @@ std::string HistoryCsv(const std::vector<HistoryRow>& rows) {
            std::to_string(r.counts.simulations) + "," + std::to_string(r.counts.cache_hits) + "," +
            std::to_string(r.counts.unhealthy) + "," + Shortest(r.summary.best * 100.0) + "," +
            Shortest(r.summary.mean * 100.0) + "," + Shortest(r.summary.median * 100.0) + "," +
-           Shortest(r.summary.worst * 100.0) + "," + Shortest(r.summary.converged) + "\n";
+           Shortest(r.summary.worst * 100.0) + "," +
+           (r.summary.converged ? Shortest(*r.summary.converged) : "") + "\n";
   }
   return out;
 }
@@ -115,6 +117,7 @@ std::vector<HistoryCsvRow> ReadHistoryCsv(const std::string& path) {
     std::stringstream cells(line);
     std::string cell;
     while (std::getline(cells, cell, ',')) f.push_back(cell);
+    if (!line.empty() && line.back() == ',') f.emplace_back();  // an empty last cell
     HistoryCsvRow r;
     try {
       if (f.size() != 10) throw std::invalid_argument("columns");
@@ -124,7 +127,7 @@ std::vector<HistoryCsvRow> ReadHistoryCsv(const std::string& path) {
       r.mean_cm = std::stod(f[6]);
       r.median_cm = std::stod(f[7]);
       r.worst_cm = std::stod(f[8]);
-      r.converged = std::stod(f[9]);
+      if (!f[9].empty()) r.converged = std::stod(f[9]);
     } catch (const std::exception&) {
       throw InputError(path + ": malformed row " + std::to_string(rows.size() + 1) + ": " + line);
     }
@@ -232,23 +235,31 @@ Checkpoint ReadCheckpoint(const std::string& path) {
 
 namespace {
 
-// No number a checkpoint writes reaches 2^31 as a float (genes, fitness and
-// times are far smaller; counts are integers): a float beyond it would make
-// the integer fields' conversion undefined behaviour (found by the fuzzer).
-void RefuseHugeFloats(const json& j, const std::string& path, const std::string& where) {
-  if (j.is_number_float()) {
+// A checkpoint holds no number of magnitude 2^31 or more, integer or float
+// (genes, fitness and times are far smaller), except its counts of
+// simulations, which may grow to 2^53 (a double's exact integers): a float
+// beyond what an integer field holds would make its conversion undefined
+// behaviour (found by the fuzzer), and one rule for integers and floats keeps
+// what is read equal to what is written (a gene of 2^34 read as an integer
+// is written as a float).
+void RefuseHugeNumbers(const json& j, const std::string& path, const std::string& where,
+                       double limit, const char* allowed) {
+  if (j.is_number()) {
     const double x = j.get<double>();
-    if (!(std::fabs(x) < 2147483648.0)) {
+    if (!(std::fabs(x) < limit)) {
       throw InputError(path + ": field '" + where + "': " + io::Shortest(x) +
-                       " is out of range, allowed (-2147483648, 2147483648)");
+                       " is out of range, allowed " + allowed);
     }
   } else if (j.is_object()) {
     for (auto it = j.begin(); it != j.end(); ++it) {
-      RefuseHugeFloats(it.value(), path, where.empty() ? it.key() : where + "." + it.key());
+      const bool counts = it.key() == "counts";
+      RefuseHugeNumbers(it.value(), path, where.empty() ? it.key() : where + "." + it.key(),
+                        counts ? 9007199254740992.0 : limit,
+                        counts ? "(-9007199254740992, 9007199254740992)" : allowed);
     }
   } else if (j.is_array()) {
     for (size_t i = 0; i < j.size(); ++i) {
-      RefuseHugeFloats(j[i], path, where + "[" + std::to_string(i) + "]");
+      RefuseHugeNumbers(j[i], path, where + "[" + std::to_string(i) + "]", limit, allowed);
     }
   }
 }
@@ -262,7 +273,7 @@ Checkpoint ParseCheckpoint(const std::string& text, const std::string& path) {
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed checkpoint: " + std::string(e.what()));
   }
-  RefuseHugeFloats(j, path, "");
+  RefuseHugeNumbers(j, path, "", 2147483648.0, "(-2147483648, 2147483648)");
   Checkpoint c;
   try {
     const int version = j.at("version").get<int>();

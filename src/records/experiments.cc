@@ -14,6 +14,7 @@ using io::Json;
 using io::List;
 using io::Member;
 using io::Nested;
+using io::OptionalMember;
 using io::Optional;
 using io::Table;
 using io::Where;
@@ -126,7 +127,9 @@ const Table<OptimiserRun>& RunFields() {
       Member("unhealthy", "1", "unhealthy episodes", &R::unhealthy),
       Member("best_cm", "cm", "best fitness", &R::best_cm),
       Member("final_mean_cm", "cm", "mean fitness of the final population", &R::final_mean_cm),
-      Member("final_converged", "1", "share of genes converged at the end", &R::final_converged),
+      OptionalMember("final_converged", "1",
+                     "share of genes converged at the end (none for pagmo's algorithms)",
+                     &R::final_converged),
       Member("best", "", "its best.json, relative to the experiment directory", &R::best),
       Optional(Custom<R>(
                    "budget", "1", "simulations given (those of its GA run)",

@@ -155,7 +155,7 @@ Document RunReport(const std::string& dir) {
       c.label = "converged";
       for (const optimise::HistoryCsvRow& r : h) {
         c.x.push_back(r.generation);
-        c.y.push_back(r.converged);
+        c.y.push_back(r.converged.value_or(0));
       }
       q.series = {c};
       q.markers = {};

@@ -542,6 +542,32 @@ TEST_F(CliTest, AMujocoRunsBestReplaysInMujocoToItsFitness) {
 }
 #endif
 
+namespace {
+
+// Kills the process `pid` with SIGKILL once `file` has `lines` lines (within
+// 60 s); fails if it could not be started, or ended before it was killed.
+::testing::AssertionResult KilledOnceWritten(pid_t pid, const fs::path& file, int lines) {
+  if (pid < 0) return ::testing::AssertionFailure() << "not started";
+  const auto start = std::chrono::steady_clock::now();
+  while (CountLines(ReadFile(file)) < lines) {
+    if (std::chrono::steady_clock::now() - start > std::chrono::seconds(60)) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+      return ::testing::AssertionFailure() << file << " did not reach " << lines << " lines";
+    }
+    usleep(1000);
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFSIGNALED(status)) {
+    return ::testing::AssertionFailure() << "the run ended before it could be killed";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace
+
 TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
   Write("evolve.yaml", SmallEvolveConfig(16));
   RunResult whole =
@@ -553,17 +579,7 @@ TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
   // the same run, killed with SIGKILL once a few generations are written
   const pid_t pid =
       Start({"evolve", "--config", "evolve.yaml", "--out", "killed", "--quiet", "--threads", "2"});
-  ASSERT_GE(pid, 0);
-  const auto start = std::chrono::steady_clock::now();
-  for (;;) {
-    if (CountLines(ReadFile(dir_ / "killed/history.csv")) >= 4) break;  // header + 3 rows
-    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
-    usleep(1000);
-  }
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  ASSERT_TRUE(KilledOnceWritten(pid, dir_ / "killed/history.csv", 4));  // header + 3 rows
   EXPECT_FALSE(fs::exists(dir_ / "killed/result.json"));
   const RunResult resumed = Run({"evolve", "--resume", "killed", "--quiet", "--threads", "1"});
   ASSERT_EQ(resumed.exit_code, 0) << Describe(resumed);
@@ -580,6 +596,33 @@ TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
                                 "whole/best.json", "--duration", "2", "--json"});
   ASSERT_EQ(replay.exit_code, 0) << Describe(replay);
   EXPECT_NEAR(JsonNumber(replay.out, "distance_cm"), JsonNumber(best, "fitness_cm"), 1e-9);
+}
+
+// pagmo2's algorithms, each killed with SIGKILL mid-run and resumed with
+// another thread count: the files are those of the run that never stopped
+// (pagmo's algorithm and population saved with Boost inside the checkpoint).
+TEST_F(CliTest, PagmoAlgorithmsKilledMidRunResumeToTheIdenticalResult) {
+  for (const std::string algorithm : {"cmaes", "xnes", "de", "sade", "pso_gen"}) {
+    SCOPED_TRACE(algorithm);
+    Write(algorithm + ".yaml",
+          "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: " + algorithm +
+              "\nsines_per_motor: 1\nduration: 2.0\ncache_capacity: 32\ncmaes:\n  population: "
+              "8\nxnes:\n  population: 8\nde:\n  population: 8\nsade:\n  population: 8\n"
+              "pso_gen:\n  population: 8\nstop:\n  max_generations: 10\n");
+    const std::string whole = algorithm + "-whole", killed = algorithm + "-killed";
+    const RunResult w = Run({"evolve", "--config", algorithm + ".yaml", "--out", whole, "--quiet",
+                             "--threads", "2"});
+    ASSERT_EQ(w.exit_code, 0) << Describe(w);
+    const pid_t pid = Start({"evolve", "--config", algorithm + ".yaml", "--out", killed,
+                             "--quiet", "--threads", "2"});
+    ASSERT_TRUE(KilledOnceWritten(pid, dir_ / killed / "history.csv", 4));  // header + 3 rows
+    const RunResult resumed = Run({"evolve", "--resume", killed, "--quiet", "--threads", "1"});
+    ASSERT_EQ(resumed.exit_code, 0) << Describe(resumed);
+    for (const char* f : {"history.csv", "best.json", "population.json", "config.yaml"}) {
+      EXPECT_EQ(ReadFile(dir_ / killed / f), ReadFile(dir_ / whole / f)) << f;
+    }
+    EXPECT_EQ(CountLines(ReadFile(dir_ / whole / "history.csv")), 12);  // header + 0..10
+  }
 }
 
 namespace {

@@ -42,11 +42,12 @@ TEST(OptimiserNames, AreTheSpellingsOfTheFilesAndRoundTrip) {
     EXPECT_EQ(IsOptimiserStop(r), i < 3) << reasons[i];
   }
   EXPECT_EQ(kAlgorithmNames.Parse("annealing"), std::nullopt);
-  EXPECT_EQ(kAlgorithmNames.List(), "ga, hillclimb");
+  EXPECT_EQ(kAlgorithmNames.List(), "ga, hillclimb, cmaes, xnes, de, sade, pso_gen");
   EXPECT_STREQ(ToString(static_cast<Algorithm>(7)), "?");
   EXPECT_EQ(ParseAlgorithm("hillclimb", "x"), Algorithm::kHillClimb);
   EXPECT_EQ(InputErrorOf([] { ParseAlgorithm("annealing", "cfg.yaml: field 'algorithm'"); }),
-            "cfg.yaml: field 'algorithm': 'annealing' is not allowed, allowed ga, hillclimb");
+            "cfg.yaml: field 'algorithm': 'annealing' is not allowed, allowed ga, hillclimb, "
+            "cmaes, xnes, de, sade, pso_gen");
 }
 
 TEST(OptimiserRegistry, EveryAlgorithmHasAnOptimiserAndASection) {
@@ -97,7 +98,7 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
   c.hillclimb.mutation_rate = 0.25;
   c.hillclimb.gaussian_sigma = 0.5;
   const std::string yaml = ToYaml(c);
-  EXPECT_NE(yaml.find("version: 3\n"), std::string::npos);
+  EXPECT_NE(yaml.find("version: 4\n"), std::string::npos);
   EXPECT_NE(yaml.find("  mutation: gaussian "), std::string::npos) << yaml;
   const EvolveConfig back = ParseEvolveConfig(yaml, "c.yaml");
   EXPECT_EQ(back.hillclimb.mutation, Mutation::kGaussian);
@@ -108,9 +109,23 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
   EXPECT_EQ(ToYaml(back), yaml);
 }
 
+// The config as version 3 wrote it: no sections of pagmo2's algorithms
+// (each a blank line, its comment, its name and its fields).
+std::string Version3(const EvolveConfig& c) {
+  std::string yaml = ToYaml(c);
+  yaml.replace(yaml.find("version: 4"), 10, "version: 3");
+  for (const char* section : {"\ncmaes:\n", "\nxnes:\n", "\nde:\n", "\nsade:\n", "\npso_gen:\n"}) {
+    const size_t name = yaml.find(section);
+    const size_t from = yaml.rfind("\n\n", name);
+    const size_t to = yaml.find("\n\n", name);
+    yaml.erase(from, to - from);
+  }
+  return yaml;
+}
+
 // The config as version 2 wrote it: no engine.
 std::string Version2(const EvolveConfig& c) {
-  std::string yaml = ToYaml(c);
+  std::string yaml = Version3(c);
   yaml.replace(yaml.find("version: 3"), 10, "version: 2");
   const size_t at = yaml.find("\nengine:") + 1;
   yaml.erase(at, yaml.find('\n', at) + 1 - at);
@@ -158,10 +173,18 @@ TEST(EvolveConfigYaml, AVersion1HillClimberMutatesWithTheGaSettings) {
             std::string::npos);
   // a version this program does not read
   EXPECT_NE(InputErrorOf([] {
-              ParseEvolveConfig("format: tetrabot-evolve\nversion: 4\nextends: default\n",
+              ParseEvolveConfig("format: tetrabot-evolve\nversion: 5\nextends: default\n",
                                 "v.yaml");
             }).find("field 'version'"),
             std::string::npos);
+}
+
+TEST(EvolveConfigYaml, AVersion3FileTakesTheDefaultsOfPagmosSections) {
+  EvolveConfig c;
+  c.algorithm = Algorithm::kHillClimb;
+  c.ga.population = 40;
+  // a complete version-3 file: the same run, its pagmo sections the defaults
+  EXPECT_EQ(ToYaml(ParseEvolveConfig(Version3(c), "v3.yaml")), ToYaml(c));
 }
 
 TEST(EvolveConfigYaml, TheEngineIsAFieldAndVersion2FilesAreOdes) {

@@ -53,8 +53,10 @@ struct Summary {
   double best = 0, mean = 0, median = 0, worst = 0;  // m; kUnhealthyFitness if none is healthy
   // progress towards the algorithm's convergence criterion, in [0, 1]
   // (history.csv's converged_fraction): for the GA the share of gene
-  // positions converged; 0 for an algorithm without such a measure
-  double converged = 0;
+  // positions converged; the hill climber's 0 (as its files always had);
+  // none (an empty cell, JSON null) for pagmo's algorithms, which have no
+  // such measure
+  std::optional<double> converged = 0.0;
   int unhealthy = 0;  // individuals of this generation that were unhealthy
 };
 

@@ -26,8 +26,15 @@ namespace tetrabot::optimise {
 enum class Algorithm {
   kGa,         // the genetic algorithm of section II.C
   kHillClimb,  // the hill climber the paper compares against
+  // pagmo2's (src/optimise/pagmo/): new in config version 4
+  kCmaes,   // covariance matrix adaptation evolution strategy (Hansen)
+  kXnes,    // exponential natural evolution strategies (Glasmachers et al.)
+  kDe,      // differential evolution (Storn and Price)
+  kSade,    // self-adaptive differential evolution (jDE, iDE)
+  kPsoGen,  // particle swarm optimisation, generational (batch evaluated)
 };
-inline constexpr NameTable<Algorithm, 2> kAlgorithmNames{{"ga", "hillclimb"}};
+inline constexpr NameTable<Algorithm, 7> kAlgorithmNames{
+    {"ga", "hillclimb", "cmaes", "xnes", "de", "sade", "pso_gen"}};
 inline const char* ToString(Algorithm a) { return kAlgorithmNames(a); }
 
 // How a gene is mutated.
@@ -73,6 +80,66 @@ struct HillClimbConfig : MutationConfig {
   AtLocalMaximum at_local_maximum = AtLocalMaximum::kStop;
 };
 
+// ---- pagmo2's algorithms (src/optimise/pagmo/). Every field is pagmo's
+// parameter of the same name, with pagmo's default (-1: pagmo computes it
+// from the problem's dimension, as its documentation says), except the
+// population, which pagmo leaves to the user: its defaults are the usual
+// ones of each method (README). One generation is one call of pagmo's
+// evolve with gen = 1 and memory on, so that a run steps, checkpoints and
+// resumes as the GA does.
+
+// CMA-ES (its section "cmaes"); population 0: 4 + floor(3 ln L) (Hansen).
+struct CmaesConfig {
+  int population = 0;
+  double cc = -1, cs = -1, c1 = -1, cmu = -1;  // 1; -1: pagmo's (Hansen's) defaults
+  double sigma0 = 0.5;  // 1, initial step size, a share of each gene's range
+  double ftol = 1e-6;   // m; stop when the population's fitness spread is below it
+  double xtol = 1e-6;   // 1; stop when the sampled step is below it
+  bool force_bounds = false;  // clamp samples to the bounds (pagmo: worsens the adaptation)
+};
+
+// xNES (its section "xnes"); population 0: 4 + floor(3 ln L).
+struct XnesConfig {
+  int population = 0;
+  double eta_mu = -1, eta_sigma = -1, eta_b = -1;  // 1; -1: pagmo's defaults
+  double sigma0 = -1;  // 1; -1: pagmo's default
+  double ftol = 1e-6;  // m
+  double xtol = 1e-6;  // 1
+  bool force_bounds = false;
+};
+
+// DE (its section "de").
+struct DeConfig {
+  int population = 20;
+  double F = 0.8;   // 1, weight
+  double CR = 0.9;  // 1, crossover probability
+  int variant = 2;  // pagmo's mutation variant 1..10 (2: best/1/exp)
+  double ftol = 1e-6;
+  double xtol = 1e-6;
+};
+
+// SADE (its section "sade").
+struct SadeConfig {
+  int population = 20;
+  int variant = 2;        // pagmo's mutation variant 1..18
+  int variant_adptv = 1;  // 1: jDE, 2: iDE
+  double ftol = 1e-6;
+  double xtol = 1e-6;
+};
+
+// PSO, generational (its section "pso_gen"): the swarm is evaluated as one
+// batch, so the evaluator's threads and MPI apply.
+struct PsoGenConfig {
+  int population = 20;
+  double omega = 0.7298;  // 1, inertia weight (or constriction factor)
+  double eta1 = 2.05;     // 1, social component
+  double eta2 = 2.05;     // 1, cognitive component
+  double max_vel = 0.5;   // 1, maximum velocity, a share of each gene's range
+  int variant = 5;        // pagmo's algorithmic variant 1..6
+  int neighb_type = 2;    // 1 gbest, 2 lbest, 3 Von Neumann, 4 adaptive random
+  int neighb_param = 4;   // the neighbourhood's size parameter
+};
+
 // When a run stops (besides the algorithm's own criterion).
 struct StopConfig {
   int max_generations = 600;  // generations (GA) or steps (hill climber); 0 = no cap
@@ -89,6 +156,11 @@ struct EvolveConfig {
   int cache_capacity = 200;  // fitness cache entries (recently used genomes); 0 = no cache
   GaConfig ga;
   HillClimbConfig hillclimb;
+  CmaesConfig cmaes;
+  XnesConfig xnes;
+  DeConfig de;
+  SadeConfig sade;
+  PsoGenConfig pso_gen;
   StopConfig stop;
   // randomised conditions (robust/conditions.h): every genome of generation
   // g scored over the same K conditions drawn from (seed, g), its fitness
@@ -103,7 +175,9 @@ inline constexpr const char* kEvolveFormat = "tetrabot-evolve";
 // gaussian_sigma. Version 1 files are still read (see HillClimbConfig).
 // 3: the engine. Version 1 and 2 files are still read, as ODE's (the only
 // engine there was).
-inline constexpr int kEvolveFormatVersion = 3;
+// 4: pagmo2's algorithms' sections. Files of versions 1 to 3 are still read,
+// their sections taking the defaults.
+inline constexpr int kEvolveFormatVersion = 4;
 
 // The episode every genome of a run of `c` is scored in.
 sim::EpisodeSettings EpisodeSettingsOf(const EvolveConfig& c);

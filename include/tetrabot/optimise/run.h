@@ -183,7 +183,7 @@ struct HistoryCsvRow {
   int generation = 0;
   EvaluationCounts counts;
   double best_cm = 0, mean_cm = 0, median_cm = 0, worst_cm = 0;
-  double converged = 0;
+  std::optional<double> converged;  // an empty cell: the algorithm has no such measure
 };
 // Reads history.csv (throws io::InputError naming the file, and the row of a
 // malformed row).

@@ -64,7 +64,7 @@ struct OptimiserRun {
   long long evaluations = 0, simulations = 0, unhealthy = 0;
   double best_cm = 0;
   double final_mean_cm = 0;  // of the final population (a climber's: its chromosome)
-  double final_converged = 0;
+  std::optional<double> final_converged;  // none for an algorithm without the measure
   std::string best;  // its best.json, relative to the experiment directory
   // hill climbers only: the simulations it was given (its GA's), and its
   // first local maximum (none within the budget: nullopt)

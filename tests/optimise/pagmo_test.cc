@@ -1,0 +1,229 @@
+// Tests src/optimise/pagmo/: pagmo2's algorithms through the registry. Each
+// improves on a smooth problem with a known optimum, is deterministic for 1
+// and 2 threads, resumes bit for bit, and runs on the real robot.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "../../src/optimise/pagmo/adapter.h"
+#include "tests/input_error.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/io/files.h"
+#include "tetrabot/optimise/algorithm.h"
+#include "tetrabot/optimise/config.h"
+#include "tetrabot/optimise/run.h"
+
+namespace tetrabot::optimise {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr Algorithm kPagmo[] = {Algorithm::kCmaes, Algorithm::kXnes, Algorithm::kDe,
+                                Algorithm::kSade, Algorithm::kPsoGen};
+
+std::string NameOf(const ::testing::TestParamInfo<Algorithm>& i) { return ToString(i.param); }
+
+// sum of squared distances from the box's centre, each gene scaled by its
+// range: 0 at the optimum, about L/12 for a uniform random genome
+Problem Sphere(const model::GenomeSpec& spec, const Genome*& centre_out) {
+  static Genome centre;
+  const control::GenomeBounds b = control::Bounds(spec, 1);
+  centre.assign(b.lower.size(), 0);
+  for (size_t i = 0; i < centre.size(); ++i) centre[i] = 0.5 * (b.lower[i] + b.upper[i]);
+  centre_out = &centre;
+  return Problem(spec, 1, [b](const Genome& g) {
+    double s = 0;
+    for (size_t i = 0; i < g.size(); ++i) {
+      const double u = (g[i] - centre[i]) / (b.upper[i] - b.lower[i]);
+      s += u * u;
+    }
+    return Evaluation{-s, true};
+  });
+}
+
+class PagmoAlgorithm : public ::testing::TestWithParam<Algorithm> {};
+
+TEST_P(PagmoAlgorithm, ImprovesOnASmoothProblemWithAKnownOptimum) {
+  const model::GenomeSpec spec;
+  const Genome* centre = nullptr;
+  const Problem p = Sphere(spec, centre);
+  EvolveConfig c;
+  c.algorithm = GetParam();
+  c.sines_per_motor = 1;
+  c.seed = 11;
+  Validate(c, "test");
+  SerialEvaluator serial;
+  CachedEvaluator ev(serial, 0);
+  auto opt = MakeOptimiser(c, p);
+  opt->Initialise(ev);
+  const double initial = opt->Best().eval.fitness;
+  ASSERT_LT(initial, -0.1);  // 16 genes drawn uniformly are far from the centre
+  while (ev.counts().evaluations < 6000 && !opt->Finished()) opt->Step(ev);
+  // at least 20 times closer (in squared scaled distance) than the best of
+  // the initial population, and every gene within 15 % of its range of the optimum
+  EXPECT_GT(opt->Best().eval.fitness, initial / 20) << "from " << initial;
+  const control::GenomeBounds b = control::Bounds(spec, 1);
+  for (size_t i = 0; i < centre->size(); ++i) {
+    EXPECT_NEAR(opt->Best().genome[i], (*centre)[i], 0.15 * (b.upper[i] - b.lower[i])) << i;
+  }
+  // history's summary: best is the best so far; no convergence measure
+  const Summary s = opt->Summarise();
+  EXPECT_EQ(s.best, opt->Best().eval.fitness);
+  EXPECT_LE(s.worst, s.mean);
+  EXPECT_FALSE(s.converged.has_value());
+}
+
+class PagmoRun : public ::testing::TestWithParam<Algorithm> {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("tetrabot-pagmo-" + std::to_string(::getpid()) + "-" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // the real robot at tiny scale: 0.3 s episodes, one sine per motor
+  EvolveConfig Tiny(int generations) const {
+    EvolveConfig c;
+    c.algorithm = GetParam();
+    c.sines_per_motor = 1;
+    c.seed = 5;
+    c.duration = 0.3;
+    c.cmaes.population = c.xnes.population = 6;
+    c.de.population = c.pso_gen.population = 6;
+    c.sade.population = 7;
+    c.pso_gen.neighb_param = 4;
+    c.cache_capacity = 32;
+    c.stop.max_generations = generations;
+    return c;
+  }
+  std::string Dir(const std::string& name) const {
+    return (root_ / (name + "-" + ToString(GetParam()))).string();
+  }
+  static std::string Read(const std::string& path) { return io::ReadTextFile(path); }
+
+  fs::path root_;
+};
+
+TEST_P(PagmoRun, DeterministicForOneAndTwoThreadsAndResumesBitForBit) {
+  RunOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const RunResult a = StartRun(model::RobotSpec{}, Tiny(4), Dir("t1"), one);
+  StartRun(model::RobotSpec{}, Tiny(4), Dir("t2"), two);
+  EXPECT_EQ(a.generations, 4);
+  EXPECT_GT(a.best.eval.fitness, 0);
+  EXPECT_TRUE(a.best.eval.healthy);
+  // stopped after 2 generations, resumed with another thread count to 4
+  StartRun(model::RobotSpec{}, Tiny(2), Dir("parts"), two);
+  ResumeOverrides more;
+  more.max_generations = 4;
+  ResumeRun(Dir("parts"), more, one);
+  for (const char* f : {"history.csv", "best.json", "population.json", "checkpoint.json"}) {
+    const std::string t1 = Read(Dir("t1") + "/" + f);
+    if (std::string(f) == "checkpoint.json") {
+      // a checkpoint holds wall times; its algorithm state must be equal
+      const auto j1 = nlohmann::json::parse(t1);
+      const auto j2 = nlohmann::json::parse(Read(Dir("t2") + "/" + f));
+      const auto jp = nlohmann::json::parse(Read(Dir("parts") + "/" + f));
+      // (but pagmo's serialised CMA-ES holds a vector it never sets, whose
+      // bits are whatever memory held: the blob is compared where it is whole)
+      auto state = [](nlohmann::json j) {
+        j = j.at("algorithm_state");
+        if (j.at("algorithm") == "cmaes") j.erase("pagmo");
+        return j;
+      };
+      EXPECT_EQ(state(j1), state(j2));
+      EXPECT_EQ(state(j1), state(jp));
+      EXPECT_EQ(j1.at("counts"), jp.at("counts"));
+      continue;
+    }
+    EXPECT_EQ(t1, Read(Dir("t2") + "/" + f)) << f;
+    EXPECT_EQ(t1, Read(Dir("parts") + "/" + f)) << f;
+  }
+  // history.csv: every deterministic column, and no convergence measure
+  const std::vector<HistoryCsvRow> h = ReadHistoryCsv(Dir("t1") + "/history.csv");
+  ASSERT_EQ(h.size(), 5u);
+  for (const HistoryCsvRow& r : h) EXPECT_FALSE(r.converged.has_value());
+  for (size_t g = 1; g < h.size(); ++g) {
+    EXPECT_GE(h[g].best_cm, h[g - 1].best_cm);  // best so far
+    EXPECT_GT(h[g].counts.evaluations, h[g - 1].counts.evaluations);
+  }
+  // a resume with another algorithm is refused, the run untouched
+  const std::string checkpoint = Read(Dir("parts") + "/checkpoint.json");
+  ResumeOverrides other;
+  other.algorithm = Algorithm::kGa;
+  other.max_generations = 6;
+  EXPECT_EQ(testing::ErrorOf([&] { ResumeRun(Dir("parts"), other, one); }),
+            std::string("--algorithm: 'ga' differs from the resumed run's '") +
+                         ToString(GetParam()) + "'");
+  EXPECT_EQ(Read(Dir("parts") + "/checkpoint.json"), checkpoint);
+}
+
+INSTANTIATE_TEST_SUITE_P(Pagmo, PagmoAlgorithm, ::testing::ValuesIn(kPagmo), NameOf);
+INSTANTIATE_TEST_SUITE_P(Pagmo, PagmoRun, ::testing::ValuesIn(kPagmo), NameOf);
+
+TEST(PagmoRepair, WrapsPhasesIntoTheirPeriodAndClampsTheRest) {
+  const control::GenomeBounds b = control::Bounds(model::GenomeSpec{}, 1);
+  std::vector<double> x(b.lower.size());
+  for (size_t i = 0; i < x.size(); ++i) x[i] = b.upper[i] + 1.0;  // every gene above its bounds
+  x[3] = -0.5;                                                    // a phase below 0
+  const Genome g = pagmo_adapter::Repair(x, b);
+  constexpr double kTwoPi = 2 * 3.14159265358979323846;
+  for (size_t i = 0; i < g.size(); ++i) {
+    if (i % 4 == 3) {
+      const double want = i == 3 ? kTwoPi - 0.5 : 1.0;  // 2 pi + 1 wraps to 1
+      EXPECT_NEAR(g[i], want, 1e-12) << i;
+    } else {
+      EXPECT_EQ(g[i], b.upper[i]) << i;
+    }
+  }
+  // a phase range narrower than a period is clamped, not wrapped
+  control::GenomeBounds narrow = b;
+  narrow.upper[3] = 1.0;
+  std::vector<double> y(b.lower);
+  y[3] = 2.0;
+  EXPECT_EQ(pagmo_adapter::Repair(y, narrow)[3], 1.0);
+}
+
+TEST(PagmoConfig, FieldsOutOfRangeNameTheFieldAndTheRange) {
+  const std::string base = "format: tetrabot-evolve\nversion: 4\nextends: default\n";
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: cmaes\ncmaes:\n  cc: 2\n", "e.yaml"); }),
+            "e.yaml: field 'cmaes.cc': 2 is out of range, allowed [-1, 1] 1");
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: cmaes\ncmaes:\n  cc: -0.5\n", "e.yaml"); }),
+            "e.yaml: field 'cmaes.cc': -0.5 is out of range, allowed -1 (pagmo's default) or [0, 1] "
+      "(pagmo 2.18's rule)");
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: cmaes\ncmaes:\n  population: 4\n", "e.yaml"); }),
+            "e.yaml: field 'cmaes.population': 4 is out of range, allowed >= 5 (pagmo's cmaes needs 5 "
+      "individuals)");
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: sade\nsade:\n  population: 6\n", "e.yaml"); }),
+            "e.yaml: field 'sade.population': 6 is out of range, allowed [7, 1e+06] 1");
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: pso_gen\npso_gen:\n  neighb_param: 20\n", "e.yaml"); }),
+            "e.yaml: field 'pso_gen.neighb_param': 20 is out of range, allowed [1, 19] (fewer than "
+      "pso_gen.population)");
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: bfgs\n", "e.yaml"); }),
+            "e.yaml:4: field 'algorithm': 'bfgs' is not allowed, allowed ga, hillclimb, "
+                     "cmaes, xnes, de, sade, pso_gen");
+  // a version-3 file reads with the new sections' defaults, and may not give them
+  const EvolveConfig v3 = ParseEvolveConfig(
+      "format: tetrabot-evolve\nversion: 3\nextends: default\nalgorithm: ga\n", "v3.yaml");
+  EXPECT_EQ(v3.cmaes.sigma0, 0.5);
+  EXPECT_EQ(v3.de.population, 20);
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig("format: tetrabot-evolve\nversion: 3\nextends: default\ncmaes:\n  "
+                        "sigma0: 0.3\n",
+                        "v3.yaml"); }),
+            "v3.yaml:4: unknown field 'cmaes' (new in version 4: give version: 4)");
+  // the written config round-trips
+  EvolveConfig c;
+  c.algorithm = Algorithm::kXnes;
+  c.xnes.sigma0 = 0.25;
+  c.cmaes.force_bounds = true;
+  EXPECT_EQ(ToYaml(ParseEvolveConfig(ToYaml(c), "c.yaml")), ToYaml(c));
+}
+
+}  // namespace
+}  // namespace tetrabot::optimise
