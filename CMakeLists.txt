@@ -98,6 +98,7 @@ add_library(tetrabot
   src/control/controller_io.cc
   src/sim/episode.cc
   src/sim/engine.cc
+  src/sim/power.cc
   src/sim/ode/ode_engine.cc
   src/formats/trajectory.cc
   src/formats/replay.cc

@@ -10,27 +10,6 @@
 
 namespace tetrabot::analysis {
 
-MotorPoint MotorPower(const model::PowerSpec& spec, double disk_torque, double disk_speed) {
-  MotorPoint p;
-  if (disk_speed == 0.0) return p;  // at rest the gear train holds the disk
-  const double n = spec.gear_ratio, eta = spec.gear_efficiency;
-  p.back_driven = disk_torque * disk_speed < 0.0;
-  p.motor_torque = p.back_driven ? disk_torque * eta / n : disk_torque / (n * eta);
-  p.motor_speed = n * disk_speed;
-  p.current = p.motor_torque / spec.torque_constant;
-  p.voltage = p.current * spec.winding_resistance + spec.torque_constant * p.motor_speed;
-  p.power = std::max(0.0, p.voltage * p.current);
-  return p;
-}
-
-MotorPoint DcMotorPower(double voltage, double current) {
-  MotorPoint p;
-  p.voltage = voltage;
-  p.current = current;
-  p.power = std::max(0.0, voltage * current);
-  return p;
-}
-
 double BatteryEnergyWh(const model::PowerSpec& spec) {
   return spec.battery_packs * spec.battery_voltage * spec.battery_capacity * 1e-3;
 }

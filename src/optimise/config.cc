@@ -98,7 +98,12 @@ sim::EpisodeSettings EpisodeSettingsOf(const EvolveConfig& c) {
   sim::EpisodeSettings s;
   s.engine = c.engine;
   s.duration = c.duration;
+  if (SecondObjectiveOf(c) == SecondObjective::kPower) s.record_stride = 1;
   return s;
+}
+
+SecondObjective SecondObjectiveOf(const EvolveConfig& c) {
+  return c.algorithm == Algorithm::kNsga2 ? c.nsga2.objective : SecondObjective::kNone;
 }
 
 std::shared_ptr<const robust::Scenarios> ScenariosOf(const EvolveConfig& c,

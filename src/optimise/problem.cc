@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "tetrabot/sim/power.h"
+
 namespace tetrabot::optimise {
 namespace {
 Evaluation Score(const sim::EpisodeResult& r) {
@@ -15,7 +17,8 @@ Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
     : sines_(sines_per_motor),
       bounds_(control::Bounds(model->spec.genome, sines_per_motor)),
       engine_(settings.engine),
-      scenarios_(std::make_shared<const robust::Scenarios>(std::move(model), settings)) {}
+      scenarios_(std::make_shared<const robust::Scenarios>(std::move(model), settings)),
+      nominal_(scenarios_) {}
 
 Problem::Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness,
                  sim::EngineKind engine)
@@ -41,6 +44,25 @@ void Problem::SetConditions(std::shared_ptr<const robust::Scenarios> scenarios,
   drawn_ = std::move(drawn);
 }
 
+void Problem::SetSecondObjective(SecondObjective s) {
+  if (!scenarios_) throw std::logic_error("Problem::SetSecondObjective: a FitnessFn problem");
+  second_ = s;
+}
+
+std::pair<const robust::Scenarios*, int> Problem::ScenarioOf(int c) const {
+  if (RunsNominalBeside()) {
+    return c == 0 ? std::pair{nominal_.get(), 0} : std::pair{scenarios_.get(), c - 1};
+  }
+  return {scenarios_.get(), c};
+}
+
+int Problem::lanes(int c) const {
+  if (!scenarios_) return 1;
+  const auto [set, i] = ScenarioOf(c);
+  // an episode recorded for its power runs alone
+  return second_ == SecondObjective::kPower ? 1 : set->lanes(i);
+}
+
 control::Controller Problem::ControllerOf(const Genome& genome) const {
   return control::Controller{sines_, genome};
 }
@@ -59,24 +81,62 @@ std::vector<Evaluation> Problem::EvaluateOn(int c, const std::vector<Genome>& ge
     for (const Genome& g : genomes) out.push_back(fitness_(g));
     return out;
   }
+  const auto [set, i] = ScenarioOf(c);
+  if (second_ == SecondObjective::kPower) {
+    // every step recorded (EpisodeSettingsOf's record_stride), its electrical power averaged
+    if (set->start(i).settings().record_stride != 1) {
+      throw std::logic_error("Problem: the power objective needs record_stride 1");
+    }
+    std::vector<sim::Sample> trajectory;
+    for (const Genome& g : genomes) {
+      const sim::EpisodeResult r = sim::RunEpisode(
+          set->start(i), robust::Delayed(ControllerOf(g), set->latency(i)), &trajectory);
+      Evaluation e = Score(r);
+      if (e.healthy) {
+        e.second = sim::MeanElectricalPower(set->start(i).model().spec, trajectory, r.steps);
+      }
+      out.push_back(e);
+    }
+    return out;
+  }
   std::vector<control::Controller> controllers;
   controllers.reserve(genomes.size());
   for (const Genome& g : genomes) controllers.push_back(ControllerOf(g));
-  for (const sim::EpisodeResult& r : scenarios_->Run(c, controllers)) out.push_back(Score(r));
+  for (const sim::EpisodeResult& r : set->Run(i, controllers)) out.push_back(Score(r));
   return out;
 }
 
 Evaluation Problem::Combine(const std::vector<Evaluation>& per_condition) const {
-  if (per_condition.size() == 1) return per_condition[0];  // the nominal episode, bit for bit
+  // a gait that blows the simulation up in any of its conditions never
+  // wins: the whole evaluation is unhealthy, below any distance
+  for (const Evaluation& e : per_condition) {
+    if (!e.healthy) return Evaluation{kUnhealthyFitness, false};
+  }
+  if (RunsNominalBeside()) {
+    // the nominal distance, and the aggregate of the K conditions after it
+    std::vector<double> d;
+    for (size_t c = 1; c < per_condition.size(); ++c) d.push_back(per_condition[c].fitness);
+    Evaluation e = per_condition[0];
+    e.second = robust::AggregateOf(aggregate_, std::move(d));
+    return e;
+  }
+  if (per_condition.size() == 1) {
+    Evaluation e = per_condition[0];  // the nominal episode, bit for bit
+    if (second_ == SecondObjective::kRobustness) e.second = e.fitness;  // no conditions: itself
+    return e;
+  }
   std::vector<double> d;
   d.reserve(per_condition.size());
+  double power = 0;
   for (const Evaluation& e : per_condition) {
-    // a gait that blows the simulation up in any of its conditions never
-    // wins: the whole evaluation is unhealthy, below any distance
-    if (!e.healthy) return Evaluation{kUnhealthyFitness, false};
     d.push_back(e.fitness);
+    power += e.second.value_or(0);
   }
-  return Evaluation{robust::AggregateOf(aggregate_, std::move(d)), true};
+  Evaluation e{robust::AggregateOf(aggregate_, std::move(d)), true};
+  if (second_ == SecondObjective::kPower) {
+    e.second = power / static_cast<double>(per_condition.size());
+  }
+  return e;
 }
 
 Evaluation Problem::Evaluate(const Genome& genome) const {

@@ -8,7 +8,7 @@ std::span<const AlgorithmEntry* const> Algorithms() {
   // one line per algorithm; every value of Algorithm must be here
   static const std::array<const AlgorithmEntry*, kAlgorithmNames.size()> entries{
       &GeneticAlgorithmEntry(), &HillClimberEntry(), &CmaesEntry(), &XnesEntry(),
-      &DeEntry(),         &SadeEntry(),        &PsoGenEntry()};
+      &DeEntry(),         &SadeEntry(),        &PsoGenEntry(), &Nsga2Entry()};
   return entries;
 }
 

@@ -67,6 +67,7 @@ const AlgorithmEntry& XnesEntry();
 const AlgorithmEntry& DeEntry();
 const AlgorithmEntry& SadeEntry();
 const AlgorithmEntry& PsoGenEntry();
+const AlgorithmEntry& Nsga2Entry();
 
 // Every registered algorithm, in the order their sections are written.
 std::span<const AlgorithmEntry* const> Algorithms();

@@ -43,6 +43,8 @@ class Run {
         optimiser_(MakeOptimiser(config, problem_)),
         verify_engine_(options.verify_engine) {
     CheckWithRobot(config, robot, dir + "/config.yaml");
+    problem_.SetSecondObjective(SecondObjectiveOf(config));
+
     if (options.on_start) options.on_start(robot, config);
   }
 
@@ -233,6 +235,12 @@ class Run {
     io::WriteFileAtomically(
         dir_ + "/best.json",
         BestJson(problem_, optimiser_->Best(), optimiser_->generation(), config_.duration));
+    const std::vector<Individual> front = optimiser_->Front();
+    if (!front.empty()) {
+      io::WriteFileAtomically(dir_ + "/front.json",
+                              FrontJson(front, SecondObjectiveOf(config_), optimiser_->generation(),
+                                        config_.sines_per_motor, config_.duration));
+    }
   }
 
   void WriteCheckpoint() {

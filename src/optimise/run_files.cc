@@ -174,6 +174,23 @@ std::string PopulationJson(const std::vector<Individual>& population, int sines_
          "\n";
 }
 
+std::string FrontJson(const std::vector<Individual>& front, SecondObjective objective,
+                      int generation, int sines_per_motor, double duration) {
+  records::FrontRecord r{.objective = objective,
+                         .generation = generation,
+                         .sines_per_motor = sines_per_motor,
+                         .duration_s = duration};
+  for (const Individual& x : front) {
+    records::FrontMember m{.distance_cm = x.eval.fitness * 100.0, .genome = x.genome};
+    if (objective == SecondObjective::kPower) m.power_w = x.eval.second;
+    if (objective == SecondObjective::kRobustness && x.eval.second) {
+      m.robustness_cm = *x.eval.second * 100.0;
+    }
+    r.members.push_back(std::move(m));
+  }
+  return records::FrontJson(r);
+}
+
 std::string ResultJson(const RunResult& r, Algorithm algorithm, sim::EngineKind engine) {
   const records::RunResultRecord rec{.reason = r.reason,
                                      .finished = r.reason != StopReason::kInterrupted,
@@ -196,7 +213,7 @@ std::string ResultJson(const RunResult& r, Algorithm algorithm, sim::EngineKind 
 std::string CheckpointJson(const Checkpoint& c) {
   json cache = json::array();
   for (const auto& [g, e] : c.cache) {
-    cache.push_back({{"genome", g}, {"fitness", e.fitness}, {"healthy", e.healthy}});
+    cache.push_back(detail::ToJson(Individual{g, e}));
   }
   json history = json::array();
   for (const HistoryRow& r : c.history) {
@@ -306,8 +323,8 @@ Checkpoint ParseCheckpoint(const std::string& text, const std::string& path) {
     c.algorithm_state = j.at("algorithm_state");
     c.counts = CountsFromJson(j.at("counts"));
     for (const auto& e : j.at("cache")) {
-      c.cache.emplace_back(e.at("genome").get<Genome>(),
-                           Evaluation{e.at("fitness").get<double>(), e.at("healthy").get<bool>()});
+      Individual x = detail::IndividualFromJson(e);
+      c.cache.emplace_back(std::move(x.genome), x.eval);
     }
     for (const auto& r : j.at("history")) {
       c.history.push_back({r.at("generation").get<int>(), CountsFromJson(r.at("counts")),

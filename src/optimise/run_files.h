@@ -53,6 +53,9 @@ std::string TimingCsv(const std::vector<TimingRow>& rows);
 std::string BestJson(const Problem& problem, const Individual& best, int generation,
                      double duration);
 // population.json: the final population.
+// front.json of an NSGA-II run's front (records::FrontRecord).
+std::string FrontJson(const std::vector<Individual>& front, SecondObjective objective,
+                      int generation, int sines_per_motor, double duration);
 std::string PopulationJson(const std::vector<Individual>& population, int sines_per_motor,
                            int generation);
 // result.json: why and where the run stopped (and, with r.verify, the

@@ -8,7 +8,10 @@
 namespace tetrabot::optimise::detail {
 
 inline nlohmann::json ToJson(const Individual& x) {
-  return {{"genome", x.genome}, {"fitness", x.eval.fitness}, {"healthy", x.eval.healthy}};
+  nlohmann::json j = {
+      {"genome", x.genome}, {"fitness", x.eval.fitness}, {"healthy", x.eval.healthy}};
+  if (x.eval.second) j["second"] = *x.eval.second;  // only where a problem has one
+  return j;
 }
 
 inline Individual IndividualFromJson(const nlohmann::json& j) {
@@ -16,6 +19,7 @@ inline Individual IndividualFromJson(const nlohmann::json& j) {
   x.genome = j.at("genome").get<Genome>();
   x.eval.fitness = j.at("fitness").get<double>();
   x.eval.healthy = j.at("healthy").get<bool>();
+  if (j.contains("second")) x.eval.second = j.at("second").get<double>();
   return x;
 }
 

@@ -113,6 +113,64 @@ const io::Table<optimise::Verification>& VerifyFileFields() {
 
 }  // namespace
 
+const io::Table<FrontMember>& FrontMemberFields() {
+  using R = FrontMember;
+  static const io::Table<R> t{
+      io::Member("distance_cm", "cm", "distance in the episode (the nominal one)", &R::distance_cm),
+      io::OptionalMember("power_w", "W", "mean electrical power (the power front)", &R::power_w),
+      io::OptionalMember("robustness_cm", "cm",
+                         "aggregate distance over the conditions (the robustness front)",
+                         &R::robustness_cm),
+      io::Member("genome", "", "its genes", &R::genome),
+  };
+  return t;
+}
+
+const io::Table<FrontRecord>& FrontFields() {
+  using R = FrontRecord;
+  static const io::Table<R> t{
+      io::NamedMember<R>("objective", "the second objective", &R::objective,
+                         optimise::kSecondObjectiveNames),
+      io::Member("generation", "1", "the generation it is of", &R::generation),
+      io::Member("sines_per_motor", "1", "n of its genomes", &R::sines_per_motor),
+      io::Member("duration_s", "s", "each episode", &R::duration_s),
+      io::List<R, FrontMember>("members", "the non-dominated members, fastest first", &R::members,
+                               FrontMemberFields),
+  };
+  return t;
+}
+
+std::string FrontJson(const FrontRecord& r) {
+  Json j = {{"format", kFrontFormat}, {"version", kFrontVersion}};
+  j.update(io::Write(r, FrontFields()));
+  return j.dump(1) + "\n";
+}
+
+FrontRecord ReadFront(const std::string& path) { return ParseFront(io::ReadTextFile(path), path); }
+
+namespace {
+
+// A record file of one format and version: its fields, and no other key.
+template <class R>
+R ParseVersioned(const std::string& text, const std::string& path, const char* format,
+                 int version, const io::Table<R>& fields) {
+  const Json j = io::ParseRecordFile(text, path, format);
+  if (j.value("version", Json()) != version) {
+    Where{path, "version"}.Fail("this program reads " + std::to_string(version));
+  }
+  const R r = io::ReadFields<R>(j, fields, {path, ""});
+  std::vector<std::string> known{"format", "version"};
+  io::AddNames(known, fields);
+  io::RefuseUnknownKeys(j, known, {path, ""});
+  return r;
+}
+
+}  // namespace
+
+FrontRecord ParseFront(const std::string& text, const std::string& path) {
+  return ParseVersioned(text, path, kFrontFormat, kFrontVersion, FrontFields());
+}
+
 const io::Table<optimise::FitnessPair>& FitnessPairFields() {
   using R = optimise::FitnessPair;
   // the fitness in m in the struct, in cm in files (as result.json's best)
@@ -196,16 +254,7 @@ optimise::Verification ReadVerify(const std::string& path) {
 }
 
 optimise::Verification ParseVerify(const std::string& text, const std::string& path) {
-  const Json j = io::ParseRecordFile(text, path, kVerifyFormat);
-  if (j.value("version", Json()) != kVerifyVersion) {
-    Where{path, "version"}.Fail("this program reads " + std::to_string(kVerifyVersion));
-  }
-  const optimise::Verification v =
-      io::ReadFields<optimise::Verification>(j, VerifyFileFields(), {path, ""});
-  std::vector<std::string> known{"format", "version"};
-  io::AddNames(known, VerifyFileFields());
-  io::RefuseUnknownKeys(j, known, {path, ""});
-  return v;
+  return ParseVersioned(text, path, kVerifyFormat, kVerifyVersion, VerifyFileFields());
 }
 
 }  // namespace tetrabot::records

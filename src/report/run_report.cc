@@ -15,6 +15,7 @@
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/svg.h"
+#include "tetrabot/model/paper.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/optimise/run.h"
 #include "tetrabot/records/run.h"
@@ -83,6 +84,86 @@ void HeldOutSection(Document& d, const robust::HeldOutFigures& h) {
            {"keeps half the nominal distance", Fmt(h.keeps_half * 100, 0) + " % of conditions"}});
 }
 
+// An NSGA-II run's Pareto front (front.json): the front drawn, its gaits
+// listed, and for the power front the fastest gait within the paper's
+// average power.
+void FrontSection(Document& d, const records::FrontRecord& f) {
+  const bool power = f.objective == optimise::SecondObjective::kPower;
+  const std::string second = power ? "mean electrical power (W)" : "robustness (cm)";
+  const double duration = f.duration_s;
+  d.Heading(2, power ? "Pareto front: distance against power"
+                     : "Pareto front: distance against robustness");
+  d.Paragraph(
+      "The non-dominated members of generation " + std::to_string(f.generation) + " (" +
+      std::to_string(f.members.size()) + " gaits): " +
+      (power ? "no other member is at least as fast for at most as much power. The power is "
+               "the mean electrical power of the episode (the standing power and the servos' "
+               "motor model; the dc servo's own electrical state where the robot has it)."
+             : "no other member is at least as fast in the nominal episode and at least as "
+               "robust, the robustness being the conditions section's aggregate distance over "
+               "the generation's randomised conditions."));
+  io::Plot p;
+  p.title = power ? "Distance against electrical power" : "Distance against robustness";
+  p.x_label = second;
+  p.y_label = "distance in " + Fmt(duration, 1) + " s (cm)";
+  io::PlotSeries s;
+  s.label = "front";
+  s.points = true;
+  for (const records::FrontMember& m : f.members) {
+    s.x.push_back(power ? m.power_w.value_or(NAN) : m.robustness_cm.value_or(NAN));
+    s.y.push_back(m.distance_cm);
+  }
+  p.series = {s};
+  if (power) p.markers = {{paper::kAveragePowerW, "paper: 3 W"}};
+  d.Figure("figures/front.svg", io::ToSvg(p),
+           power ? "The front, with the prototype's average power (paper III.C)"
+                 : "The front: nominal distance against the aggregate over the conditions");
+  std::vector<std::vector<std::string>> rows;
+  for (size_t i = 0; i < f.members.size(); ++i) {
+    const records::FrontMember& m = f.members[i];
+    rows.push_back({std::to_string(i + 1), Fmt(m.distance_cm, 2),
+                    Fmt(m.distance_cm / duration * 0.6, 2),
+                    power ? Fmt(m.power_w.value_or(NAN), 2) : Fmt(m.robustness_cm.value_or(NAN), 2)});
+  }
+  d.Table({"gait", "distance (cm)", "speed (m/min)", power ? "power (W)" : "robustness (cm)"},
+          rows);
+  if (!power) return;
+  const records::FrontMember* within = nullptr;
+  for (const records::FrontMember& m : f.members) {
+    if (m.power_w && *m.power_w <= paper::kAveragePowerW &&
+        (within == nullptr || m.distance_cm > within->distance_cm)) {
+      within = &m;
+    }
+  }
+  if (within == nullptr) {
+    d.Paragraph("No gait of the front draws " + Fmt(paper::kAveragePowerW, 2) +
+                " W or less (the prototype's average, paper III.C).");
+  } else {
+    d.Paragraph("The fastest gait of the front at or below the prototype's " +
+                Fmt(paper::kAveragePowerW, 2) + " W (paper III.C): " +
+                Fmt(within->distance_cm, 2) + " cm in " + Fmt(duration, 1) + " s, " +
+                Fmt(within->distance_cm / duration * 0.6, 2) + " m/min, at " +
+                Fmt(*within->power_w, 2) + " W; its genes are in front.json.");
+  }
+}
+
+// What ran: the algorithm and its population.
+std::string AlgorithmText(const optimise::EvolveConfig& c) {
+  using optimise::Algorithm;
+  switch (c.algorithm) {
+    case Algorithm::kGa:
+      return "genetic algorithm (population " + std::to_string(c.ga.population) + ", survivors " +
+             std::to_string(c.ga.survivors) + ")";
+    case Algorithm::kHillClimb:
+      return "hill climber";
+    case Algorithm::kNsga2:
+      return "pagmo2's nsga2 (population " + std::to_string(c.nsga2.population) +
+             ", against the " + optimise::kSecondObjectiveNames(c.nsga2.objective) + ")";
+    default:
+      return std::string("pagmo2's ") + optimise::ToString(c.algorithm);
+  }
+}
+
 }  // namespace
 
 bool IsRunDirectory(const std::string& dir) {
@@ -106,9 +187,7 @@ Document RunReport(const std::string& dir) {
   const bool ga = config.algorithm == optimise::Algorithm::kGa;
   d.Table(
       {"quantity", "value"},
-      {{"algorithm", ga ? "genetic algorithm (population " + std::to_string(config.ga.population) +
-                              ", survivors " + std::to_string(config.ga.survivors) + ")"
-                        : "hill climber"},
+      {{"algorithm", AlgorithmText(config)},
        {"sines per motor", std::to_string(config.sines_per_motor)},
        {"seed", std::to_string(config.seed)},
        {"robot", spec.name},
@@ -123,6 +202,7 @@ Document RunReport(const std::string& dir) {
        {"wall time", !result ? "" : Fmt(result->elapsed_s / 60, 1) + " min"}});
   if (result && result->verify) VerifySection(d, *result->verify, config.duration);
   if (result && result->held_out) HeldOutSection(d, *result->held_out);
+  if (fs::exists(dir + "/front.json")) FrontSection(d, records::ReadFront(dir + "/front.json"));
 
   // fitness history
   {

@@ -602,13 +602,13 @@ TEST_F(CliTest, EvolveKilledAtAnyMomentResumesToTheIdenticalResult) {
 // another thread count: the files are those of the run that never stopped
 // (pagmo's algorithm and population saved with Boost inside the checkpoint).
 TEST_F(CliTest, PagmoAlgorithmsKilledMidRunResumeToTheIdenticalResult) {
-  for (const std::string algorithm : {"cmaes", "xnes", "de", "sade", "pso_gen"}) {
+  for (const std::string algorithm : {"cmaes", "xnes", "de", "sade", "pso_gen", "nsga2"}) {
     SCOPED_TRACE(algorithm);
     Write(algorithm + ".yaml",
           "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: " + algorithm +
               "\nsines_per_motor: 1\nduration: 2.0\ncache_capacity: 32\ncmaes:\n  population: "
               "8\nxnes:\n  population: 8\nde:\n  population: 8\nsade:\n  population: 8\n"
-              "pso_gen:\n  population: 8\nstop:\n  max_generations: 10\n");
+              "pso_gen:\n  population: 8\nnsga2:\n  population: 8\nstop:\n  max_generations: 10\n");
     const std::string whole = algorithm + "-whole", killed = algorithm + "-killed";
     const RunResult w = Run({"evolve", "--config", algorithm + ".yaml", "--out", whole, "--quiet",
                              "--threads", "2"});
@@ -620,6 +620,19 @@ TEST_F(CliTest, PagmoAlgorithmsKilledMidRunResumeToTheIdenticalResult) {
     ASSERT_EQ(resumed.exit_code, 0) << Describe(resumed);
     for (const char* f : {"history.csv", "best.json", "population.json", "config.yaml"}) {
       EXPECT_EQ(ReadFile(dir_ / killed / f), ReadFile(dir_ / whole / f)) << f;
+    }
+    if (algorithm == "nsga2") {
+      EXPECT_EQ(ReadFile(dir_ / killed / "front.json"), ReadFile(dir_ / whole / "front.json"));
+      // the report draws the front, lists its gaits and names the fastest within 3 W
+      const RunResult report = Run({"report", whole});
+      ASSERT_EQ(report.exit_code, 0) << Describe(report);
+      const std::string md = ReadFile(dir_ / whole / "report.md");
+      EXPECT_NE(md.find("## Pareto front: distance against power"), std::string::npos);
+      EXPECT_NE(md.find("| gait | distance (cm) | speed (m/min) | power (W) |"), std::string::npos);
+      EXPECT_TRUE(md.find("The fastest gait of the front at or below the prototype's 3.00 W") !=
+                      std::string::npos ||
+                  md.find("No gait of the front draws 3.00 W or less") != std::string::npos);
+      EXPECT_TRUE(fs::exists(dir_ / whole / "figures/front.svg"));
     }
     EXPECT_EQ(CountLines(ReadFile(dir_ / whole / "history.csv")), 12);  // header + 0..10
   }

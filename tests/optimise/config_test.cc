@@ -42,12 +42,12 @@ TEST(OptimiserNames, AreTheSpellingsOfTheFilesAndRoundTrip) {
     EXPECT_EQ(IsOptimiserStop(r), i < 3) << reasons[i];
   }
   EXPECT_EQ(kAlgorithmNames.Parse("annealing"), std::nullopt);
-  EXPECT_EQ(kAlgorithmNames.List(), "ga, hillclimb, cmaes, xnes, de, sade, pso_gen");
-  EXPECT_STREQ(ToString(static_cast<Algorithm>(7)), "?");
+  EXPECT_EQ(kAlgorithmNames.List(), "ga, hillclimb, cmaes, xnes, de, sade, pso_gen, nsga2");
+  EXPECT_STREQ(ToString(static_cast<Algorithm>(kAlgorithmNames.size())), "?");
   EXPECT_EQ(ParseAlgorithm("hillclimb", "x"), Algorithm::kHillClimb);
   EXPECT_EQ(InputErrorOf([] { ParseAlgorithm("annealing", "cfg.yaml: field 'algorithm'"); }),
             "cfg.yaml: field 'algorithm': 'annealing' is not allowed, allowed ga, hillclimb, "
-            "cmaes, xnes, de, sade, pso_gen");
+            "cmaes, xnes, de, sade, pso_gen, nsga2");
 }
 
 TEST(OptimiserRegistry, EveryAlgorithmHasAnOptimiserAndASection) {
@@ -62,7 +62,7 @@ TEST(OptimiserRegistry, EveryAlgorithmHasAnOptimiserAndASection) {
   EXPECT_NE(yaml.find("\nga:\n"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("\nhillclimb:\n"), std::string::npos) << yaml;
   EvolveConfig bad;
-  bad.algorithm = static_cast<Algorithm>(7);
+  bad.algorithm = static_cast<Algorithm>(kAlgorithmNames.size());
   EXPECT_THROW(MakeOptimiser(bad, p), std::invalid_argument);
   EXPECT_NE(InputErrorOf([&] { Validate(bad, "c"); }).find("field 'algorithm'"), std::string::npos);
 }
@@ -114,7 +114,8 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
 std::string Version3(const EvolveConfig& c) {
   std::string yaml = ToYaml(c);
   yaml.replace(yaml.find("version: 4"), 10, "version: 3");
-  for (const char* section : {"\ncmaes:\n", "\nxnes:\n", "\nde:\n", "\nsade:\n", "\npso_gen:\n"}) {
+  for (const char* section : {"\ncmaes:\n", "\nxnes:\n", "\nde:\n", "\nsade:\n", "\npso_gen:\n",
+                              "\nnsga2:\n"}) {
     const size_t name = yaml.find(section);
     const size_t from = yaml.rfind("\n\n", name);
     const size_t to = yaml.find("\n\n", name);

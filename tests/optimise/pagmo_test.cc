@@ -14,14 +14,20 @@
 #include "tetrabot/optimise/algorithm.h"
 #include "tetrabot/optimise/config.h"
 #include "tetrabot/optimise/run.h"
+#include "tetrabot/analysis/power.h"
+#include "tetrabot/model/model.h"
+#include "tetrabot/records/run.h"
 
 namespace tetrabot::optimise {
 namespace {
 
 namespace fs = std::filesystem;
 
+// the single-objective ones (NSGA-II has its own tests below)
 constexpr Algorithm kPagmo[] = {Algorithm::kCmaes, Algorithm::kXnes, Algorithm::kDe,
                                 Algorithm::kSade, Algorithm::kPsoGen};
+constexpr Algorithm kPagmoRuns[] = {Algorithm::kCmaes, Algorithm::kXnes,   Algorithm::kDe,
+                                    Algorithm::kSade,  Algorithm::kPsoGen, Algorithm::kNsga2};
 
 std::string NameOf(const ::testing::TestParamInfo<Algorithm>& i) { return ToString(i.param); }
 
@@ -96,6 +102,7 @@ class PagmoRun : public ::testing::TestWithParam<Algorithm> {
     c.cmaes.population = c.xnes.population = 6;
     c.de.population = c.pso_gen.population = 6;
     c.sade.population = 7;
+    c.nsga2.population = 8;
     c.pso_gen.neighb_param = 4;
     c.cache_capacity = 32;
     c.stop.max_generations = generations;
@@ -123,9 +130,12 @@ TEST_P(PagmoRun, DeterministicForOneAndTwoThreadsAndResumesBitForBit) {
   ResumeOverrides more;
   more.max_generations = 4;
   ResumeRun(Dir("parts"), more, one);
-  for (const char* f : {"history.csv", "best.json", "population.json", "checkpoint.json"}) {
+  std::vector<std::string> files{"history.csv", "best.json", "population.json",
+                                 "checkpoint.json"};
+  if (GetParam() == Algorithm::kNsga2) files.push_back("front.json");
+  for (const std::string& f : files) {
     const std::string t1 = Read(Dir("t1") + "/" + f);
-    if (std::string(f) == "checkpoint.json") {
+    if (f == "checkpoint.json") {
       // a checkpoint holds wall times; its algorithm state must be equal
       const auto j1 = nlohmann::json::parse(t1);
       const auto j2 = nlohmann::json::parse(Read(Dir("t2") + "/" + f));
@@ -165,7 +175,125 @@ TEST_P(PagmoRun, DeterministicForOneAndTwoThreadsAndResumesBitForBit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Pagmo, PagmoAlgorithm, ::testing::ValuesIn(kPagmo), NameOf);
-INSTANTIATE_TEST_SUITE_P(Pagmo, PagmoRun, ::testing::ValuesIn(kPagmo), NameOf);
+INSTANTIATE_TEST_SUITE_P(Pagmo, PagmoRun, ::testing::ValuesIn(kPagmoRuns), NameOf);
+
+// NSGA-II on a problem whose front is known: distance u0 (the first gene
+// scaled to [0, 1]) against the power u0^2 + g, g the squared distance of
+// the other scaled genes from their middle: the front is g = 0, power =
+// distance^2.
+TEST(PagmoNsga2, FindsAKnownFrontWithoutDuplicates) {
+  const model::GenomeSpec spec;
+  const control::GenomeBounds b = control::Bounds(spec, 1);
+  auto scaled = [b](const Genome& g, size_t i) {
+    return (g[i] - b.lower[i]) / (b.upper[i] - b.lower[i]);
+  };
+  const Problem p(spec, 1, [scaled](const Genome& g) {
+    const double u0 = scaled(g, 0);
+    double gap = 0;
+    for (size_t i = 1; i < g.size(); ++i) gap += (scaled(g, i) - 0.5) * (scaled(g, i) - 0.5);
+    return Evaluation{u0, true, u0 * u0 + gap};
+  });
+  EvolveConfig c;
+  c.algorithm = Algorithm::kNsga2;
+  c.sines_per_motor = 1;
+  c.seed = 3;
+  Validate(c, "test");
+  SerialEvaluator serial;
+  CachedEvaluator ev(serial, 0);
+  auto opt = MakeOptimiser(c, p);
+  opt->Initialise(ev);
+  for (int g = 0; g < 250; ++g) opt->Step(ev);
+  const std::vector<Individual> front = opt->Front();
+  ASSERT_GE(front.size(), 8u);
+  for (size_t i = 0; i < front.size(); ++i) {
+    const Individual& x = front[i];
+    ASSERT_TRUE(x.eval.second.has_value());
+    // on the known front to within 0.02 of power, fastest first, no two alike
+    EXPECT_NEAR(*x.eval.second, x.eval.fitness * x.eval.fitness, 0.02) << i;
+    if (i > 0) {
+      EXPECT_GE(front[i - 1].eval.fitness, x.eval.fitness);
+      EXPECT_NE(front[i - 1].genome, x.genome);
+      // non-dominated: the slower one draws less power
+      EXPECT_LT(*x.eval.second, *front[i - 1].eval.second);
+    }
+  }
+  // and it spans most of the front
+  EXPECT_GT(front.front().eval.fitness - front.back().eval.fitness, 0.6);
+}
+
+// The power objective is the power analysis's mean electrical power of the
+// same episode (analysis/power.h integrates the same samples).
+TEST(PagmoNsga2, ThePowerObjectiveIsThePowerAnalysisOfTheEpisode) {
+  EvolveConfig c;
+  c.algorithm = Algorithm::kNsga2;
+  c.sines_per_motor = 1;
+  c.duration = 1.0;
+  const auto model = std::make_shared<const model::Model>(model::Compile(model::RobotSpec{}));
+  Problem p(model, 1, EpisodeSettingsOf(c));
+  p.SetSecondObjective(SecondObjectiveOf(c));
+  Genome g(p.dimension());
+  const control::GenomeBounds& b = p.bounds();
+  for (size_t i = 0; i < g.size(); ++i) g[i] = b.lower[i] + 0.3 * (b.upper[i] - b.lower[i]);
+  const Evaluation e = p.Evaluate(g);
+  ASSERT_TRUE(e.healthy);
+  ASSERT_TRUE(e.second.has_value());
+  analysis::PowerOptions o;
+  o.duration = 1.0;
+  const analysis::PowerResult r = analysis::AnalyzePower(*model, p.ControllerOf(g), o);
+  EXPECT_NEAR(*e.second, r.mean_power_w, 1e-9 * r.mean_power_w);
+  EXPECT_GT(*e.second, model->spec.power.standing_power);
+  // the distance is the plain problem's, bit for bit
+  EvolveConfig d = c;
+  d.algorithm = Algorithm::kGa;
+  Problem same(model, 1, EpisodeSettingsOf(d));
+  EXPECT_EQ(same.Evaluate(g).fitness, e.fitness);
+  EXPECT_FALSE(same.Evaluate(g).second.has_value());
+}
+
+// The robustness front: the nominal distance against the conditions'
+// aggregate, on the real robot at tiny scale.
+TEST(PagmoNsga2, TheRobustnessFrontHoldsTheNominalDistanceAndTheAggregate) {
+  const auto root = fs::temp_directory_path() / ("tetrabot-nsga2-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const EvolveConfig c = ParseEvolveConfig(
+      "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: nsga2\n"
+      "sines_per_motor: 1\nduration: 0.5\ncache_capacity: 32\nnsga2:\n  population: 8\n"
+      "  objective: robustness\nstop:\n  max_generations: 2\nconditions:\n  samples: 3\n"
+      "  aggregate: worst\n  held_out_samples: 2\n  vary:\n    contact.mu: {share: 0.5}\n",
+      "robust.yaml");
+  RunOptions o;
+  o.threads = 2;
+  StartRun(model::RobotSpec{}, c, (root / "run").string(), o);
+  const records::FrontRecord f = records::ReadFront((root / "run/front.json").string());
+  EXPECT_EQ(f.objective, SecondObjective::kRobustness);
+  EXPECT_EQ(f.generation, 2);
+  ASSERT_FALSE(f.members.empty());
+  for (const records::FrontMember& m : f.members) {
+    ASSERT_TRUE(m.robustness_cm.has_value());
+    EXPECT_FALSE(m.power_w.has_value());
+    // the worst of three conditions: one episode, the nominal distance another
+    EXPECT_GE(m.distance_cm, 0);
+    EXPECT_GE(*m.robustness_cm, 0);
+  }
+  fs::remove_all(root);
+}
+
+TEST(PagmoNsga2, ItsFieldsAndRulesNameTheFieldAndTheRange) {
+  const std::string base = "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: nsga2\n";
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "nsga2:\n  population: 30\n", "e.yaml"); }),
+            "e.yaml: field 'nsga2.population': 30 is out of range, allowed a multiple of 4 >= 8 "
+            "(pagmo's nsga2)");
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "nsga2:\n  objective: none\n", "e.yaml"); }),
+            "e.yaml: field 'nsga2.objective': 'none' is not allowed, allowed power, robustness (a "
+            "front needs two objectives)");
+  EXPECT_EQ(
+      testing::ErrorOf([&] { ParseEvolveConfig(base + "nsga2:\n  objective: robustness\n", "e.yaml"); }),
+      "e.yaml: field 'nsga2.objective': robustness needs a conditions section (the K randomised "
+      "conditions its aggregate is over)");
+  EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "nsga2:\n  objective: speed\n", "e.yaml"); }),
+            "e.yaml:6: field 'nsga2.objective': 'speed' is not allowed, allowed none, power, "
+            "robustness");
+}
 
 TEST(PagmoRepair, WrapsPhasesIntoTheirPeriodAndClampsTheRest) {
   const control::GenomeBounds b = control::Bounds(model::GenomeSpec{}, 1);
@@ -207,7 +335,7 @@ TEST(PagmoConfig, FieldsOutOfRangeNameTheFieldAndTheRange) {
       "pso_gen.population)");
   EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: bfgs\n", "e.yaml"); }),
             "e.yaml:4: field 'algorithm': 'bfgs' is not allowed, allowed ga, hillclimb, "
-                     "cmaes, xnes, de, sade, pso_gen");
+                     "cmaes, xnes, de, sade, pso_gen, nsga2");
   // a version-3 file reads with the new sections' defaults, and may not give them
   const EvolveConfig v3 = ParseEvolveConfig(
       "format: tetrabot-evolve\nversion: 3\nextends: default\nalgorithm: ga\n", "v3.yaml");

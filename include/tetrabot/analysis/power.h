@@ -33,29 +33,16 @@
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/sim/engine.h"
+#include "tetrabot/sim/power.h"
 #include "tetrabot/model/paper.h"
 
 namespace tetrabot::analysis {
 
-// One motor's operating point.
-struct MotorPoint {
-  double motor_torque = 0;   // N*m, at the motor shaft
-  double motor_speed = 0;    // rad/s, of the motor shaft
-  double current = 0;        // A
-  double voltage = 0;        // V, terminal voltage needed
-  double power = 0;          // W, electrical, drawn from the supply, >= 0
-  bool back_driven = false;  // the load drives the motor (tau omega < 0)
-};
-
-// The motor model above for the torque the servo exerts on its disk (N*m)
-// and the disk's speed (rad/s). Throws nothing (a valid spec's constants are
-// positive).
-MotorPoint MotorPower(const model::PowerSpec& spec, double disk_torque, double disk_speed);
-
-// The dc servo's operating point from its motor's voltage u (V) and current
-// I (A), both at the disk side: P = max(0, u I); the torque and speed fields
-// stay 0. Throws nothing.
-MotorPoint DcMotorPower(double voltage, double current);
+// The motor model above and the dc servo's operating point (sim/power.h,
+// shared with a fitness that has a power objective).
+using sim::DcMotorPower;
+using sim::MotorPoint;
+using sim::MotorPower;
 
 // Energy stored in the battery packs (W*h): packs * voltage * capacity. Series
 // or parallel, the energy is the same. Throws nothing.

@@ -83,6 +83,10 @@ class Optimiser {
   // The current population (population.json); the hill climber's is its
   // current chromosome.
   virtual std::vector<Individual> Population() const = 0;
+  // The current Pareto front (front.json), fastest first: its
+  // non-dominated members, each with its second objective; empty for a
+  // single-objective algorithm.
+  virtual std::vector<Individual> Front() const { return {}; }
   // Its whole state (generation, random generator, population, ...) as a
   // JSON object, restored exactly by Load; the key "algorithm" is the run
   // loop's, which adds the algorithm's name.

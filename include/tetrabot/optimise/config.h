@@ -13,6 +13,7 @@
 #include <string>
 
 #include "tetrabot/model/paper.h"
+#include "tetrabot/optimise/problem.h"
 #include "tetrabot/robust/conditions.h"
 #include "tetrabot/sim/episode.h"
 
@@ -32,9 +33,10 @@ enum class Algorithm {
   kDe,      // differential evolution (Storn and Price)
   kSade,    // self-adaptive differential evolution (jDE, iDE)
   kPsoGen,  // particle swarm optimisation, generational (batch evaluated)
+  kNsga2,   // NSGA-II: a Pareto front of distance against a second objective
 };
-inline constexpr NameTable<Algorithm, 7> kAlgorithmNames{
-    {"ga", "hillclimb", "cmaes", "xnes", "de", "sade", "pso_gen"}};
+inline constexpr NameTable<Algorithm, 8> kAlgorithmNames{
+    {"ga", "hillclimb", "cmaes", "xnes", "de", "sade", "pso_gen", "nsga2"}};
 inline const char* ToString(Algorithm a) { return kAlgorithmNames(a); }
 
 // How a gene is mutated.
@@ -140,6 +142,19 @@ struct PsoGenConfig {
   int neighb_param = 4;   // the neighbourhood's size parameter
 };
 
+// NSGA-II (its section "nsga2"): a Pareto front of the distance against a
+// second objective (optimise/problem.h): the mean electrical power, or the
+// robustness (the conditions section's aggregate, a lower quantile, over K
+// randomised conditions; the distance is then the nominal episode's).
+struct Nsga2Config {
+  int population = 32;  // a multiple of 4, >= 8 (pagmo)
+  double cr = 0.95;     // 1, crossover probability
+  double eta_c = 10;    // 1, distribution index of the crossover
+  double m = 0.01;      // 1, mutation probability
+  double eta_m = 50;    // 1, distribution index of the mutation
+  SecondObjective objective = SecondObjective::kPower;
+};
+
 // When a run stops (besides the algorithm's own criterion).
 struct StopConfig {
   int max_generations = 600;  // generations (GA) or steps (hill climber); 0 = no cap
@@ -161,6 +176,7 @@ struct EvolveConfig {
   DeConfig de;
   SadeConfig sade;
   PsoGenConfig pso_gen;
+  Nsga2Config nsga2;
   StopConfig stop;
   // randomised conditions (robust/conditions.h): every genome of generation
   // g scored over the same K conditions drawn from (seed, g), its fitness
@@ -179,8 +195,11 @@ inline constexpr const char* kEvolveFormat = "tetrabot-evolve";
 // their sections taking the defaults.
 inline constexpr int kEvolveFormatVersion = 4;
 
-// The episode every genome of a run of `c` is scored in.
+// The episode every genome of a run of `c` is scored in (every step
+// recorded when the power is an objective).
 sim::EpisodeSettings EpisodeSettingsOf(const EvolveConfig& c);
+// The second objective of a run of `c`: NSGA-II's, none for the others.
+SecondObjective SecondObjectiveOf(const EvolveConfig& c);
 
 // The K conditions generation g of a run of `c` (with c.conditions) over
 // `robot` scores every genome in: drawn from (c.seed, g), compiled and

@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "tetrabot/common/names.h"
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/robust/conditions.h"
@@ -24,7 +26,20 @@ inline constexpr double kUnhealthyFitness = -1.0;
 struct Evaluation {
   double fitness = 0.0;  // m; kUnhealthyFitness when unhealthy
   bool healthy = true;
+  // the second objective of a problem that has one (SecondObjective); none
+  // otherwise, and when unhealthy
+  std::optional<double> second;
 };
+
+// A second objective, for a Pareto front (pagmo's NSGA-II) against the distance.
+enum class SecondObjective {
+  kNone,
+  kPower,       // the episode's mean electrical power (W; sim/power.h), to be lowered
+  kRobustness,  // the aggregate distance over the K conditions (m), to be raised;
+                // the fitness is then the nominal episode's distance
+};
+inline constexpr NameTable<SecondObjective, 3> kSecondObjectiveNames{
+    {"none", "power", "robustness"}};
 
 // A fitness function of a genome; must be thread-safe and pure.
 using FitnessFn = std::function<Evaluation(const Genome&)>;
@@ -54,16 +69,28 @@ class Problem {
   void SetConditions(std::shared_ptr<const robust::Scenarios> scenarios,
                      const robust::ConditionsSpec& spec, std::vector<robust::Condition> drawn,
                      std::uint64_t epoch);
+  // Gives every evaluation from now on a second objective. kPower records
+  // each episode at every step and averages its electrical power (under
+  // conditions, the mean over the K episodes). kRobustness runs the nominal
+  // episode beside the K conditions (conditions() is then K + 1, index 0 the
+  // nominal one): fitness its distance, second the conditions' aggregate.
+  // Not thread-safe (call it before evaluating); a FitnessFn problem cannot
+  // take it (std::logic_error: its function gives `second` itself).
+  void SetSecondObjective(SecondObjective s);
+  SecondObjective second_objective() const { return second_; }
   // the conditions in use (empty: the nominal episode)
   const std::vector<robust::Condition>& drawn() const { return drawn_; }
-  // episodes per evaluation (K; 1 for the nominal episode)
-  int conditions() const { return scenarios_ ? scenarios_->size() : 1; }
+  // episodes per evaluation (K; 1 for the nominal episode; K + 1 with the
+  // robustness objective, the nominal episode first)
+  int conditions() const {
+    return (scenarios_ ? scenarios_->size() : 1) + (RunsNominalBeside() ? 1 : 0);
+  }
   // the set of conditions in use (0: the nominal episode)
   std::uint64_t condition_id() const { return condition_id_; }
   // Each genome's episode in condition c (0 <= c < conditions()), scored
   // alone, out[i] for genomes[i]; lanes(c) of them run side by side.
   std::vector<Evaluation> EvaluateOn(int c, const std::vector<Genome>& genomes) const;
-  int lanes(int c) const { return scenarios_ ? scenarios_->lanes(c) : 1; }
+  int lanes(int c) const;
   // The evaluation of one genome from its K episodes' (per_condition[c]).
   Evaluation Combine(const std::vector<Evaluation>& per_condition) const;
 
@@ -91,6 +118,12 @@ class Problem {
  private:
   // throws std::invalid_argument unless the genome has dimension() genes
   void CheckLength(const Genome& genome) const;
+  // the robustness objective with conditions: the nominal episode is index 0
+  bool RunsNominalBeside() const {
+    return second_ == SecondObjective::kRobustness && condition_id_ != 0;
+  }
+  // the scenario set and index that condition c of conditions() is
+  std::pair<const robust::Scenarios*, int> ScenarioOf(int c) const;
 
   int sines_;
   control::GenomeBounds bounds_;
@@ -99,6 +132,8 @@ class Problem {
   // the worlds of every episode (null for a FitnessFn problem), the rule
   // that combines them and the set's identity
   std::shared_ptr<const robust::Scenarios> scenarios_;
+  std::shared_ptr<const robust::Scenarios> nominal_;  // the nominal episode alone
+  SecondObjective second_ = SecondObjective::kNone;
   robust::ConditionsSpec aggregate_;
   std::vector<robust::Condition> drawn_;
   std::uint64_t condition_id_ = 0;

@@ -63,4 +63,28 @@ optimise::Verification ReadVerify(const std::string& path);
 // ReadVerify of a verify.json's text; `file` names it in messages.
 optimise::Verification ParseVerify(const std::string& text, const std::string& file);
 
+// front.json: an NSGA-II run's Pareto front (optimise::Optimiser::Front),
+// rewritten after every generation, fastest first.
+struct FrontMember {
+  double distance_cm = 0;               // cm, the fitness (nominal with robustness)
+  std::optional<double> power_w;        // W, mean electrical power (the power front)
+  std::optional<double> robustness_cm;  // cm, the conditions' aggregate (the robustness front)
+  std::vector<double> genome;           // its genes (control/controller.h's layout)
+};
+struct FrontRecord {
+  optimise::SecondObjective objective = optimise::SecondObjective::kPower;
+  int generation = 0;
+  int sines_per_motor = 0;
+  double duration_s = 0;  // s, each episode
+  std::vector<FrontMember> members;
+};
+const io::Table<FrontMember>& FrontMemberFields();
+const io::Table<FrontRecord>& FrontFields();
+inline constexpr const char* kFrontFormat = "tetrabot-front";
+inline constexpr int kFrontVersion = 1;
+std::string FrontJson(const FrontRecord& r);
+// Reads DIR/front.json; throws io::InputError naming the file and the field.
+FrontRecord ReadFront(const std::string& path);
+FrontRecord ParseFront(const std::string& text, const std::string& file);
+
 }  // namespace tetrabot::records

@@ -5,6 +5,7 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/s11n.hpp>
+#include <pagmo/utils/multi_objective.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,9 @@
 #include "tetrabot/control/controller.h"
 
 namespace tetrabot::optimise::pagmo_adapter {
+
+// the power objective of an unhealthy episode: worse than any gait's (W)
+constexpr double kUnhealthyPower = 1e9;
 
 // What a pagmo problem object reaches through its pointer: set by the
 // optimiser before each call into pagmo, never serialised.
@@ -37,12 +41,13 @@ struct Context {
 class DistanceProblem {
  public:
   DistanceProblem() = default;
-  DistanceProblem(Context* ctx, const control::GenomeBounds& b)
-      : ctx_(ctx), lower_(b.lower), upper_(b.upper) {}
+  DistanceProblem(Context* ctx, const control::GenomeBounds& b, SecondObjective second)
+      : ctx_(ctx), lower_(b.lower), upper_(b.upper), second_(static_cast<int>(second)) {}
 
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    return {-Score({x})[0]};
+    return ObjectivesOf(Score({x})[0], Second());
   }
+  pagmo::vector_double::size_type get_nobj() const { return Second() == SecondObjective::kNone ? 1 : 2; }
   // pagmo's batch: x of every individual one after another
   pagmo::vector_double batch_fitness(const pagmo::vector_double& xs) const {
     const size_t n = lower_.size();
@@ -51,8 +56,11 @@ class DistanceProblem {
       each[i].assign(xs.begin() + static_cast<std::ptrdiff_t>(i * n),
                      xs.begin() + static_cast<std::ptrdiff_t>((i + 1) * n));
     }
-    pagmo::vector_double f = Score(each);
-    for (double& v : f) v = -v;
+    pagmo::vector_double f;
+    for (const Evaluation& e : Score(each)) {
+      const std::vector<double> o = ObjectivesOf(e, Second());
+      f.insert(f.end(), o.begin(), o.end());
+    }
     return f;
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
@@ -65,22 +73,26 @@ class DistanceProblem {
   void serialize(Archive& ar, unsigned) {
     ar & lower_;
     ar & upper_;
+    ar & second_;
   }
 
  private:
-  // the distances of the repaired genomes (from the log while it lasts),
-  // recorded in the context
-  std::vector<double> Score(const std::vector<std::vector<double>>& xs) const {
+  SecondObjective Second() const { return static_cast<SecondObjective>(second_); }
+
+  // the evaluations of the repaired genomes (from the log while it lasts:
+  // single-objective only), recorded in the context
+  std::vector<Evaluation> Score(const std::vector<std::vector<double>>& xs) const {
     if (ctx_ == nullptr) throw std::logic_error("pagmo adapter: a problem with no context");
-    std::vector<double> out;
+    std::vector<Evaluation> out;
     out.reserve(xs.size());
     if (ctx_->log != nullptr && ctx_->cursor < ctx_->log->size()) {
       if (ctx_->cursor + xs.size() > ctx_->log->size()) {
         throw std::logic_error("pagmo adapter: a batch straddles the end of the replayed log");
       }
-      out.assign(ctx_->log->begin() + static_cast<std::ptrdiff_t>(ctx_->cursor),
-                 ctx_->log->begin() + static_cast<std::ptrdiff_t>(ctx_->cursor + xs.size()));
-      ctx_->cursor += xs.size();
+      for (size_t i = 0; i < xs.size(); ++i) {
+        const double f = (*ctx_->log)[ctx_->cursor++];
+        out.push_back({f, f != kUnhealthyFitness});
+      }
       return out;
     }
     if (ctx_->ev == nullptr) {
@@ -90,20 +102,20 @@ class DistanceProblem {
     std::vector<Genome> genomes;
     genomes.reserve(xs.size());
     for (const auto& x : xs) genomes.push_back(Repair(x, b));
-    const std::vector<Evaluation> evals = ctx_->ev->Evaluate(*ctx_->problem, genomes);
-    for (size_t i = 0; i < evals.size(); ++i) {
-      ctx_->evaluated.push_back({genomes[i], evals[i]});
-      out.push_back(evals[i].fitness);
-    }
-    if (ctx_->log != nullptr) {
-      ctx_->log->insert(ctx_->log->end(), out.begin(), out.end());
-      ctx_->cursor += out.size();
+    out = ctx_->ev->Evaluate(*ctx_->problem, genomes);
+    for (size_t i = 0; i < out.size(); ++i) {
+      ctx_->evaluated.push_back({genomes[i], out[i]});
+      if (ctx_->log != nullptr) {
+        ctx_->log->push_back(out[i].fitness);
+        ++ctx_->cursor;
+      }
     }
     return out;
   }
 
   Context* ctx_ = nullptr;
   pagmo::vector_double lower_, upper_;
+  int second_ = 0;  // a SecondObjective
 };
 
 // The same, stochastic to pagmo (set_seed), for a run under randomised
@@ -189,7 +201,7 @@ class PagmoOptimiser final : public Optimiser {
     initial_ = DrawInitial(rng_);
     const std::vector<Evaluation> e = ev.Evaluate(problem_, initial_);
     for (size_t i = 0; i < initial_.size(); ++i) {
-      pop_.push_back(initial_[i], {-e[i].fitness});
+      pop_.push_back(initial_[i], ObjectivesOf(e[i], setup_.second));
       ctx_.evaluated.push_back({initial_[i], e[i]});
       log_.push_back(e[i].fitness);
     }
@@ -244,16 +256,31 @@ class PagmoOptimiser final : public Optimiser {
 
   const Individual& Best() const override { return best_; }
 
+  // the non-dominated members of the population (a second objective only)
+  std::vector<Individual> Front() const override {
+    if (setup_.second == SecondObjective::kNone || pop_.size() == 0) return {};
+    std::vector<Individual> members = Population();
+    std::vector<Individual> front;
+    for (auto i : pagmo::non_dominated_front_2d(pop_.get_f())) front.push_back(members[i]);
+    // fastest first (ties: the lower second objective of pagmo's first), and
+    // a genome the population holds twice once
+    std::stable_sort(front.begin(), front.end(), [](const Individual& a, const Individual& b) {
+      return a.eval.fitness > b.eval.fitness;
+    });
+    front.erase(std::unique(front.begin(), front.end(),
+                            [](const Individual& a, const Individual& b) {
+                              return a.genome == b.genome;
+                            }),
+                front.end());
+    return front;
+  }
+
   std::vector<Individual> Population() const override {
     std::vector<Individual> out;
     const auto& xs = pop_.get_x();
     const auto& fs = pop_.get_f();
     for (size_t i = 0; i < xs.size(); ++i) {
-      Individual x;
-      x.genome = Repair(xs[i], problem_.bounds());
-      x.eval.fitness = -fs[i][0];
-      x.eval.healthy = x.eval.fitness != kUnhealthyFitness;
-      out.push_back(std::move(x));
+      out.push_back({Repair(xs[i], problem_.bounds()), EvaluationOf(fs[i], setup_.second)});
     }
     return out;
   }
@@ -324,9 +351,10 @@ class PagmoOptimiser final : public Optimiser {
 
  private:
   pagmo::population EmptyPopulation() {
+    const control::GenomeBounds& b = problem_.bounds();
     return pagmo::population(
-        setup_.stochastic ? pagmo::problem(NoisyDistanceProblem(&ctx_, problem_.bounds()))
-                          : pagmo::problem(DistanceProblem(&ctx_, problem_.bounds())),
+        setup_.stochastic ? pagmo::problem(NoisyDistanceProblem(&ctx_, b, setup_.second))
+                          : pagmo::problem(DistanceProblem(&ctx_, b, setup_.second)),
         0u, SeedFor(seed_, 2));
   }
 
@@ -342,7 +370,9 @@ class PagmoOptimiser final : public Optimiser {
   // replayed: the initial population with its logged fitness
   pagmo::population InitialPopulation() {
     pagmo::population pop = EmptyPopulation();
-    for (size_t i = 0; i < initial_.size(); ++i) pop.push_back(initial_[i], {-log_[i]});
+    for (size_t i = 0; i < initial_.size(); ++i) {
+      pop.push_back(initial_[i], ObjectivesOf({log_[i], log_[i] != kUnhealthyFitness}, setup_.second));
+    }
     return pop;
   }
 
@@ -404,7 +434,7 @@ class PagmoOptimiser final : public Optimiser {
     }
     const std::vector<Evaluation> e = ev.Evaluate(problem_, genomes);
     const auto xs = pop_.get_x();
-    for (size_t i = 0; i < xs.size(); ++i) pop_.set_xf(i, xs[i], {-e[i].fitness});
+    for (size_t i = 0; i < xs.size(); ++i) pop_.set_xf(i, xs[i], ObjectivesOf(e[i], setup_.second));
   }
 
   // pagmo's de and sade's exit test, on the population evolve returned
@@ -433,6 +463,25 @@ class PagmoOptimiser final : public Optimiser {
 };
 
 }  // namespace
+
+std::vector<double> ObjectivesOf(const Evaluation& e, SecondObjective second) {
+  switch (second) {
+    case SecondObjective::kNone:
+      return {-e.fitness};
+    case SecondObjective::kPower:
+      return {-e.fitness, e.healthy && e.second ? *e.second : kUnhealthyPower};
+    case SecondObjective::kRobustness:
+      return {-e.fitness, e.healthy && e.second ? -*e.second : -kUnhealthyFitness};
+  }
+  throw std::logic_error("ObjectivesOf: a second objective outside the enum");
+}
+
+Evaluation EvaluationOf(const std::vector<double>& f, SecondObjective second) {
+  Evaluation e{-f[0], -f[0] != kUnhealthyFitness};
+  if (e.healthy && second == SecondObjective::kPower) e.second = f[1];
+  if (e.healthy && second == SecondObjective::kRobustness) e.second = -f[1];
+  return e;
+}
 
 Genome Repair(const std::vector<double>& x, const control::GenomeBounds& b) {
   Genome g(x);

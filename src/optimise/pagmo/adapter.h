@@ -56,7 +56,17 @@ struct Setup {
   // the problem is stochastic to pagmo (a run under randomised conditions,
   // for an algorithm that then scores its memory again: PSO)
   bool stochastic = false;
+  // a second objective (NSGA-II): pagmo's problem has two, minus the
+  // distance and the power (W) or minus the robustness (m)
+  SecondObjective second = SecondObjective::kNone;
 };
+
+// pagmo's objective vector of an evaluation (minimised): {-distance}, or
+// with a second objective {-distance, power} or {-distance, -robustness};
+// an unhealthy one is worse than any healthy in each (1 m back, 1e9 W).
+std::vector<double> ObjectivesOf(const Evaluation& e, SecondObjective second);
+// The evaluation of pagmo's objective vector (ObjectivesOf's inverse).
+Evaluation EvaluationOf(const std::vector<double>& f, SecondObjective second);
 
 // The genome the problem simulates for pagmo's decision vector x: each phase
 // D wrapped into its period when its bounds span a whole one (D is

@@ -3,6 +3,7 @@
 // made. The optimiser itself is the adapter's (adapter.h).
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/de.hpp>
+#include <pagmo/algorithms/nsga2.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
 #include <pagmo/algorithms/sade.hpp>
 #include <pagmo/algorithms/xnes.hpp>
@@ -246,7 +247,67 @@ std::unique_ptr<Optimiser> MakePsoGen(const EvolveConfig& c, const Problem& prob
   return Make(std::move(s), c, problem);
 }
 
+// ---- NSGA-II
+
+constexpr auto kVisitNsga2 = [](auto& v, auto& c) {
+  v.Section("nsga2", "pagmo2's NSGA-II: a Pareto front of the distance against a second objective");
+  v.Field("nsga2.population", c.nsga2.population, Range{8, 1e6}, "1",
+          "a multiple of 4 (pagmo); the front is its non-dominated members");
+  v.Field("nsga2.cr", c.nsga2.cr, Range{0, 1}, "1", "crossover probability, below 1; pagmo: 0.95");
+  v.Field("nsga2.eta_c", c.nsga2.eta_c, Range{1, 100}, "1",
+          "crossover distribution index; pagmo: 10");
+  v.Field("nsga2.m", c.nsga2.m, Range{0, 1}, "1", "mutation probability; pagmo: 0.01");
+  v.Field("nsga2.eta_m", c.nsga2.eta_m, Range{1, 100}, "1",
+          "mutation distribution index; pagmo: 50");
+  // (none is refused: a front needs two objectives)
+  EnumChoice(v, "nsga2.objective", c.nsga2.objective, kSecondObjectiveNames,
+             "power: mean electrical power (W); robustness: the conditions' aggregate (needs conditions)");
+};
+
+void ValidateNsga2(const EvolveConfig& c, const std::string& source) {
+  const Nsga2Config& a = c.nsga2;
+  if (a.population % 4 != 0) {
+    throw InputError(source + ": field 'nsga2.population': " + std::to_string(a.population) +
+                     " is out of range, allowed a multiple of 4 >= 8 (pagmo's nsga2)");
+  }
+  if (a.cr >= 1) {
+    throw InputError(source + ": field 'nsga2.cr': " + io::Shortest(a.cr) +
+                     " is out of range, allowed [0, 1) (pagmo's nsga2)");
+  }
+  if (a.objective == SecondObjective::kNone) {
+    throw InputError(source + ": field 'nsga2.objective': 'none' is not allowed, allowed power, "
+                     "robustness (a front needs two objectives)");
+  }
+  if (a.objective == SecondObjective::kRobustness && !c.conditions) {
+    throw InputError(source + ": field 'nsga2.objective': robustness needs a conditions section "
+                     "(the K randomised conditions its aggregate is over)");
+  }
+  if (c.cache_capacity != 0 && c.cache_capacity < 2 * a.population) {
+    throw InputError(source + ": field 'cache_capacity': must be 0 or >= 2 * nsga2.population (" +
+                     std::to_string(2 * a.population) + ")");
+  }
+}
+
+std::unique_ptr<Optimiser> MakeNsga2(const EvolveConfig& c, const Problem& problem) {
+  const Nsga2Config& a = c.nsga2;
+  pagmo::nsga2 nsga2(1u, a.cr, a.eta_c, a.m, a.eta_m, Seed(c));
+  // parents and offspring as batches, through the problem's batch_fitness
+  nsga2.set_bfe(pagmo::bfe(pagmo::member_bfe{}));
+  pagmo_adapter::Setup s{.algorithm = pagmo::algorithm(std::move(nsga2)),
+                         .population = a.population,
+                         .convergence = Convergence::kNone,
+                         .rescore_population = true,
+                         .second = a.objective};
+  return Make(std::move(s), c, problem);
+}
+
 }  // namespace
+
+const AlgorithmEntry& Nsga2Entry() {
+  static const AlgorithmEntry e{Algorithm::kNsga2, SectionOf<decltype(kVisitNsga2)>(),
+                                ValidateNsga2, MakeNsga2, 4};
+  return e;
+}
 
 const AlgorithmEntry& CmaesEntry() {
   static const AlgorithmEntry e{Algorithm::kCmaes, SectionOf<decltype(kVisitCmaes)>(),

@@ -1,7 +1,7 @@
 # Tetrabot evolution config. Every field: value  # unit; meaning.
 format: tetrabot-evolve
 version: 4
-algorithm: hillclimb              # one of ga, hillclimb, cmaes, xnes, de, sade, pso_gen; paper II.C: GA, hill climber to compare
+algorithm: hillclimb              # one of ga, hillclimb, cmaes, xnes, de, sade, pso_gen, nsga2; paper II.C: GA, hill climber to compare
 engine: ode                       # one of ode, mujoco, native; physics engine; the paper's is ODE (a run never mixes two)
 sines_per_motor: 1                # 1; paper: n = 2 (2, 4, 8 in the optimiser comparison)
 seed: 1                           # 1; random generator seed
@@ -76,6 +76,15 @@ pso_gen:
   variant: 5                      # 1; algorithmic variant; pagmo: 5
   neighb_type: 2                  # 1; 1 gbest, 2 lbest, 3 von Neumann, 4 adaptive random; pagmo: 2
   neighb_param: 4                 # 1; neighbourhood size; pagmo: 4
+
+# pagmo2's NSGA-II: a Pareto front of the distance against a second objective
+nsga2:
+  population: 32                  # 1; a multiple of 4 (pagmo); the front is its non-dominated members
+  cr: 0.95                        # 1; crossover probability, below 1; pagmo: 0.95
+  eta_c: 10                       # 1; crossover distribution index; pagmo: 10
+  m: 0.01                         # 1; mutation probability; pagmo: 0.01
+  eta_m: 50                       # 1; mutation distribution index; pagmo: 50
+  objective: power                # one of none, power, robustness; power: mean electrical power (W); robustness: the conditions' aggregate (needs conditions)
 
 # caps besides convergence
 stop:
