@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.22)
-project(tetrabot VERSION 0.1.0 LANGUAGES CXX)
+project(tetrabot VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Tetrabot: simulation and evolution of resonance-driven locomotion")
 
 option(TETRABOT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TETRABOT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
@@ -15,6 +16,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -197,10 +199,12 @@ if(TETRABOT_MUJOCO)
   target_link_libraries(tetrabot PRIVATE mujoco::mujoco)
   target_compile_definitions(tetrabot PUBLIC TETRABOT_HAVE_MUJOCO)
 endif()
-target_include_directories(tetrabot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(tetrabot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# (the warnings are this build's own: an installed library's consumer gets none)
 target_link_libraries(tetrabot
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE tetrabot_warnings PkgConfig::ODE yaml-cpp TBB::tbb)
+  PRIVATE $<BUILD_INTERFACE:tetrabot_warnings> PkgConfig::ODE yaml-cpp TBB::tbb)
 
 # ---- the 3D viewer (web/): npm packages installed from the lock file into this
 # build directory (never into the source tree, so two build directories do not
@@ -244,7 +248,8 @@ add_custom_command(
   DEPENDS ${TETRABOT_VIEWER_BUNDLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake
   COMMENT "Embedding the viewer bundle" VERBATIM)
 add_library(tetrabot_viewer STATIC src/viewer/viewer.cc ${TETRABOT_VIEWER_EMBEDDED})
-target_link_libraries(tetrabot_viewer PUBLIC tetrabot PRIVATE tetrabot_warnings)
+target_link_libraries(tetrabot_viewer PUBLIC tetrabot PRIVATE $<BUILD_INTERFACE:tetrabot_warnings>)
+add_library(tetrabot::viewer ALIAS tetrabot_viewer)
 
 # tetrabot report: reads run and experiment directories, writes pages (with
 # the viewer, so it links tetrabot_viewer)
@@ -256,7 +261,9 @@ add_library(tetrabot_report STATIC
   src/report/experiment_report.cc
   src/report/run_report.cc
 )
-target_link_libraries(tetrabot_report PUBLIC tetrabot tetrabot_viewer PRIVATE tetrabot_warnings)
+target_link_libraries(tetrabot_report PUBLIC tetrabot tetrabot_viewer
+                      PRIVATE $<BUILD_INTERFACE:tetrabot_warnings>)
+add_library(tetrabot::report ALIAS tetrabot_report)
 
 add_executable(tetrabot_cli
   apps/tetrabot/main.cc
@@ -276,6 +283,9 @@ add_executable(tetrabot_cli
 set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
 target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_viewer tetrabot_report tetrabot_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)
+
+# ---- cmake --install, find_package(tetrabot), cpack -G DEB
+include(cmake/install.cmake)
 
 if(TETRABOT_BUILD_TESTS)
   enable_testing()
