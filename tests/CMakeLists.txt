@@ -93,3 +93,13 @@ add_test(NAME escape_browser
                  --build ${PROJECT_BINARY_DIR} --cli $<TARGET_FILE:tetrabot_cli>
                  --chromium ${TETRABOT_CHROMIUM} --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(escape_browser PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium)
+
+# the install (issue 18): cmake --install into a temporary prefix, a consumer
+# project built against it (one episode, every header alone) and the Debian
+# packages cpack -G DEB makes, installed into a throw-away root
+# (tests/install/install_test.sh)
+add_test(NAME install_package
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CPACK_COMMAND} ${CMAKE_GENERATOR}
+                 ${CMAKE_CXX_COMPILER} ${CMAKE_INSTALL_LIBDIR} ${PROJECT_VERSION})
+set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 600)
