@@ -115,11 +115,6 @@ int Run(const EvolveOptions& o) {
     mpi_evaluator = std::make_unique<optimise::MpiEvaluator>(*mpi, o.threads);
     options.evaluator = mpi_evaluator.get();
     options.on_start = [&](const model::RobotSpec& robot, const optimise::EvolveConfig& c) {
-      if (optimise::SecondObjectiveOf(c) != optimise::SecondObjective::kNone) {
-        throw io::InputError(
-            "--mpi: nsga2's second objective does not cross MPI ranks yet (allowed without "
-            "--mpi: --threads)");
-      }
       mpi_evaluator->Start(model::ToYaml(robot), c);
     };
   }

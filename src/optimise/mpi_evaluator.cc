@@ -3,6 +3,7 @@
 #include <mpi.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 
@@ -15,7 +16,9 @@ namespace {
 // rank 0 -> worker: [count, K, P, K*P condition values..., index..., genes...]
 // (K = 0: the nominal episode; else the K conditions of P values each)
 constexpr int kTagWork = 1;
-constexpr int kTagResult = 2;   // worker -> rank 0: [count, index..., fitness..., healthy...]
+// worker -> rank 0: [count, index..., fitness..., healthy..., second...]
+// (second: the second objective, NaN where there is none)
+constexpr int kTagResult = 2;
 constexpr int kTagStop = 3;     // rank 0 -> worker: the run is over
 constexpr int kTagHello = 4;    // worker -> rank 0: [threads]
 
@@ -174,7 +177,9 @@ std::vector<Evaluation> MpiEvaluator::Evaluate(const Problem& p, const std::vect
     const size_t n = static_cast<size_t>(msg.at(0));
     for (size_t i = 0; i < n; ++i) {
       const size_t index = static_cast<size_t>(msg.at(1 + i));
-      out.at(index) = {msg.at(1 + n + i), msg.at(1 + 2 * n + i) != 0.0};
+      const double second = msg.at(1 + 3 * n + i);
+      out.at(index) = {msg.at(1 + n + i), msg.at(1 + 2 * n + i) != 0.0,
+                       std::isnan(second) ? std::nullopt : std::optional(second)};
     }
     give(probe.MPI_SOURCE);  // the rank that finished gets the next item at once
   }
@@ -189,6 +194,7 @@ void RunMpiWorker(const MpiSession& session, int threads) {
   const auto model = std::make_shared<const model::Model>(model::Compile(robot));
   const EvolveConfig config = ParseEvolveConfig(job.config_yaml, "config from rank 0");
   Problem problem(model, config.sines_per_motor, EpisodeSettingsOf(config));
+  problem.SetSecondObjective(SecondObjectiveOf(config));
   std::uint64_t made = 0;  // robust::SetId of the conditions the problem holds
   const std::unique_ptr<Evaluator> evaluator = MakeEvaluator(threads);
   Send({static_cast<double>(evaluator->workers())}, 0, kTagHello);
@@ -224,6 +230,7 @@ void RunMpiWorker(const MpiSession& session, int threads) {
     for (size_t i = 0; i < n; ++i) reply.push_back(msg[at + i]);
     for (const Evaluation& e : evals) reply.push_back(e.fitness);
     for (const Evaluation& e : evals) reply.push_back(e.healthy ? 1.0 : 0.0);
+    for (const Evaluation& e : evals) reply.push_back(e.second.value_or(std::nan("")));
     Send(reply, 0, kTagResult);
   }
   (void)session;

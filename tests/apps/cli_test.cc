@@ -1105,6 +1105,36 @@ TEST_F(CliTest, EvolveUnderMpiWithConditionsIsByteIdentical) {
   EXPECT_NE(ReadFile(dir_ / "three" / "result.json").find("\"held_out\""), std::string::npos);
 }
 
+// NSGA-II's second objective crosses ranks with the distance: the power
+// front and the robustness front (nominal episode beside the conditions)
+// of 3 ranks are one process's.
+TEST_F(CliTest, Nsga2FrontsUnderMpiAreByteIdentical) {
+  Write("power.yaml",
+        "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: nsga2\n"
+        "sines_per_motor: 1\nduration: 0.5\ncache_capacity: 32\nnsga2:\n  population: 8\n"
+        "stop:\n  max_generations: 2\n");
+  Write("robust.yaml",
+        "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: nsga2\n"
+        "sines_per_motor: 1\nduration: 0.5\ncache_capacity: 32\nnsga2:\n  population: 8\n"
+        "  objective: robustness\nstop:\n  max_generations: 2\nconditions:\n  samples: 2\n"
+        "  held_out_samples: 2\n  vary:\n    contact.mu: {share: 0.5}\n");
+  for (const std::string name : {"power", "robust"}) {
+    SCOPED_TRACE(name);
+    const RunResult one =
+        Run({"evolve", "--config", name + ".yaml", "--out", name + "-one", "--quiet"});
+    ASSERT_EQ(one.exit_code, 0) << Describe(one);
+    const RunResult three = RunMpi(3,
+                                   {"evolve", "--config", name + ".yaml", "--out", name + "-three",
+                                    "--quiet", "--mpi", "--threads", "1"},
+                                   dir_);
+    ASSERT_EQ(three.exit_code, 0) << Describe(three);
+    for (const char* f : {"history.csv", "best.json", "population.json", "front.json"}) {
+      EXPECT_EQ(ReadFile(dir_ / (name + "-three") / f), ReadFile(dir_ / (name + "-one") / f))
+          << f;
+    }
+  }
+}
+
 TEST_F(CliTest, EvolveUnderMpiBadInputStopsEveryRank) {
   fs::create_directories(dir_ / "busy");
   Write("busy/keep.txt", "mine");
