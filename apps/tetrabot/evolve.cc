@@ -207,11 +207,14 @@ int Run(const EvolveOptions& o) {
 void AddEvolve(CLI::App& app, Action& action) {
   auto o = std::make_shared<EvolveOptions>();
   CLI::App* sub = app.add_subcommand(
-      "evolve", "evolve sine-sum controllers with the paper's GA or the hill climber");
+      "evolve",
+      "evolve sine-sum controllers with the paper's GA, the hill climber or pagmo2's optimisers");
   sub->add_option("--robot", o->robot, "robot spec file or built-in name")->capture_default_str();
   sub->add_option("--config", o->config, "evolution config YAML (default: the paper's setting)");
   sub->add_option("--sines", o->sines, "sines per motor, n of equation (5)");
-  sub->add_option("--algorithm", o->algorithm, "ga or hillclimb");
+  sub->add_option("--algorithm", o->algorithm,
+                  "one of " + optimise::kAlgorithmNames.List() +
+                      " (nsga2: a Pareto front of distance against power or robustness)");
   sub->add_option(
       "--engine", o->engine,
       std::string("physics engine: ") + sim::kEngineNames.List() + " (ode: the paper's)");
