@@ -159,7 +159,8 @@ EvolveConfig ParseEvolveConfig(const std::string& text, const std::string& sourc
   const YAML::Node& in = root;
   const YAML::Node v = in["version"];
   const int version =
-      v && v.IsScalar() && (v.Scalar() == "1" || v.Scalar() == "2" || v.Scalar() == "3")
+      v && v.IsScalar() &&
+              (v.Scalar() == "1" || v.Scalar() == "2" || v.Scalar() == "3" || v.Scalar() == "4")
           ? std::stoi(v.Scalar())
           : kEvolveFormatVersion;
   io::yaml::CheckKeys<EvolveConfig>(root, source, kEvolveFormat, version,

@@ -605,7 +605,7 @@ TEST_F(CliTest, PagmoAlgorithmsKilledMidRunResumeToTheIdenticalResult) {
   for (const std::string algorithm : {"cmaes", "xnes", "de", "sade", "pso_gen", "nsga2"}) {
     SCOPED_TRACE(algorithm);
     Write(algorithm + ".yaml",
-          "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: " + algorithm +
+          "format: tetrabot-evolve\nversion: 5\nextends: default\nalgorithm: " + algorithm +
               "\nsines_per_motor: 1\nduration: 2.0\ncache_capacity: 32\ncmaes:\n  population: "
               "8\nxnes:\n  population: 8\nde:\n  population: 8\nsade:\n  population: 8\n"
               "pso_gen:\n  population: 8\nnsga2:\n  population: 8\nstop:\n  max_generations: 10\n");
@@ -1110,11 +1110,11 @@ TEST_F(CliTest, EvolveUnderMpiWithConditionsIsByteIdentical) {
 // of 3 ranks are one process's.
 TEST_F(CliTest, Nsga2FrontsUnderMpiAreByteIdentical) {
   Write("power.yaml",
-        "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: nsga2\n"
+        "format: tetrabot-evolve\nversion: 5\nextends: default\nalgorithm: nsga2\n"
         "sines_per_motor: 1\nduration: 0.5\ncache_capacity: 32\nnsga2:\n  population: 8\n"
         "stop:\n  max_generations: 2\n");
   Write("robust.yaml",
-        "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: nsga2\n"
+        "format: tetrabot-evolve\nversion: 5\nextends: default\nalgorithm: nsga2\n"
         "sines_per_motor: 1\nduration: 0.5\ncache_capacity: 32\nnsga2:\n  population: 8\n"
         "  objective: robustness\nstop:\n  max_generations: 2\nconditions:\n  samples: 2\n"
         "  held_out_samples: 2\n  vary:\n    contact.mu: {share: 0.5}\n");

@@ -98,7 +98,7 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
   c.hillclimb.mutation_rate = 0.25;
   c.hillclimb.gaussian_sigma = 0.5;
   const std::string yaml = ToYaml(c);
-  EXPECT_NE(yaml.find("version: 4\n"), std::string::npos);
+  EXPECT_NE(yaml.find("version: 5\n"), std::string::npos);
   EXPECT_NE(yaml.find("  mutation: gaussian "), std::string::npos) << yaml;
   const EvolveConfig back = ParseEvolveConfig(yaml, "c.yaml");
   EXPECT_EQ(back.hillclimb.mutation, Mutation::kGaussian);
@@ -113,7 +113,7 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
 // (each a blank line, its comment, its name and its fields).
 std::string Version3(const EvolveConfig& c) {
   std::string yaml = ToYaml(c);
-  yaml.replace(yaml.find("version: 4"), 10, "version: 3");
+  yaml.replace(yaml.find("version: 5"), 10, "version: 3");
   for (const char* section : {"\ncmaes:\n", "\nxnes:\n", "\nde:\n", "\nsade:\n", "\npso_gen:\n",
                               "\nnsga2:\n"}) {
     const size_t name = yaml.find(section);
@@ -174,7 +174,7 @@ TEST(EvolveConfigYaml, AVersion1HillClimberMutatesWithTheGaSettings) {
             std::string::npos);
   // a version this program does not read
   EXPECT_NE(InputErrorOf([] {
-              ParseEvolveConfig("format: tetrabot-evolve\nversion: 5\nextends: default\n",
+              ParseEvolveConfig("format: tetrabot-evolve\nversion: 6\nextends: default\n",
                                 "v.yaml");
             }).find("field 'version'"),
             std::string::npos);

@@ -81,6 +81,33 @@ TEST_P(PagmoAlgorithm, ImprovesOnASmoothProblemWithAKnownOptimum) {
   EXPECT_FALSE(s.converged.has_value());
 }
 
+// On a flat problem (every genome 1 cm) pagmo's own exit tests fire: CMA-ES
+// before sampling (generation 0), xNES after scoring its samples and DE and
+// SADE after their first generation; PSO has none and runs to its cap.
+TEST_P(PagmoAlgorithm, StopsByItsOwnCriterionOnAFlatProblem) {
+  const Problem p(model::GenomeSpec{}, 1, [](const Genome&) { return Evaluation{0.01, true}; });
+  EvolveConfig c;
+  c.algorithm = GetParam();
+  c.sines_per_motor = 1;
+  Validate(c, "test");
+  SerialEvaluator serial;
+  CachedEvaluator ev(serial, 0);
+  auto opt = MakeOptimiser(c, p);
+  opt->Initialise(ev);
+  for (int g = 0; g < 5 && !opt->Finished(); ++g) opt->Step(ev);
+  if (GetParam() == Algorithm::kPsoGen) {
+    EXPECT_FALSE(opt->Finished().has_value());
+    EXPECT_EQ(opt->generation(), 5);
+    return;
+  }
+  ASSERT_EQ(opt->Finished(), StopReason::kConverged);
+  EXPECT_EQ(opt->generation(), GetParam() == Algorithm::kCmaes ? 0 : 1);
+  // a converged optimiser does nothing more
+  const auto evaluations = ev.counts().evaluations;
+  opt->Step(ev);
+  EXPECT_EQ(ev.counts().evaluations, evaluations);
+}
+
 class PagmoRun : public ::testing::TestWithParam<Algorithm> {
  protected:
   void SetUp() override {
@@ -256,7 +283,7 @@ TEST(PagmoNsga2, TheRobustnessFrontHoldsTheNominalDistanceAndTheAggregate) {
   const auto root = fs::temp_directory_path() / ("tetrabot-nsga2-" + std::to_string(::getpid()));
   fs::remove_all(root);
   const EvolveConfig c = ParseEvolveConfig(
-      "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: nsga2\n"
+      "format: tetrabot-evolve\nversion: 5\nextends: default\nalgorithm: nsga2\n"
       "sines_per_motor: 1\nduration: 0.5\ncache_capacity: 32\nnsga2:\n  population: 8\n"
       "  objective: robustness\nstop:\n  max_generations: 2\nconditions:\n  samples: 3\n"
       "  aggregate: worst\n  held_out_samples: 2\n  vary:\n    contact.mu: {share: 0.5}\n",
@@ -279,7 +306,7 @@ TEST(PagmoNsga2, TheRobustnessFrontHoldsTheNominalDistanceAndTheAggregate) {
 }
 
 TEST(PagmoNsga2, ItsFieldsAndRulesNameTheFieldAndTheRange) {
-  const std::string base = "format: tetrabot-evolve\nversion: 4\nextends: default\nalgorithm: nsga2\n";
+  const std::string base = "format: tetrabot-evolve\nversion: 5\nextends: default\nalgorithm: nsga2\n";
   EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "nsga2:\n  population: 30\n", "e.yaml"); }),
             "e.yaml: field 'nsga2.population': 30 is out of range, allowed a multiple of 4 >= 8 "
             "(pagmo's nsga2)");
@@ -326,13 +353,23 @@ TEST(PagmoConfig, FieldsOutOfRangeNameTheFieldAndTheRange) {
             "e.yaml: field 'cmaes.cc': -0.5 is out of range, allowed -1 (pagmo's default) or [0, 1] "
       "(pagmo 2.18's rule)");
   EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: cmaes\ncmaes:\n  population: 4\n", "e.yaml"); }),
-            "e.yaml: field 'cmaes.population': 4 is out of range, allowed >= 5 (pagmo's cmaes needs 5 "
-      "individuals)");
+            "e.yaml: field 'cmaes.population': 4 is out of range, allowed 0 (automatic) or >= 5 "
+      "(pagmo's cmaes needs 5 individuals)");
   EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: sade\nsade:\n  population: 6\n", "e.yaml"); }),
             "e.yaml: field 'sade.population': 6 is out of range, allowed [7, 1e+06] 1");
   EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: pso_gen\npso_gen:\n  neighb_param: 20\n", "e.yaml"); }),
-            "e.yaml: field 'pso_gen.neighb_param': 20 is out of range, allowed [1, 19] (fewer than "
-      "pso_gen.population)");
+            "e.yaml: field 'pso_gen.neighb_param': 20 is out of range, allowed [2, 19] (fewer than "
+      "pso_gen.population; lbest needs a neighbour each side)");
+  EXPECT_EQ(testing::ErrorOf([&] {
+              ParseEvolveConfig(base + "algorithm: pso_gen\npso_gen:\n  neighb_param: 1\n", "e.yaml");
+            }),
+            "e.yaml: field 'pso_gen.neighb_param': 1 is out of range, allowed [2, 19] (fewer than "
+            "pso_gen.population; lbest needs a neighbour each side)");
+  EXPECT_EQ(testing::ErrorOf([&] {
+              ParseEvolveConfig(base + "algorithm: cmaes\ncmaes:\n  c1: 0.6\n  cmu: 0.5\n", "e.yaml");
+            }),
+            "e.yaml: field 'cmaes.cmu': c1 + cmu = 1.1 is out of range, allowed <= 1 (the old "
+            "covariance's weight 1 - c1 - cmu must not be negative)");
   EXPECT_EQ(testing::ErrorOf([&] { ParseEvolveConfig(base + "algorithm: bfgs\n", "e.yaml"); }),
             "e.yaml:4: field 'algorithm': 'bfgs' is not allowed, allowed ga, hillclimb, "
                      "cmaes, xnes, de, sade, pso_gen, nsga2");
@@ -345,6 +382,16 @@ TEST(PagmoConfig, FieldsOutOfRangeNameTheFieldAndTheRange) {
                         "sigma0: 0.3\n",
                         "v3.yaml"); }),
             "v3.yaml:4: unknown field 'cmaes' (new in version 4: give version: 4)");
+  // a version-4 file reads with NSGA-II's defaults, and may not give them
+  EXPECT_EQ(ParseEvolveConfig("format: tetrabot-evolve\nversion: 4\nextends: default\n", "v4.yaml")
+                .nsga2.population,
+            32);
+  EXPECT_EQ(testing::ErrorOf([&] {
+              ParseEvolveConfig(
+                  "format: tetrabot-evolve\nversion: 4\nextends: default\nnsga2:\n  m: 0.1\n",
+                  "v4.yaml");
+            }),
+            "v4.yaml:4: unknown field 'nsga2' (new in version 5: give version: 5)");
   // the written config round-trips
   EvolveConfig c;
   c.algorithm = Algorithm::kXnes;

@@ -191,9 +191,9 @@ inline constexpr const char* kEvolveFormat = "tetrabot-evolve";
 // gaussian_sigma. Version 1 files are still read (see HillClimbConfig).
 // 3: the engine. Version 1 and 2 files are still read, as ODE's (the only
 // engine there was).
-// 4: pagmo2's algorithms' sections. Files of versions 1 to 3 are still read,
-// their sections taking the defaults.
-inline constexpr int kEvolveFormatVersion = 4;
+// 4: pagmo2's single-objective algorithms' sections; 5: NSGA-II's. Older
+// files are still read, the sections they lack taking the defaults.
+inline constexpr int kEvolveFormatVersion = 5;
 
 // The episode every genome of a run of `c` is scored in (every step
 // recorded when the power is an objective).

@@ -8,7 +8,10 @@
 #include <pagmo/utils/multi_objective.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <cmath>
+#include <unordered_set>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -16,6 +19,7 @@
 
 #include "../state_json.h"
 #include "tetrabot/control/controller.h"
+#include "tetrabot/io/hash.h"
 
 namespace tetrabot::optimise::pagmo_adapter {
 
@@ -34,6 +38,14 @@ struct Context {
   // and appended (nullptr: every request simulated)
   std::vector<double>* log = nullptr;
   size_t cursor = 0;
+  // replayed: a hash of every decision vector pagmo asked for, in order, so
+  // that a log is never answered to other genomes (another pagmo build)
+  io::Fnv1a64* asked = nullptr;
+};
+
+// A replay whose log ran out: the checkpoint holds fewer generations than it says.
+struct LogRanOut : std::runtime_error {
+  LogRanOut() : std::runtime_error("the replayed log ran out") {}
 };
 
 // The user-defined problem pagmo sees (pagmo's "UDP"): minimise minus the
@@ -85,6 +97,11 @@ class DistanceProblem {
     if (ctx_ == nullptr) throw std::logic_error("pagmo adapter: a problem with no context");
     std::vector<Evaluation> out;
     out.reserve(xs.size());
+    if (ctx_->asked != nullptr) {
+      for (const auto& x : xs) {
+        for (double v : x) ctx_->asked->Add64(std::bit_cast<std::uint64_t>(v));
+      }
+    }
     if (ctx_->log != nullptr && ctx_->cursor < ctx_->log->size()) {
       if (ctx_->cursor + xs.size() > ctx_->log->size()) {
         throw std::logic_error("pagmo adapter: a batch straddles the end of the replayed log");
@@ -96,6 +113,7 @@ class DistanceProblem {
       return out;
     }
     if (ctx_->ev == nullptr) {
+      if (ctx_->log != nullptr) throw LogRanOut();
       throw std::logic_error("pagmo adapter: a fitness asked for outside a step");
     }
     control::GenomeBounds b{lower_, upper_};
@@ -217,9 +235,13 @@ class PagmoOptimiser final : public Optimiser {
       pop_ = InitialPopulation();
       ctx_.log = &log_;
       ctx_.cursor = initial_.size();
+      io::Fnv1a64 asked;
+      ctx_.asked = &asked;
       pagmo::algorithm a = setup_.replayed(static_cast<unsigned>(generation_ + 1));
       pop_ = a.evolve(pop_);
       ctx_.log = nullptr;
+      ctx_.asked = nullptr;
+      asked_ = asked.value();
       Attach(ev);
       ++generation_;
       Adopt();
@@ -227,6 +249,8 @@ class PagmoOptimiser final : public Optimiser {
     }
     if (setup_.rescore_population && problem_.condition_id() != 0) Rescore(ev);
     const auto fevals = pop_.get_problem().get_fevals();
+    const std::string before =
+        setup_.convergence == Convergence::kStateUnchanged ? Adapted(setup_.algorithm) : "";
     pop_ = setup_.algorithm.evolve(pop_);
     Attach(ev);
     const bool evaluated = pop_.get_problem().get_fevals() != fevals;
@@ -237,6 +261,13 @@ class PagmoOptimiser final : public Optimiser {
     ++generation_;
     Adopt();
     if (setup_.convergence == Convergence::kPopulationFlat && Flat()) converged_ = true;
+    if (setup_.convergence == Convergence::kStateUnchanged &&
+        (FitnessFlat() || Adapted(setup_.algorithm) == before)) {
+      // sampled and scored, then stopped before adapting: pagmo's ftol test
+      // on the very population it tested, or (xtol, which tests what it
+      // keeps to itself) a state that did not move
+      converged_ = true;
+    }
   }
 
   std::optional<StopReason> Finished() const override {
@@ -260,18 +291,22 @@ class PagmoOptimiser final : public Optimiser {
   std::vector<Individual> Front() const override {
     if (setup_.second == SecondObjective::kNone || pop_.size() == 0) return {};
     std::vector<Individual> members = Population();
+    // healthy members only, a genome the population holds twice once (in
+    // the population's order), fastest first (ties: the lower second objective first)
+    std::vector<size_t> indices = pagmo::non_dominated_front_2d(pop_.get_f());
+    std::sort(indices.begin(), indices.end());
     std::vector<Individual> front;
-    for (auto i : pagmo::non_dominated_front_2d(pop_.get_f())) front.push_back(members[i]);
-    // fastest first (ties: the lower second objective of pagmo's first), and
-    // a genome the population holds twice once
-    std::stable_sort(front.begin(), front.end(), [](const Individual& a, const Individual& b) {
-      return a.eval.fitness > b.eval.fitness;
+    std::unordered_set<std::string> seen;
+    for (size_t i : indices) {
+      if (members[i].eval.healthy && seen.insert(GenomeKey(members[i].genome)).second) {
+        front.push_back(members[i]);
+      }
+    }
+    const bool power = setup_.second == SecondObjective::kPower;
+    std::sort(front.begin(), front.end(), [power](const Individual& a, const Individual& b) {
+      if (a.eval.fitness != b.eval.fitness) return a.eval.fitness > b.eval.fitness;
+      return power ? *a.eval.second < *b.eval.second : *a.eval.second > *b.eval.second;
     });
-    front.erase(std::unique(front.begin(), front.end(),
-                            [](const Individual& a, const Individual& b) {
-                              return a.genome == b.genome;
-                            }),
-                front.end());
     return front;
   }
 
@@ -295,6 +330,7 @@ class PagmoOptimiser final : public Optimiser {
                         {"step", step}};
     if (setup_.replayed) {
       j["log"] = log_;
+      j["asked"] = ToHex(std::string(reinterpret_cast<const char*>(&asked_), sizeof asked_));
       return j;
     }
     std::ostringstream os;
@@ -322,6 +358,11 @@ class PagmoOptimiser final : public Optimiser {
         throw std::invalid_argument("field 'algorithm_state.log': shorter than the initial population");
       }
       rng_.Load(j.at("rng").get<std::string>());
+      const std::string asked = FromHex(j.at("asked").get<std::string>());
+      if (asked.size() != sizeof asked_) {
+        throw std::invalid_argument("field 'algorithm_state.asked': not a 64-bit hash");
+      }
+      std::memcpy(&asked_, asked.data(), sizeof asked_);
       pop_ = InitialPopulation();
       if (generation_ > 0) Replay();
       return;
@@ -383,18 +424,38 @@ class PagmoOptimiser final : public Optimiser {
     replay.problem = &problem_;
     replay.log = &log_;
     replay.cursor = initial_.size();
+    io::Fnv1a64 asked;
+    replay.asked = &asked;
     pagmo::population pop = InitialPopulation();
     Udp(pop.get_problem())->Attach(&replay);
     pagmo::algorithm a = setup_.replayed(static_cast<unsigned>(generation_));
     try {
       pop = a.evolve(pop);
-    } catch (const std::logic_error&) {
+    } catch (const LogRanOut&) {
       throw std::invalid_argument("field 'algorithm_state.log': shorter than its generations");
     }
     if (replay.cursor != log_.size()) {
       throw std::invalid_argument("field 'algorithm_state.log': longer than its generations");
     }
+    if (asked.value() != asked_) {
+      throw std::invalid_argument(
+          "field 'algorithm_state.asked': the replay asked for other genomes than the run did "
+          "(another pagmo build?)");
+    }
     pop_ = std::move(pop);
+  }
+
+  // what an algorithm has adapted (its state without its random generator):
+  // its Boost serialisation after set_seed(0) on a copy
+  static std::string Adapted(const pagmo::algorithm& a) {
+    pagmo::algorithm copy = a;
+    copy.set_seed(0u);
+    std::ostringstream os;
+    {
+      boost::archive::binary_oarchive oa(os);
+      oa << copy;
+    }
+    return os.str();
   }
 
   // the evaluator of this call, reached by the problem inside pop_ (pagmo
@@ -412,8 +473,10 @@ class PagmoOptimiser final : public Optimiser {
     step_ = std::move(ctx_.evaluated);
     ctx_.evaluated.clear();
     const Individual* top = nullptr;
-    for (const Individual& x : step_) {
-      if (x.eval.healthy && (top == nullptr || x.eval.fitness > top->eval.fitness)) top = &x;
+    for (const auto* set : {&step_, &rescored_}) {
+      for (const Individual& x : *set) {
+        if (x.eval.healthy && (top == nullptr || x.eval.fitness > top->eval.fitness)) top = &x;
+      }
     }
     const bool comparable = problem_.condition_id() == 0;
     if (top == nullptr) {
@@ -434,7 +497,17 @@ class PagmoOptimiser final : public Optimiser {
     }
     const std::vector<Evaluation> e = ev.Evaluate(problem_, genomes);
     const auto xs = pop_.get_x();
-    for (size_t i = 0; i < xs.size(); ++i) pop_.set_xf(i, xs[i], ObjectivesOf(e[i], setup_.second));
+    rescored_.clear();
+    for (size_t i = 0; i < xs.size(); ++i) {
+      pop_.set_xf(i, xs[i], ObjectivesOf(e[i], setup_.second));
+      rescored_.push_back({genomes[i], e[i]});
+    }
+  }
+
+  // pagmo's ftol test: the best and worst fitness differ by less than ftol
+  bool FitnessFlat() const {
+    const double df = std::abs(pop_.get_f()[pop_.worst_idx()][0] - pop_.get_f()[pop_.best_idx()][0]);
+    return df < setup_.ftol;
   }
 
   // pagmo's de and sade's exit test, on the population evolve returned
@@ -457,6 +530,8 @@ class PagmoOptimiser final : public Optimiser {
   pagmo::population pop_;
   std::vector<Genome> initial_;  // generation 0's genomes
   std::vector<double> log_;      // replayed: every fitness pagmo was given, in order
+  std::uint64_t asked_ = 0;      // replayed: Context::asked after the last generation
+  std::vector<Individual> rescored_;  // this step's population scored again (conditions)
   std::vector<Individual> step_;  // the genomes of the last step (generation 0: the initial ones)
   Individual best_;
   bool converged_ = false;

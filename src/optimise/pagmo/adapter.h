@@ -23,7 +23,11 @@ namespace tetrabot::optimise::pagmo_adapter {
 // How the adapter decides that an algorithm stopped by its own criterion.
 enum class Convergence {
   kNone,            // the algorithm has none (PSO)
-  kNoEvaluations,   // evolve returns before simulating (CMA-ES, xNES: ftol, xtol)
+  kNoEvaluations,   // evolve returns before simulating (CMA-ES: ftol, xtol)
+  kStateUnchanged,  // evolve simulated, then returned without adapting (xNES:
+                    // its ftol and xtol are tested after the samples are
+                    // scored): its state, the random generator aside, is
+                    // byte for byte what it was
   kPopulationFlat,  // DE's rule after each generation: the best and worst
                     // individuals differ by less than xtol (summed over the
                     // genes) or ftol (fitness), as pagmo's de and sade test it
@@ -48,7 +52,7 @@ struct Setup {
   std::function<pagmo::algorithm(unsigned generations)> replayed;
   int population = 0;          // individuals of generation 0
   Convergence convergence = Convergence::kNone;
-  double ftol = 0, xtol = 0;  // for kPopulationFlat
+  double ftol = 0, xtol = 0;  // for kPopulationFlat (ftol also kStateUnchanged)
   // under randomised conditions, score the population again in each
   // generation's conditions before evolve (an algorithm that compares a
   // trial with its parent's stored fitness: DE, SADE)

@@ -57,8 +57,8 @@ void AtLeast(int population, int least, const std::string& source, const char* f
              const char* who) {
   if (population < least) {
     throw InputError(source + ": field '" + field + "': " + std::to_string(population) +
-                     " is out of range, allowed >= " + std::to_string(least) + " (" + who +
-                     " needs " + std::to_string(least) + " individuals)");
+                     " is out of range, allowed 0 (automatic) or >= " + std::to_string(least) +
+                     " (" + who + " needs " + std::to_string(least) + " individuals)");
   }
 }
 
@@ -94,6 +94,12 @@ void ValidateCmaes(const EvolveConfig& c, const std::string& source) {
   AutoOr(c.cmaes.cs, 0, false, 1, source, "cmaes.cs");
   AutoOr(c.cmaes.c1, 0, false, 1, source, "cmaes.c1");
   AutoOr(c.cmaes.cmu, 0, false, 1, source, "cmaes.cmu");
+  if (c.cmaes.c1 != -1 && c.cmaes.cmu != -1 && c.cmaes.c1 + c.cmaes.cmu > 1) {
+    throw InputError(source + ": field 'cmaes.cmu': c1 + cmu = " +
+                     io::Shortest(c.cmaes.c1 + c.cmaes.cmu) +
+                     " is out of range, allowed <= 1 (the old covariance's weight 1 - c1 - cmu "
+                     "must not be negative)");
+  }
   AtLeast(EvolutionStrategyPopulation(c.cmaes.population, c), 5, source, "cmaes.population",
           "pagmo's cmaes");
 }
@@ -142,7 +148,8 @@ std::unique_ptr<Optimiser> MakeXnes(const EvolveConfig& c, const Problem& proble
                              pagmo::xnes(1u, a.eta_mu, a.eta_sigma, a.eta_b, a.sigma0, a.ftol,
                                          a.xtol, true, a.force_bounds, Seed(c))),
                          .population = EvolutionStrategyPopulation(a.population, c),
-                         .convergence = Convergence::kNoEvaluations};
+                         .convergence = Convergence::kStateUnchanged,
+                         .ftol = a.ftol};
   return Make(std::move(s), c, problem);
 }
 
@@ -203,7 +210,7 @@ std::unique_ptr<Optimiser> MakeSade(const EvolveConfig& c, const Problem& proble
 
 constexpr auto kVisitPsoGen = [](auto& v, auto& c) {
   v.Section("pso_gen", "pagmo2's generational particle swarm (evaluated as one batch)");
-  v.Field("pso_gen.population", c.pso_gen.population, Range{2, 1e6}, "1", "particles");
+  v.Field("pso_gen.population", c.pso_gen.population, Range{3, 1e6}, "1", "particles");
   v.Field("pso_gen.omega", c.pso_gen.omega, Range{0, 1}, "1",
           "inertia weight or constriction factor; pagmo: 0.7298");
   v.Field("pso_gen.eta1", c.pso_gen.eta1, Range{0, 4}, "1", "social component; pagmo: 2.05");
@@ -218,11 +225,14 @@ constexpr auto kVisitPsoGen = [](auto& v, auto& c) {
 };
 
 void ValidatePsoGen(const EvolveConfig& c, const std::string& source) {
-  if (c.pso_gen.neighb_param >= c.pso_gen.population) {
+  // lbest's ring has a radius of neighb_param / 2: at least one neighbour a side
+  const int least = c.pso_gen.neighb_type == 2 ? 2 : 1;
+  if (c.pso_gen.neighb_param < least || c.pso_gen.neighb_param >= c.pso_gen.population) {
     throw InputError(source + ": field 'pso_gen.neighb_param': " +
-                     std::to_string(c.pso_gen.neighb_param) + " is out of range, allowed [1, " +
-                     std::to_string(c.pso_gen.population - 1) +
-                     "] (fewer than pso_gen.population)");
+                     std::to_string(c.pso_gen.neighb_param) + " is out of range, allowed [" +
+                     std::to_string(least) + ", " + std::to_string(c.pso_gen.population - 1) +
+                     "] (fewer than pso_gen.population" +
+                     (least == 2 ? "; lbest needs a neighbour each side)" : ")"));
   }
 }
 
@@ -305,7 +315,7 @@ std::unique_ptr<Optimiser> MakeNsga2(const EvolveConfig& c, const Problem& probl
 
 const AlgorithmEntry& Nsga2Entry() {
   static const AlgorithmEntry e{Algorithm::kNsga2, SectionOf<decltype(kVisitNsga2)>(),
-                                ValidateNsga2, MakeNsga2, 4};
+                                ValidateNsga2, MakeNsga2, 5};
   return e;
 }
 

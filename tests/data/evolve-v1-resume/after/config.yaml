@@ -1,6 +1,6 @@
 # Tetrabot evolution config. Every field: value  # unit; meaning.
 format: tetrabot-evolve
-version: 4
+version: 5
 algorithm: hillclimb              # one of ga, hillclimb, cmaes, xnes, de, sade, pso_gen, nsga2; paper II.C: GA, hill climber to compare
 engine: ode                       # one of ode, mujoco, native; physics engine; the paper's is ODE (a run never mixes two)
 sines_per_motor: 1                # 1; paper: n = 2 (2, 4, 8 in the optimiser comparison)
