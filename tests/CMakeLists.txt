@@ -26,6 +26,7 @@ add_executable(tetrabot_tests
   analysis/power_test.cc
   analysis/engines_test.cc
   analysis/gait_test.cc
+  common/statistics_test.cc
   io/svg_test.cc
   io/escape_test.cc
   io/json_test.cc
