@@ -125,6 +125,7 @@ add_library(tetrabot
   src/io/svg.cc
   src/experiment/spec.cc
   src/experiment/run.cc
+  src/experiment/evolutions.cc
   src/experiment/optimisers.cc
   src/experiment/gaits.cc
   src/experiment/surfaces.cc

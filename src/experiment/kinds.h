@@ -5,12 +5,15 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "tetrabot/common/parallel.h"
 #include "tetrabot/control/controller.h"
 #include "tetrabot/experiment/experiment.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/optimise/config.h"
 #include "tetrabot/records/experiments.h"
 #include "tetrabot/sim/engine.h"
 
@@ -52,6 +55,9 @@ struct Context {
   // read and check the settings only, then return (before anything is run or
   // written): every file is checked before the first experiment starts
   bool check_only = false;
+  // the evolution runs' distributed evaluation (ExperimentOptions); null or
+  // empty: none
+  const RunEvaluationFn* run_evaluation = nullptr;
   bool Interrupted() const { return interrupt != nullptr && interrupt->load(); }
 };
 
@@ -67,6 +73,32 @@ ResolvedController ResolveRef(const Context& c, const ControllerRef& ref);
 // The number settings.KEY in [lo, hi] s, as an episode's duration: it must
 // also take 1 to model::kMaxEpisodeSteps steps of the robot's time step.
 double EpisodeDuration(const Context& c, const std::string& key, double lo, double hi);
+
+// ---- evolution runs (the kinds optimisers, optimisers-library, robust)
+
+// One evolution run of an experiment, an ordinary evolve run directory in
+// DIR/runs/ID.
+struct Evolution {
+  std::string id;
+  // its config, asked for when it starts (a hill climber's budget may be the
+  // simulations of the run before it in its chain)
+  std::function<optimise::EvolveConfig()> config;
+};
+std::string RunDir(const Context& c, const std::string& id);
+// Its result.json says it finished.
+bool RunFinished(const Context& c, const std::string& id);
+// Runs every evolution of `chains` that has not finished, from the start or
+// from its checkpoint, each chain's runs in order: `c.threads` chains side by
+// side with one thread each (independent runs scale better than one run's
+// batches; the caller puts the longest first), or, with c.run_evaluation
+// (MPI), one run at a time, its evaluations distributed. Each run's final
+// best and population are verified in `verify` if given. The board shows
+// each run's simulations (or generations) and best, and counts it done. A
+// chain that failed stops the others at their next run, and its error is
+// rethrown; throws Interrupted when interrupted (after the runs in hand).
+void RunEvolutions(Context& c, const model::RobotSpec& robot,
+                   const std::vector<std::vector<Evolution>>& chains,
+                   std::optional<sim::EngineKind> verify);
 
 // Each kind's run: the kind's part of result.json (empty with check_only).
 records::OptimisersResult RunOptimisers(Context& c);

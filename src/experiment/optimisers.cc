@@ -4,8 +4,6 @@
 // its first local maximum.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <sstream>
 
 #include "kinds.h"
@@ -17,8 +15,6 @@
 #include "tetrabot/records/run.h"
 
 namespace tetrabot::experiment {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -70,21 +66,13 @@ records::OptimisersResult RunOptimisers(Context& c) {
     units.push_back(hc);
   }
   const model::RobotSpec robot = model::ResolveRobotSpec(e.robot);
-  fs::create_directories(c.dir + "/runs");
   c.board.Begin(e.name, static_cast<int>(units.size()));
 
-  auto run_dir = [&](const Unit& u) { return c.dir + "/runs/" + u.id; };
-  auto finished = [&](const Unit& u) {
-    const std::string p = run_dir(u) + "/result.json";
-    if (!fs::exists(p)) return false;
-    return records::ReadRunResult(p).finished;
-  };
+  auto run_dir = [&](const Unit& u) { return RunDir(c, u.id); };
   auto result_of = [&](const Unit& u) {
     return records::ReadRunResult(run_dir(u) + "/result.json");
   };
-
-  auto run_unit = [&](const Unit& u) {
-    if (finished(u)) return;
+  auto config_of = [&](const Unit& u) {
     optimise::EvolveConfig config = base;
     config.algorithm = u.algorithm;
     config.sines_per_motor = u.sines;
@@ -94,57 +82,20 @@ records::OptimisersResult RunOptimisers(Context& c) {
       config.stop.eval_budget = static_cast<long>(result_of(units[u.pair]).counts.simulations);
       config.hillclimb.at_local_maximum = optimise::AtLocalMaximum::kContinue;
     }
-    optimise::RunOptions o;
-    o.threads = 1;
-    o.interrupt = c.interrupt;
-    o.write_interval_s = 10;
-    o.verify_engine = c.verify_engine;
-    const long budget = config.stop.eval_budget;
-    const int cap = config.stop.max_generations;
-    o.progress = [&c, &u, budget, cap](const optimise::Progress& p) {
-      char buf[160];
-      if (budget > 0) {
-        std::snprintf(buf, sizeof buf, "%lld/%ld sims, best %.1f cm",
-                      static_cast<long long>(p.counts.simulations), budget, p.summary.best * 100);
-      } else {
-        std::snprintf(buf, sizeof buf, "gen %d/%d, best %.1f cm", p.generation, cap,
-                      p.summary.best * 100);
-      }
-      c.board.Set(u.id, buf);
-    };
-    const std::string dir = run_dir(u);
-    if (fs::exists(dir + "/checkpoint.json")) {
-      optimise::ResumeRun(dir, {}, o);
-    } else {
-      fs::remove_all(dir);  // a start killed before its first checkpoint
-      optimise::StartRun(robot, config, dir, o);
-    }
+    return config;
   };
 
-  // ---- schedule: each GA run and then its hill climber, one chain per task,
-  // `threads` chains at a time with one thread each (independent runs scale
-  // better than one run's batches), the longest first
-  for (const Unit& u : units) {
-    if (finished(u)) c.board.Done("(finished earlier)");
-  }
-  // a chain that failed stops the others at their next unit (ParallelFor
-  // itself only stops handing out chains)
-  std::atomic<bool> failed{false};
-  ParallelFor(gas, c.threads, [&](int i) {
+  // ---- schedule: each GA run and then its hill climber, one chain each,
+  // the longest first
+  std::vector<std::vector<Evolution>> chains;
+  for (int i = 0; i < gas; ++i) {
+    std::vector<Evolution> chain;
     for (const Unit* u : {&units[i], &units[gas + i]}) {
-      if (c.Interrupted() || failed.load()) return;
-      if (finished(*u)) continue;
-      try {
-        run_unit(*u);
-      } catch (...) {
-        failed.store(true);
-        throw;
-      }
-      if (!finished(*u)) return;  // interrupted
-      c.board.Done(u->id);
+      chain.push_back({u->id, [&config_of, u] { return config_of(*u); }});
     }
-  });
-  if (!std::all_of(units.begin(), units.end(), finished)) throw Interrupted{};
+    chains.push_back(std::move(chain));
+  }
+  RunEvolutions(c, robot, chains, c.verify_engine);
 
   // ---- results, from the run directories alone
   records::OptimisersResult out;

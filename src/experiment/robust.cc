@@ -6,8 +6,6 @@
 // and their distance in every engine.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 
 #include "kinds.h"
 #include "tetrabot/control/controller_io.h"
@@ -19,8 +17,6 @@
 #include "tetrabot/robust/robustness.h"
 
 namespace tetrabot::experiment {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -86,51 +82,20 @@ records::RobustResult RunRobust(Context& c) {
     units.push_back({"robust-s" + std::to_string(s), true, s});
     units.push_back({"nominal-s" + std::to_string(s), false, s});
   }
-  fs::create_directories(c.dir + "/runs");
   c.board.Begin(e.name, static_cast<int>(units.size()) + 1);
-  auto run_dir = [&](const Unit& u) { return c.dir + "/runs/" + u.id; };
-  auto finished = [&](const Unit& u) {
-    const std::string p = run_dir(u) + "/result.json";
-    return fs::exists(p) && records::ReadRunResult(p).finished;
-  };
-  for (const Unit& u : units) {
-    if (finished(u)) c.board.Done("(finished earlier)");
-  }
+  auto run_dir = [&](const Unit& u) { return RunDir(c, u.id); };
   // independent runs, one thread each, `threads` at a time (the robust ones,
   // the longest, first)
-  std::atomic<bool> failed{false};
-  ParallelFor(static_cast<int>(units.size()), c.threads, [&](int i) {
-    const Unit& u = units[static_cast<size_t>(i)];
-    if (c.Interrupted() || failed.load() || finished(u)) return;
-    optimise::EvolveConfig config = base;
-    config.seed = u.seed;
-    if (u.robust) config.conditions = conditions;
-    optimise::RunOptions o;
-    o.threads = 1;
-    o.interrupt = c.interrupt;
-    o.write_interval_s = 10;
-    const long budget = config.stop.eval_budget;
-    o.progress = [&c, &u, budget](const optimise::Progress& p) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%lld/%ld sims, best %.1f cm",
-                    static_cast<long long>(p.counts.simulations), budget, p.summary.best * 100);
-      c.board.Set(u.id, buf);
-    };
-    const std::string dir = run_dir(u);
-    try {
-      if (fs::exists(dir + "/checkpoint.json")) {
-        optimise::ResumeRun(dir, {}, o);
-      } else {
-        fs::remove_all(dir);  // a start killed before its first checkpoint
-        optimise::StartRun(robot, config, dir, o);
-      }
-    } catch (...) {
-      failed.store(true);
-      throw;
-    }
-    if (finished(u)) c.board.Done(u.id);
-  });
-  if (!std::all_of(units.begin(), units.end(), finished)) throw Interrupted{};
+  std::vector<std::vector<Evolution>> chains;
+  for (const Unit& u : units) {
+    chains.push_back({{u.id, [&base, &conditions, &u] {
+                         optimise::EvolveConfig config = base;
+                         config.seed = u.seed;
+                         if (u.robust) config.conditions = conditions;
+                         return config;
+                       }}});
+  }
+  RunEvolutions(c, robot, chains, std::nullopt);
 
   // ---- every best on the same held-out set (deterministic: from the run
   // directories alone, whatever the threads)

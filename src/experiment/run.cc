@@ -386,6 +386,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
               model::Compile(model::ResolveRobotSpec(e.robot), e.robot)};
     c.engine = options.engine;
     c.verify_engine = options.verify_engine;
+    c.run_evaluation = &options.run_evaluation;
     records::ExperimentResult res;
     try {
       RunKind(c, res);

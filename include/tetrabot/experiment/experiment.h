@@ -42,6 +42,7 @@
 #include <atomic>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -53,6 +54,11 @@
 #include "tetrabot/common/names.h"
 #include "tetrabot/robust/conditions.h"
 #include "tetrabot/sim/engine.h"
+
+namespace tetrabot::optimise {
+class Evaluator;
+struct RunOptions;
+}  // namespace tetrabot::optimise
 
 namespace tetrabot::experiment {
 
@@ -139,6 +145,12 @@ struct ExperimentProgress {
 // once); it must not throw.
 using ExperimentProgressFn = std::function<void(const ExperimentProgress&)>;
 
+// Distributed evaluation of one evolution run (`tetrabot experiment --mpi`):
+// it sets the run's RunOptions::evaluator and on_start, and what it returns
+// keeps that evaluator until the run ends.
+using RunEvaluationFn =
+    std::function<std::shared_ptr<optimise::Evaluator>(optimise::RunOptions&)>;
+
 struct ExperimentOptions {
   std::string scale = "quick";
   sim::EngineKind engine = sim::EngineKind::kOde;  // of every episode; a resume must give the same
@@ -152,6 +164,11 @@ struct ExperimentOptions {
   ExperimentProgressFn progress;  // none: no progress reported
   std::string command;            // the command line, for provenance
   const std::atomic<bool>* interrupt = nullptr;
+  // the evolution runs of the kinds that evolve (optimisers,
+  // optimisers-library, robust) evaluated by what this sets up for each
+  // (MPI), one run at a time; none: `threads` runs side by side, one thread
+  // each. The results are the same bytes either way.
+  RunEvaluationFn run_evaluation;
 };
 
 struct ExperimentsResult {
