@@ -127,6 +127,7 @@ add_library(tetrabot
   src/experiment/run.cc
   src/experiment/evolutions.cc
   src/experiment/optimisers.cc
+  src/experiment/optimisers_library.cc
   src/experiment/gaits.cc
   src/experiment/surfaces.cc
   src/experiment/robot.cc

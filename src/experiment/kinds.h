@@ -14,6 +14,8 @@
 #include "tetrabot/experiment/experiment.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/optimise/config.h"
+#include "tetrabot/optimise/run.h"
+#include "tetrabot/records/run.h"
 #include "tetrabot/records/experiments.h"
 #include "tetrabot/sim/engine.h"
 
@@ -100,6 +102,36 @@ void RunEvolutions(Context& c, const model::RobotSpec& robot,
                    const std::vector<std::vector<Evolution>>& chains,
                    std::optional<sim::EngineKind> verify);
 
+// The fields an evolution run's record (records::OptimiserRun, LibraryRun)
+// takes from its run directory: which run, its result.json's counts and
+// best, its best.json and its history's best against simulations where it
+// changes (and the last point).
+template <class Run>
+void FillRunRecord(Run& run, const std::string& id, optimise::Algorithm algorithm, int sines,
+                   long long seed, const records::RunResultRecord& r,
+                   const std::vector<optimise::HistoryCsvRow>& h) {
+  run.id = id;
+  run.algorithm = algorithm;
+  run.sines = sines;
+  run.seed = seed;
+  run.reason = r.reason;
+  run.generations = r.generations;
+  run.evaluations = r.counts.evaluations;
+  run.simulations = r.counts.simulations;
+  run.unhealthy = r.counts.unhealthy;
+  run.best_cm = r.best_fitness_cm;
+  run.best = "runs/" + id + "/best.json";
+  run.verify = r.verify;
+  double last = -1e300;
+  for (size_t i = 0; i < h.size(); ++i) {
+    if (h[i].best_cm != last || i + 1 == h.size()) {
+      run.curve.simulations.push_back(h[i].counts.simulations);
+      run.curve.best_cm.push_back(h[i].best_cm);
+      last = h[i].best_cm;
+    }
+  }
+}
+
 // Each kind's run: the kind's part of result.json (empty with check_only).
 records::OptimisersResult RunOptimisers(Context& c);
 records::BestGaitResult RunBestGait(Context& c);
@@ -108,5 +140,6 @@ records::SurfacesResult RunSurfaces(Context& c);
 records::RobotResult RunRobot(Context& c);
 records::EnginesResult RunEngines(Context& c);
 records::RobustResult RunRobust(Context& c);
+records::OptimisersLibraryResult RunOptimisersLibrary(Context& c);
 
 }  // namespace tetrabot::experiment

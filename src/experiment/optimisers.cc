@@ -104,20 +104,9 @@ records::OptimisersResult RunOptimisers(Context& c) {
     const std::vector<optimise::HistoryCsvRow> h =
         optimise::ReadHistoryCsv(run_dir(u) + "/history.csv");
     records::OptimiserRun run;
-    run.id = u.id;
-    run.algorithm = u.algorithm;
-    run.sines = u.sines;
-    run.seed = u.seed;
-    run.reason = r.reason;
-    run.generations = r.generations;
-    run.evaluations = r.counts.evaluations;
-    run.simulations = r.counts.simulations;
-    run.unhealthy = r.counts.unhealthy;
-    run.best_cm = r.best_fitness_cm;
+    FillRunRecord(run, u.id, u.algorithm, u.sines, u.seed, r, h);
     run.final_mean_cm = h.back().mean_cm;
     run.final_converged = h.back().converged;  // none for pagmo's algorithms
-    run.best = "runs/" + u.id + "/best.json";
-    run.verify = r.verify;
     if (u.pair >= 0) {
       run.budget = result_of(units[u.pair]).counts.simulations;
       run.final_mean_cm = run.best_cm;  // a climber's population is its one chromosome
@@ -134,15 +123,6 @@ records::OptimisersResult RunOptimisers(Context& c) {
           run.first_local_maximum = records::LocalMaximum{p.generation, p.counts.simulations, best};
           break;
         }
-      }
-    }
-    // best against simulations, only where it changes (and the last point)
-    double last = -1e300;
-    for (size_t i = 0; i < h.size(); ++i) {
-      if (h[i].best_cm != last || i + 1 == h.size()) {
-        run.curve.simulations.push_back(h[i].counts.simulations);
-        run.curve.best_cm.push_back(h[i].best_cm);
-        last = h[i].best_cm;
       }
     }
     out.runs.push_back(run);

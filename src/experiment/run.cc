@@ -185,6 +185,10 @@ void CloseSession(const fs::path& file, records::Timing& t, double wall_s, const
   WriteTiming(file, t);
 }
 
+// The kinds whose evolution runs --verify-engine verifies (robust measures
+// its bests on the held-out set, in every engine, instead).
+bool VerifiesRuns(Kind k) { return k == Kind::kOptimisers || k == Kind::kOptimisersLibrary; }
+
 // Runs the experiment's kind into the kind's part of `r`.
 void RunKind(Context& c, records::ExperimentResult& r) {
   switch (c.experiment.kind) {
@@ -208,6 +212,9 @@ void RunKind(Context& c, records::ExperimentResult& r) {
       return;
     case Kind::kRobust:
       r.robust = RunRobust(c);
+      return;
+    case Kind::kOptimisersLibrary:
+      r.optimisers_library = RunOptimisersLibrary(c);
       return;
   }
 }
@@ -306,7 +313,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
         }
         // its runs verified in one engine only: those finished earlier are not
         // verified again
-        if (e.kind == Kind::kOptimisers && prov.verify_engine != options.verify_engine) {
+        if (VerifiesRuns(e.kind) && prov.verify_engine != options.verify_engine) {
           const auto name = [](const std::optional<sim::EngineKind>& v) {
             return v ? std::string(sim::ToString(*v)) : std::string("none");
           };
@@ -354,7 +361,7 @@ ExperimentsResult RunExperiments(const std::vector<std::string>& files, const st
           .source_commit = SourceCommit(),
           .started_utc = UtcNow(),
           .engine = options.engine,
-          .verify_engine = e.kind == Kind::kOptimisers ? options.verify_engine : std::nullopt,
+          .verify_engine = VerifiesRuns(e.kind) ? options.verify_engine : std::nullopt,
           .resumed = {},
           .notes = {}};
       io::WriteFileAtomically((dir / "provenance.json").string(), records::ToJson(prov));

@@ -86,6 +86,22 @@ ControllerRef ReadController(const YAML::Node& n, const std::string& file, const
 Value ReadValue(const YAML::Node& n, const std::string& file, const std::string& key) {
   Value v;
   v.key_path = key;
+  // a key named `algorithms` holds names (optimisers), checked by the kind
+  if (key.ends_with(".algorithms")) {
+    auto name = [&](const YAML::Node& x, const std::string& k) {
+      if (!x.IsScalar()) throw InputError(Where(file, x) + ": " + k + ": expected a name");
+      v.names.push_back(x.Scalar());
+      v.name_wheres.push_back(Where(file, x) + ": " + k);
+    };
+    if (n.IsSequence()) {
+      v.is_list = true;
+      if (n.size() == 0) throw InputError(Where(file, n) + ": " + key + ": an empty list");
+      for (size_t i = 0; i < n.size(); ++i) name(n[i], key + "[" + std::to_string(i) + "]");
+    } else {
+      name(n, key);
+    }
+    return v;
+  }
   const bool controllers = key.find("controller") != std::string::npos;
   if (controllers) {
     if (n.IsSequence()) {
@@ -324,6 +340,21 @@ std::vector<int> Experiment::Integers(const std::string& key, int lo, int hi) co
   for (double x : Numbers(key, lo, hi)) {
     if (x != std::floor(x)) throw InputError(file + ": " + v.key_path + ": expected integers");
     out.push_back(static_cast<int>(x));
+  }
+  return out;
+}
+
+std::vector<optimise::Algorithm> Experiment::Algorithms(const std::string& key) const {
+  const Value& v = Get(*this, key);
+  if (v.names.empty()) throw InputError(file + ": " + v.key_path + ": expected algorithm names");
+  std::vector<optimise::Algorithm> out;
+  for (size_t i = 0; i < v.names.size(); ++i) {
+    const optimise::Algorithm a = optimise::ParseAlgorithm(v.names[i], v.name_wheres[i]);
+    if (std::find(out.begin(), out.end(), a) != out.end()) {
+      throw InputError(v.name_wheres[i] + ": '" + v.names[i] +
+                       "' is given twice, allowed each algorithm once");
+    }
+    out.push_back(a);
   }
   return out;
 }

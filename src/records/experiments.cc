@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/records/episode.h"
@@ -110,10 +111,11 @@ const Table<BestCurve>& CurveFields() {
   return t;
 }
 
-const Table<OptimiserRun>& RunFields() {
-  using R = OptimiserRun;
-  const auto climber = [](const R& r) { return r.algorithm == optimise::Algorithm::kHillClimb; };
-  static const Table<R> t{
+// The fields an evolution run's record (OptimiserRun, LibraryRun) begins
+// with: which run, why it stopped, its counts and its best.
+template <class R>
+Table<R> RunHeadFields() {
+  return {
       Member("id", "", "run directory under runs/", &R::id),
       io::NamedMember<R>("algorithm", "the evolve config's algorithm", &R::algorithm,
                          optimise::kAlgorithmNames, "not an algorithm"),
@@ -126,28 +128,53 @@ const Table<OptimiserRun>& RunFields() {
       Member("simulations", "1", "episodes simulated", &R::simulations),
       Member("unhealthy", "1", "unhealthy episodes", &R::unhealthy),
       Member("best_cm", "cm", "best fitness", &R::best_cm),
-      Member("final_mean_cm", "cm", "mean fitness of the final population", &R::final_mean_cm),
-      OptionalMember("final_converged", "1",
-                     "share of genes converged at the end (none for pagmo's algorithms)",
-                     &R::final_converged),
-      Member("best", "", "its best.json, relative to the experiment directory", &R::best),
-      Optional(Custom<R>(
-                   "budget", "1", "simulations given (those of its GA run)",
-                   [](const R& r) { return Json(r.budget.value()); },
-                   [](R& r, const Json& j, const Where& w) {
-                     r.budget = io::detail::FromJsonValue<long long>(j, w);
-                   }),
-               climber),
-      Optional(
-          io::NestedOrNull<R, LocalMaximum>("first_local_maximum", "null: none within the budget",
-                                            &R::first_local_maximum, LocalMaximumFields),
-          climber),
+  };
+}
+
+// ... and ends with: its best against simulations and its verification.
+template <class R>
+Table<R> RunTailFields() {
+  return {
       Nested<R, BestCurve>("curve", "best fitness against simulations", &R::curve, CurveFields),
       Optional(io::NestedOrNull<R, optimise::Verification>(
                    "verify", "its best and final population in the verify engine", &R::verify,
                    VerificationFields),
                [](const R& r) { return r.verify.has_value(); }),
   };
+}
+
+template <class R>
+Table<R> Joined(std::initializer_list<Table<R>> parts) {
+  Table<R> out;
+  for (const Table<R>& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+const Table<OptimiserRun>& RunFields() {
+  using R = OptimiserRun;
+  const auto climber = [](const R& r) { return r.algorithm == optimise::Algorithm::kHillClimb; };
+  static const Table<R> t = Joined<R>({
+      RunHeadFields<R>(),
+      {
+          Member("final_mean_cm", "cm", "mean fitness of the final population", &R::final_mean_cm),
+          OptionalMember("final_converged", "1",
+                         "share of genes converged at the end (none for pagmo's algorithms)",
+                         &R::final_converged),
+          Member("best", "", "its best.json, relative to the experiment directory", &R::best),
+          Optional(Custom<R>(
+                       "budget", "1", "simulations given (those of its GA run)",
+                       [](const R& r) { return Json(r.budget.value()); },
+                       [](R& r, const Json& j, const Where& w) {
+                         r.budget = io::detail::FromJsonValue<long long>(j, w);
+                       }),
+                   climber),
+          Optional(io::NestedOrNull<R, LocalMaximum>("first_local_maximum",
+                                                     "null: none within the budget",
+                                                     &R::first_local_maximum, LocalMaximumFields),
+                   climber),
+      },
+      RunTailFields<R>(),
+  });
   return t;
 }
 
@@ -725,6 +752,116 @@ const Table<RobustResult>& RobustFields() {
   return t;
 }
 
+// ---------------------------------------------------------------- optimisers-library
+
+namespace {
+
+inline constexpr NameTable<bool, 2> kPValueMethods{{"normal", "exact"}};
+
+const Table<LibrarySettings>& LibrarySettingsFields() {
+  using R = LibrarySettings;
+  static const Table<R> t{
+      Custom<R>(
+          "algorithms", "", "the optimisers compared (the GA among them)",
+          [](const R& r) {
+            Json a = Json::array();
+            for (const optimise::Algorithm x : r.algorithms) a.push_back(optimise::ToString(x));
+            return a;
+          },
+          [](R& r, const Json& j, const Where& w) {
+            r.algorithms.clear();
+            for (const std::string& name : io::detail::FromJsonValue<std::vector<std::string>>(j, w)) {
+              const auto a = optimise::kAlgorithmNames.Parse(name);
+              if (!a) w.Fail("'" + name + "' is not an algorithm, allowed " +
+                             optimise::kAlgorithmNames.List());
+              r.algorithms.push_back(*a);
+            }
+          },
+          false),
+      io::AtLeastOne(Member("sines", "1", "sines per motor of the runs", &R::sines)),
+      Member("seeds", "1", "seeds of the runs (each algorithm and sines)", &R::seeds),
+      io::AtLeastOne(Member("budget", "1", "simulations per run, every algorithm's", &R::budget)),
+      Member("duration_s", "s", "episode length", &R::duration_s),
+      io::AtLeastOne(Member("ga_population", "1", "GA population", &R::ga_population)),
+      io::AtLeastOne(Member("ga_survivors", "1", "GA survivors", &R::ga_survivors)),
+      Member("cache", "1", "fitness cache entries of every run", &R::cache),
+  };
+  return t;
+}
+
+const Table<LibraryRun>& LibraryRunFields() {
+  using R = LibraryRun;
+  static const Table<R> t = Joined<R>({
+      RunHeadFields<R>(),
+      {
+          Member("budget_simulations", "1",
+                 "simulations at its last generation within the budget (its first if none is)",
+                 &R::budget_simulations),
+          Member("budget_best_cm", "cm", "best fitness there: what the comparison uses",
+                 &R::budget_best_cm),
+          Member("best", "", "its best.json, relative to the experiment directory", &R::best),
+      },
+      RunTailFields<R>(),
+  });
+  return t;
+}
+
+const Table<UTest>& UTestFields() {
+  using R = UTest;
+  static const Table<R> t{
+      Member("u", "1", "U of the algorithm: seed pairs it wins, ties one half", &R::u),
+      Member("p", "1", "two-sided p-value", &R::p),
+      io::NamedMember<R>("method", "of the p-value: exact or normal (approximation)", &R::exact,
+                         kPValueMethods),
+      Member("rank_biserial", "1", "2 U / (n n_GA) - 1: > 0 when the algorithm does better",
+             &R::rank_biserial),
+  };
+  return t;
+}
+
+const Table<LibraryAlgorithm>& LibraryAlgorithmFields() {
+  using R = LibraryAlgorithm;
+  static const Table<R> t{
+      io::NamedMember<R>("algorithm", "the optimiser", &R::algorithm, optimise::kAlgorithmNames,
+                         "not an algorithm"),
+      Nested<R, Stats>("budget_best_cm", "cm, best at the budget", &R::budget_best_cm,
+                       StatsFields),
+      Nested<R, Stats>("simulations", "1, simulations used", &R::simulations, StatsFields),
+      Optional(io::NestedOrNull<R, UTest>("against_ga",
+                                          "Mann-Whitney U test of its bests against the GA's",
+                                          &R::against_ga, UTestFields),
+               [](const R& r) { return r.algorithm != optimise::Algorithm::kGa; }),
+      Nested<R, BestCurve>("mean_curve", "mean best over the seeds against simulations",
+                           &R::mean_curve, CurveFields),
+  };
+  return t;
+}
+
+const Table<LibrarySines>& LibrarySinesFields() {
+  using R = LibrarySines;
+  static const Table<R> t{
+      io::AtLeastOne(Member("sines", "1", "sines per motor", &R::sines)),
+      List<R, LibraryAlgorithm>("algorithms", "each algorithm, in the settings' order",
+                                &R::algorithms, LibraryAlgorithmFields),
+      io::NamedMember<R>("best", "the highest mean best at the budget", &R::best,
+                         optimise::kAlgorithmNames, "not an algorithm"),
+  };
+  return t;
+}
+
+}  // namespace
+
+const Table<OptimisersLibraryResult>& OptimisersLibraryFields() {
+  using R = OptimisersLibraryResult;
+  static const Table<R> t{
+      Nested<R, LibrarySettings>("settings", "the runs' settings", &R::settings,
+                                 LibrarySettingsFields),
+      List<R, LibraryRun>("runs", "every run", &R::runs, LibraryRunFields),
+      List<R, LibrarySines>("summary", "per number of sines", &R::summary, LibrarySinesFields),
+  };
+  return t;
+}
+
 // ---------------------------------------------------------------- the file
 
 namespace {
@@ -762,6 +899,7 @@ std::string ToJson(const ExperimentResult& r) {
   Append(j, r.robot_result, RobotFields());
   Append(j, r.engines, EnginesFields());
   Append(j, r.robust, RobustFields());
+  Append(j, r.optimisers_library, OptimisersLibraryFields());
   return j.dump(2) + "\n";
 }
 
@@ -793,6 +931,10 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
     case experiment::Kind::kRobust:
       r.robust = io::ReadFields<RobustResult>(j, RobustFields(), w);
       break;
+    case experiment::Kind::kOptimisersLibrary:
+      r.optimisers_library =
+          io::ReadFields<OptimisersLibraryResult>(j, OptimisersLibraryFields(), w);
+      break;
     case experiment::Kind::kEngines: {
       r.engines = io::ReadFields<EnginesResult>(j, EnginesFields(), w);
       // every gait has one episode per engine, and each agreement names one
@@ -823,6 +965,9 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
     case experiment::Kind::kSurfaces: io::AddNames(known, SurfacesFields()); break;
     case experiment::Kind::kRobot: io::AddNames(known, RobotFields()); break;
     case experiment::Kind::kRobust: io::AddNames(known, RobustFields()); break;
+    case experiment::Kind::kOptimisersLibrary:
+      io::AddNames(known, OptimisersLibraryFields());
+      break;
     case experiment::Kind::kEngines: io::AddNames(known, EnginesFields()); break;
   }
   io::RefuseUnknownKeys(j, known, w);

@@ -337,6 +337,50 @@ std::vector<Claim> Claims(const Results& results) {
                          : "not met (mean over the seeds < 90 %)";
     out.push_back(c);
   }
+  // not the paper's either: the library's optimisers at equal simulations
+  // (issue 16), a row per number of sines where that experiment ran; the
+  // paper's GA-against-hill-climber rows stay as they are
+  if (const records::OptimisersLibraryResult* lib =
+          Find(results, &ExperimentResult::optimisers_library)) {
+    const std::string scale = ScaleOf(results, experiment::Kind::kOptimisersLibrary);
+    const std::string note = scale == "paper" ? "" : " (scale " + scale + ", not the paper's)";
+    using optimise::Algorithm;
+    for (const records::LibrarySines& x : lib->summary) {
+      const records::LibraryAlgorithm *best = nullptr, *ga = nullptr, *cmaes = nullptr;
+      for (const records::LibraryAlgorithm& a : x.algorithms) {
+        if (a.algorithm == x.best) best = &a;
+        if (a.algorithm == Algorithm::kGa) ga = &a;
+        if (a.algorithm == Algorithm::kCmaes) cmaes = &a;
+      }
+      Claim c{"The best optimiser at equal simulations, " + std::to_string(x.sines) +
+                  " sines (issue 16, not the paper)",
+              "the paper's GA; expected: CMA-ES beats it", "", ""};
+      c.ours = std::string(optimise::ToString(x.best)) + " " + Fmt(best->budget_best_cm.mean, 1) +
+               " cm" +
+               (best == ga ? " (the GA itself)"
+                           : ", the GA " + Fmt(ga->budget_best_cm.mean, 1) + " cm") +
+               " (means over " + std::to_string(ga->budget_best_cm.n) + " seeds at " +
+               std::to_string(lib->settings.budget) + " simulations)";
+      if (!cmaes) {
+        c.verdict = "not run (cmaes is not among the algorithms)";
+      } else {
+        const records::UTest& t = *cmaes->against_ga;
+        const std::string test =
+            "p = " + PValue(t.p) + ", r = " + Signed(t.rank_biserial, 2);
+        if (cmaes != best) {
+          c.ours += "; cmaes " + Fmt(cmaes->budget_best_cm.mean, 1) + " cm (" + test + ")";
+        } else {
+          c.ours += " (" + test + ")";
+        }
+        const bool ahead = cmaes->budget_best_cm.mean > ga->budget_best_cm.mean;
+        c.verdict = ahead && t.p < 0.05 ? "met: CMA-ES beats the GA (" + test + " < 0.05)"
+                    : ahead ? "not met: CMA-ES ahead of the GA, not significantly (" + test + ")"
+                            : "not met: CMA-ES does not beat the GA (" + test + ")";
+        c.verdict += note;
+      }
+      out.push_back(c);
+    }
+  }
   return out;
 }
 

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <filesystem>
 #include <map>
 
 #include "document.h"
 #include "report_parts.h"
+#include "tetrabot/common/statistics.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/svg.h"
@@ -35,11 +37,52 @@ std::string Range(const records::Stats& s, int decimals) {
   return Fmt(s.min, decimals) + "–" + Fmt(s.max, decimals);
 }
 
+std::string PValue(double p) { return p < 0.001 ? "< 0.001" : Fmt(p, 3); }
+
 namespace {
 
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
 
 // ---------------------------------------------------------------- sections
+
+// with --verify-engine: each run's best and final population in both
+// engines (the runs of an optimisers or optimisers-library experiment)
+template <class Run>
+void VerifiedRuns(Document& d, const std::vector<Run>& runs) {
+  std::vector<std::vector<std::string>> verified;
+  std::string verify_engine, run_engine;
+  for (const Run& r : runs) {
+    if (!r.verify) continue;
+    const optimise::Verification& v = *r.verify;
+    const optimise::VerifiedPopulation& p = v.population;
+    const auto cm = [](const optimise::Evaluation& e) {
+      return e.healthy ? Fmt(e.fitness * 100, 2) : std::string("unhealthy");
+    };
+    verify_engine = sim::ToString(v.engine);
+    run_engine = sim::ToString(v.run_engine);
+    verified.push_back({r.id, cm(v.best.run), cm(v.best.verify),
+                        std::to_string(p.healthy) + " of " + std::to_string(p.count),
+                        Fmt(p.run_mean * 100, 2), Fmt(p.mean * 100, 2),
+                        p.median_ratio ? Fmt(*p.median_ratio, 3) : "",
+                        p.spearman ? Fmt(*p.spearman, 3) : "",
+                        v.fittest.ratio ? Fmt(*v.fittest.ratio, 3) : ""});
+  }
+  if (!verified.empty()) {
+    d.Heading(3, "Verified in " + verify_engine);
+    d.Table({"run", "best in " + run_engine + " (cm)", "best in " + verify_engine + " (cm)",
+             "healthy in " + verify_engine, "population mean in " + run_engine + " (cm)",
+             "population mean in " + verify_engine + " (cm)",
+             "median ratio " + verify_engine + "/" + run_engine, "Spearman",
+             "fittest 10: mean ratio"},
+            verified);
+    d.Paragraph("Each run's final best and final population re-evaluated in " + verify_engine +
+                " (experiment --verify-engine); means over the healthy members, the median "
+                "ratio and the rank correlation over those healthy in both engines, and the "
+                "ratio of the mean distances of the ten fittest distinct genomes (empty: "
+                "undefined). The runs' own fitness is " +
+                run_engine + "'s.");
+  }
+}
 
 void Optimisers(Document& d, const records::OptimisersResult& j) {
   const records::OptimisersSettings& s = j.settings;
@@ -84,40 +127,7 @@ void Optimisers(Document& d, const records::OptimisersResult& j) {
   d.Table({"run", "algorithm", "sines", "seed", "stopped", "generations / steps", "simulations",
            "best (cm)", "first local maximum"},
           runs);
-  // with --verify-engine: each run's best and final population in both engines
-  std::vector<std::vector<std::string>> verified;
-  std::string verify_engine, run_engine;
-  for (const records::OptimiserRun& r : j.runs) {
-    if (!r.verify) continue;
-    const optimise::Verification& v = *r.verify;
-    const optimise::VerifiedPopulation& p = v.population;
-    const auto cm = [](const optimise::Evaluation& e) {
-      return e.healthy ? Fmt(e.fitness * 100, 2) : std::string("unhealthy");
-    };
-    verify_engine = sim::ToString(v.engine);
-    run_engine = sim::ToString(v.run_engine);
-    verified.push_back({r.id, cm(v.best.run), cm(v.best.verify),
-                        std::to_string(p.healthy) + " of " + std::to_string(p.count),
-                        Fmt(p.run_mean * 100, 2), Fmt(p.mean * 100, 2),
-                        p.median_ratio ? Fmt(*p.median_ratio, 3) : "",
-                        p.spearman ? Fmt(*p.spearman, 3) : "",
-                        v.fittest.ratio ? Fmt(*v.fittest.ratio, 3) : ""});
-  }
-  if (!verified.empty()) {
-    d.Heading(3, "Verified in " + verify_engine);
-    d.Table({"run", "best in " + run_engine + " (cm)", "best in " + verify_engine + " (cm)",
-             "healthy in " + verify_engine, "population mean in " + run_engine + " (cm)",
-             "population mean in " + verify_engine + " (cm)",
-             "median ratio " + verify_engine + "/" + run_engine, "Spearman",
-             "fittest 10: mean ratio"},
-            verified);
-    d.Paragraph("Each run's final best and final population re-evaluated in " + verify_engine +
-                " (experiment --verify-engine); means over the healthy members, the median "
-                "ratio and the rank correlation over those healthy in both engines, and the "
-                "ratio of the mean distances of the ten fittest distinct genomes (empty: "
-                "undefined). The runs' own fitness is " +
-                run_engine + "'s.");
-  }
+  VerifiedRuns(d, j.runs);
   for (const records::SinesSummary& x : j.summary) {
     const int n = x.sines;
     io::Plot p;
@@ -471,6 +481,108 @@ void Robust(Document& d, const records::RobustResult& j) {
            "at or below a distance ratio; a robust gait's curve stays right of the half line.");
 }
 
+// each algorithm's colour, the same in every figure (by the enum's order)
+const char* kAlgorithmColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                  "#ff7f0e", "#8c564b", "#e377c2"};
+static_assert(std::size(kAlgorithmColors) == optimise::kAlgorithmNames.size());
+
+void OptimisersLibrary(Document& d, const records::OptimisersLibraryResult& j) {
+  const records::LibrarySettings& s = j.settings;
+  std::string names;
+  for (const optimise::Algorithm a : s.algorithms) {
+    names += (names.empty() ? "" : ", ") + std::string(optimise::ToString(a));
+  }
+  d.Paragraph("Every run of " + names + " is given " + std::to_string(s.budget) +
+              " simulations (episodes simulated; cache hits are free) at " +
+              std::to_string(s.seeds.size()) + " seeds; fitness = distance in " +
+              Fmt(s.duration_s, 1) + " s. The GA is the paper's (population " +
+              std::to_string(s.ga_population) + ", survivors " + std::to_string(s.ga_survivors) +
+              "), the hill climber climbs past local maxima to the budget, pagmo2's algorithms "
+              "run at their defaults. A generation-based run's last generation may pass the "
+              "budget: each run is read at its last generation within it (\"best at the "
+              "budget\"). The algorithms keep their own stopping criteria (the GA's "
+              "convergence, CMA-ES's and xNES's tolerances); a run that stops sooner keeps its "
+              "best to the budget.");
+  std::vector<std::vector<std::string>> rows;
+  for (const records::LibrarySines& x : j.summary) {
+    for (const records::LibraryAlgorithm& a : x.algorithms) {
+      std::string u, p, r;
+      if (a.against_ga) {
+        u = Fmt(a.against_ga->u, 1);
+        p = PValue(a.against_ga->p) + (a.against_ga->exact ? " (exact)" : " (normal)");
+        r = Signed(a.against_ga->rank_biserial, 2);
+      }
+      rows.push_back({std::to_string(x.sines),
+                      std::string(optimise::ToString(a.algorithm)) +
+                          (a.algorithm == x.best ? " (best)" : ""),
+                      MeanSd(a.budget_best_cm, 1), Range(a.budget_best_cm, 1),
+                      MeanSd(a.simulations, 0), u, p, r});
+    }
+  }
+  d.Table({"sines", "algorithm", "best at the budget (cm)", "range (cm)", "simulations used",
+           "U against the GA", "p against the GA", "rank-biserial r"},
+          rows);
+  d.Paragraph("Mean ± sample standard deviation and range over the seeds. Against the GA: the "
+              "two-sided Mann–Whitney U test of the algorithm's bests at the budget against the "
+              "GA's (U: the seed pairs the algorithm wins, a tie one half; p exact for up to " +
+              std::to_string(kMannWhitneyExactMax) +
+              " seeds a side, else the normal approximation with the tie correction); its "
+              "effect size the rank-biserial correlation r = 2U / (n n_GA) − 1, from −1 (every "
+              "run below every GA run) to +1 (every run above).");
+  for (const records::LibrarySines& x : j.summary) {
+    const records::LibraryAlgorithm* best = nullptr;
+    const records::LibraryAlgorithm* ga = nullptr;
+    for (const records::LibraryAlgorithm& a : x.algorithms) {
+      if (a.algorithm == x.best) best = &a;
+      if (a.algorithm == optimise::Algorithm::kGa) ga = &a;
+    }
+    std::string text = std::to_string(x.sines) + " sines: the best at " +
+                       std::to_string(s.budget) + " simulations is " +
+                       optimise::ToString(x.best) + " (" + MeanSd(best->budget_best_cm, 1) +
+                       " cm)";
+    if (best != ga) {
+      text += ", against the GA's " + MeanSd(ga->budget_best_cm, 1) + " cm (p = " +
+              PValue(best->against_ga->p) + ", r = " + Signed(best->against_ga->rank_biserial, 2) +
+              ")";
+    }
+    d.Paragraph(text + ".");
+  }
+  std::vector<std::vector<std::string>> runs;
+  for (const records::LibraryRun& r : j.runs) {
+    runs.push_back({r.id, optimise::ToString(r.algorithm), std::to_string(r.sines),
+                    std::to_string(r.seed), optimise::kStopReasonNames(r.reason),
+                    std::to_string(r.generations), std::to_string(r.simulations),
+                    std::to_string(r.budget_simulations), Fmt(r.budget_best_cm, 2),
+                    Fmt(r.best_cm, 2)});
+  }
+  d.Heading(3, "Every run");
+  d.Table({"run", "algorithm", "sines", "seed", "stopped", "generations / steps", "simulations",
+           "simulations within the budget", "best at the budget (cm)", "best at its end (cm)"},
+          runs);
+  VerifiedRuns(d, j.runs);
+  for (const records::LibrarySines& x : j.summary) {
+    io::Plot p;
+    p.title = "Mean best fitness against simulations, " + std::to_string(x.sines) +
+              " sines per motor";
+    p.x_label = "simulations";
+    p.y_label = "mean best distance in " + Fmt(s.duration_s, 1) + " s (cm)";
+    for (const records::LibraryAlgorithm& a : x.algorithms) {
+      io::PlotSeries ser;
+      ser.label = optimise::ToString(a.algorithm);
+      ser.color = kAlgorithmColors[static_cast<size_t>(a.algorithm)];
+      for (size_t i = 0; i < a.mean_curve.simulations.size(); ++i) {
+        ser.x.push_back(static_cast<double>(a.mean_curve.simulations[i]));
+        ser.y.push_back(a.mean_curve.best_cm[i]);
+      }
+      p.series.push_back(ser);
+    }
+    d.Figure("figures/optimisers-library-n" + std::to_string(x.sines) + ".svg", io::ToSvg(p),
+             "The best so far against simulations, " + std::to_string(x.sines) +
+                 " sines: each algorithm's mean over the " + std::to_string(s.seeds.size()) +
+                 " seeds");
+  }
+}
+
 }  // namespace
 
 Results LoadResults(const std::string& dir) {
@@ -592,6 +704,7 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       if (j.robot_result) Robot(d, *j.robot_result);
       if (j.engines) Engines(d, *j.engines);
       if (j.robust) Robust(d, *j.robust);
+      if (j.optimisers_library) OptimisersLibrary(d, *j.optimisers_library);
     }
   }
   return d;

@@ -2,6 +2,8 @@
 // shipped experiment files at the tiny scale, bad experiment files, resume
 // after an interruption, and the reports.
 #include <map>
+#include <set>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_fixture.h"
@@ -386,6 +388,153 @@ TEST_F(ExperimentCliTest, RobustExperimentComparesNominalAndRobustGaitsOnTheHeld
   // only kind robust takes conditions
   ExpectRejected(SmallOptimisers() + "conditions:\n  samples: 2\n",
                  {"bad.yaml", "conditions: kind optimisers does not use them"});
+}
+
+// experiments/optimisers-library.yaml at the tiny scale: every algorithm's
+// runs at the same budget, each read at its last generation within it, the
+// same files for any thread count, and the report's table, figures and
+// claims rows (the paper's GA-against-hill-climber rows kept).
+TEST_F(ExperimentCliTest, OptimisersLibraryComparesEveryAlgorithmAtEqualSimulations) {
+  for (const char* threads : {"1", "2"}) {
+    const RunResult r = Run({"experiment", Experiments("optimisers-library"), "--out",
+                             std::string("t") + threads, "--scale", "tiny", "--quiet",
+                             "--threads", threads});
+    ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  }
+  const auto one = Results(dir_ / "t1");
+  // result.json, and history.csv and best.json of 6 algorithms x 2 sines x 3 seeds
+  EXPECT_EQ(one.size(), 1u + 36u * 2u);
+  EXPECT_EQ(one, Results(dir_ / "t2"));
+  const fs::path exp = dir_ / "t1/optimisers-library";
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(exp / "result.json"));
+  EXPECT_EQ(j["kind"], "optimisers-library");
+  const long long budget = j["settings"]["budget"].get<long long>();
+  EXPECT_EQ(budget, 40);
+  ASSERT_EQ(j["runs"].size(), 36u);
+  std::set<std::string> algorithms;
+  for (const auto& run : j["runs"]) {
+    const std::string id = run["id"].get<std::string>();
+    algorithms.insert(run["algorithm"].get<std::string>());
+    // each run spends the budget: its last generation may pass it
+    EXPECT_EQ(run["reason"], "eval-budget") << id;
+    EXPECT_GE(run["simulations"].get<long long>(), budget) << id;
+    EXPECT_LE(run["budget_simulations"].get<long long>(), budget) << id;
+    // read at its history's last row within the budget
+    const std::string history = ReadFile(exp / "runs" / id / "history.csv");
+    std::istringstream lines(history);
+    std::string line;
+    std::getline(lines, line);  // the header
+    double best_cm = 0;
+    long long at = 0;
+    while (std::getline(lines, line)) {
+      std::vector<std::string> cells;
+      std::stringstream row(line);
+      for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+      const long long sims = std::stoll(cells.at(2));  // generation, evaluations, simulations
+      if (sims > budget) break;
+      at = sims;
+      best_cm = std::stod(cells.at(5));  // best_cm
+    }
+    EXPECT_EQ(run["budget_simulations"].get<long long>(), at) << id;
+    EXPECT_DOUBLE_EQ(run["budget_best_cm"].get<double>(), best_cm) << id;
+    EXPECT_TRUE(fs::exists(exp / run["best"].get<std::string>())) << id;
+  }
+  EXPECT_EQ(algorithms,
+            (std::set<std::string>{"ga", "hillclimb", "cmaes", "xnes", "de", "pso_gen"}));
+  ASSERT_EQ(j["summary"].size(), 2u);
+  for (const auto& x : j["summary"]) {
+    ASSERT_EQ(x["algorithms"].size(), 6u);
+    for (const auto& a : x["algorithms"]) {
+      EXPECT_EQ(a["budget_best_cm"]["n"], 3);
+      EXPECT_EQ(a.contains("against_ga"), a["algorithm"] != "ga");
+      if (a.contains("against_ga")) {
+        EXPECT_EQ(a["against_ga"]["method"], "exact");
+      }
+      EXPECT_FALSE(a["mean_curve"]["simulations"].empty());
+    }
+  }
+
+  RunResult r = Run({"report", "t1"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string md = ReadFile(dir_ / "t1/report.md");
+  for (const char* text :
+       {"`optimisers-library`", "| sines | algorithm | best at the budget (cm) |",
+        "U against the GA", "rank-biserial r", "### Every run", "(exact)",
+        "The best optimiser at equal simulations, 2 sines (issue 16, not the paper)",
+        "The best optimiser at equal simulations, 4 sines (issue 16, not the paper)",
+        "expected: CMA-ES beats it", "(scale tiny, not the paper's)",
+        // the paper's rows stay, not run here
+        "GA better in every case", "not run (experiments/optimisers.yaml)"}) {
+    EXPECT_NE(md.find(text), std::string::npos) << "report.md lacks '" << text << "'";
+  }
+  for (const char* fig : {"figures/optimisers-library-n2.svg", "figures/optimisers-library-n4.svg"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "t1" / fig)) << fig;
+    EXPECT_NE(md.find(fig), std::string::npos) << fig;
+    EXPECT_NE(ReadFile(dir_ / "t1" / fig).find("cmaes"), std::string::npos) << fig;
+  }
+}
+
+TEST_F(ExperimentCliTest, OptimisersLibraryRefusesUnknownAlgorithmsAndBadBudgets) {
+  const std::string good = ReadFile(Experiments("optimisers-library"));
+  const std::string list = "algorithms: [ga, hillclimb, cmaes, xnes, de, pso_gen]";
+  ASSERT_NE(good.find(list), std::string::npos);
+  // an unknown name: the file, the line, the field and every allowed name
+  ExpectRejected(Replace(good, list, "algorithms: [ga, hilclimb, cmaes]"),
+                 {"bad.yaml:", "settings.algorithms[1]", "'hilclimb' is not allowed",
+                  "allowed ga, hillclimb, cmaes, xnes, de, sade, pso_gen"});
+  ExpectRejected(Replace(good, list, "algorithms: [ga, cmaes, cmaes]"),
+                 {"bad.yaml", "settings.algorithms[2]", "'cmaes' is given twice"});
+  ExpectRejected(Replace(good, list, "algorithms: [cmaes, de]"),
+                 {"bad.yaml", "settings.algorithms", "must hold ga"});
+  ExpectRejected(Replace(good, list, "algorithms: [ga, {cmaes: 1}]"),
+                 {"bad.yaml", "settings.algorithms[1]", "expected a name"});
+  ExpectRejected(Replace(good, "    budget: 500\n", "    budget: 500.5\n"),
+                 {"bad.yaml", "settings.budget", "an integer"});
+  ExpectRejected(Replace(good, "    budget: 500\n", "    budget: 0\n"),
+                 {"bad.yaml", "scales.quick.budget", "out of range"});
+  ExpectRejected(Replace(good, "seeds: [1, 2, 3, 4, 5]", "seeds: [1, 2, 2]"),
+                 {"bad.yaml", "settings.seeds", "distinct integers"});
+  // a rule of an algorithm's own config, named as the config names it
+  ExpectRejected(Replace(good, "    ga.survivors: 16\n", "    ga.survivors: 40\n"),
+                 {"bad.yaml", "ga.survivors"});
+  ExpectRejected(Replace(good, "  ga.survivors: 50\n", "  ga.survivors: 50\n  patience: 3\n"),
+                 {"bad.yaml", "settings.patience", "unknown key for kind optimisers-library"});
+}
+
+// An optimisers-library experiment killed after its first run finished
+// resumes to the same files; the runs finished before the kill are not run
+// again.
+TEST_F(ExperimentCliTest, AnInterruptedOptimisersLibraryResumesItsFinishedRunsAsFinished) {
+  Write("lib.yaml",
+        "format: tetrabot-experiment\nversion: 1\nname: lib\nkind: optimisers-library\n"
+        "title: small\nrobot: default\nsettings:\n  algorithms: [ga, cmaes, hillclimb]\n"
+        "  sines: [1]\n  seeds: [1, 2]\n  budget: 60\n  duration: 1.0\n"
+        "  ga.population: 6\n  ga.survivors: 4\n  cache: 16\n"
+        "scales:\n  paper: {}\n  quick: {}\n");
+  RunResult r = Run({"experiment", "lib.yaml", "--out", "whole", "--quiet", "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const auto expected = Results(dir_ / "whole");
+  EXPECT_EQ(expected.size(), 1u + 6u * 2u);
+  const pid_t pid = Start({"experiment", "lib.yaml", "--out", "kill", "--quiet", "--threads", "1"});
+  ASSERT_GE(pid, 0);
+  const fs::path first = dir_ / "kill/lib/runs/ga-n1-s1/result.json";
+  const auto start = std::chrono::steady_clock::now();
+  while (!fs::exists(first)) {
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+    usleep(500);
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the experiment ended before it was killed";
+  EXPECT_FALSE(fs::exists(dir_ / "kill/lib/result.json"));
+  const auto finished_at = fs::last_write_time(first);
+  const std::string history = ReadFile(dir_ / "kill/lib/runs/ga-n1-s1/history.csv");
+  r = Run({"experiment", "lib.yaml", "--out", "kill", "--quiet", "--resume", "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(Results(dir_ / "kill"), expected);
+  EXPECT_EQ(fs::last_write_time(first), finished_at) << "a finished run was run again";
+  EXPECT_EQ(ReadFile(dir_ / "kill/lib/runs/ga-n1-s1/history.csv"), history);
 }
 
 TEST_F(ExperimentCliTest, ReportOfAnEvolveRunHasItsFiguresAndTheReplay) {

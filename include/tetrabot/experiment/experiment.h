@@ -9,7 +9,7 @@
 //   version: 1
 //   name: optimisers              # [a-z0-9-]+, the subdirectory of --out it writes
 //   kind: optimisers              # optimisers | best-gait | prototype-gait | surfaces | robot
-//                                 # | engines | robust
+//                                 # | engines | robust | optimisers-library
 //   title: "..."                  # for the report
 //   description: "..."            # optional
 //   robot: default                # a built-in robot or a spec file (relative to this file)
@@ -28,7 +28,7 @@
 //   provenance.json   command, scale, tetrabot version and source commit, and
 //                     each resume's command, commit and time; an operator may
 //                     add "notes" (strings), which the report prints
-//   runs/...          the evolution runs (optimisers), resumable
+//   runs/...          the evolution runs (optimisers, optimisers-library, robust), resumable
 //   result.json       the experiment's numbers (deterministic: the same files,
 //                     scale and seed give the same bytes, whatever --threads
 //                     or interruptions)
@@ -52,6 +52,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tetrabot/common/names.h"
+#include "tetrabot/optimise/config.h"
 #include "tetrabot/robust/conditions.h"
 #include "tetrabot/sim/engine.h"
 
@@ -66,10 +67,20 @@ inline constexpr const char* kExperimentFormat = "tetrabot-experiment";
 inline constexpr int kExperimentFormatVersion = 1;
 
 // What an experiment does: each kind is one file of src/experiment/.
-enum class Kind { kOptimisers, kBestGait, kPrototypeGait, kSurfaces, kRobot, kEngines, kRobust };
+enum class Kind {
+  kOptimisers,
+  kBestGait,
+  kPrototypeGait,
+  kSurfaces,
+  kRobot,
+  kEngines,
+  kRobust,
+  kOptimisersLibrary,  // issue 16: pagmo2's optimisers against the GA at equal simulations
+};
 // Each kind's name in experiment and result files, in the enum's order.
-inline constexpr NameTable<Kind, 7> kKindNames{
-    {"optimisers", "best-gait", "prototype-gait", "surfaces", "robot", "engines", "robust"}};
+inline constexpr NameTable<Kind, 8> kKindNames{{"optimisers", "best-gait", "prototype-gait",
+                                                "surfaces", "robot", "engines", "robust",
+                                                "optimisers-library"}};
 inline const char* ToString(Kind k) { return kKindNames(k); }
 
 // A controller an experiment uses.
@@ -80,13 +91,16 @@ struct ControllerRef {
   std::string Label() const;
 };
 
-// One settings value: a number, a list of numbers, a string, or controllers.
+// One settings value: a number, a list of numbers, a string, controllers
+// (a key with "controller" in its name), or names (a key `algorithms`).
 struct Value {
   std::string key_path;  // where it came from, e.g. "scales.quick.population"
   std::vector<double> numbers;
   bool is_list = false;
   std::string text;
   std::vector<ControllerRef> controllers;
+  std::vector<std::string> names;
+  std::vector<std::string> name_wheres;  // each name's place, "FILE:LINE: KEY[i]", for messages
 };
 
 struct Experiment {
@@ -109,6 +123,8 @@ struct Experiment {
   int Integer(const std::string& key, int lo, int hi) const;
   std::vector<double> Numbers(const std::string& key, double lo, double hi) const;
   std::vector<int> Integers(const std::string& key, int lo, int hi) const;
+  // optimisers by name (optimise::kAlgorithmNames), each at most once
+  std::vector<optimise::Algorithm> Algorithms(const std::string& key) const;
   ControllerRef Controller(const std::string& key) const;
   std::vector<ControllerRef> Controllers(const std::string& key) const;
   // throws io::InputError naming a setting no accessor asked for (a typo, or

@@ -263,6 +263,65 @@ struct RobustResult {
 };
 const io::Table<RobustResult>& RobustFields();
 
+// ---------------------------------------------------------------- optimisers-library (issue 16)
+
+// The optimisers of the library (the paper's GA, the hill climber, pagmo2's
+// CMA-ES, xNES, DE, SADE, PSO) at an equal budget of simulations.
+struct LibrarySettings {
+  std::vector<optimise::Algorithm> algorithms;  // the GA among them: the others are compared with it
+  std::vector<int> sines;
+  std::vector<long long> seeds;
+  long long budget = 0;  // simulations per run, every algorithm's
+  double duration_s = 0;
+  int ga_population = 0, ga_survivors = 0;
+  int cache = 0;  // fitness cache entries of every run
+};
+struct LibraryRun {
+  std::string id;  // its directory under runs/, e.g. cmaes-n2-s1
+  optimise::Algorithm algorithm = optimise::Algorithm::kGa;
+  int sines = 0;
+  long long seed = 0;
+  optimise::StopReason reason = optimise::StopReason::kEvalBudget;  // why it stopped
+  int generations = 0;
+  long long evaluations = 0, simulations = 0, unhealthy = 0;
+  double best_cm = 0;  // at its end: its last generation may pass the budget
+  // its last generation within the budget (its first one if even that passed
+  // it): the simulations there and its best so far, what the comparison uses
+  long long budget_simulations = 0;
+  double budget_best_cm = 0;
+  std::string best;  // its best.json, relative to the experiment directory
+  BestCurve curve;   // best against simulations, where it changes
+  std::optional<optimise::Verification> verify;  // with `experiment --verify-engine`
+};
+// A Mann-Whitney U test (common/statistics.h) of an algorithm's bests at the
+// budget against the GA's, over the seeds.
+struct UTest {
+  double u = 0;              // U of the algorithm: the seed pairs it wins, a tie one half
+  double p = 1;              // two-sided
+  bool exact = false;        // the p-value exact, else the normal approximation
+  double rank_biserial = 0;  // 2 U / (n_a n_GA) - 1: > 0 when the algorithm does better
+};
+struct LibraryAlgorithm {  // one algorithm at one number of sines, over the seeds
+  optimise::Algorithm algorithm = optimise::Algorithm::kGa;
+  Stats budget_best_cm;  // best at the budget
+  Stats simulations;     // simulations used (a generation may pass the budget)
+  std::optional<UTest> against_ga;  // none for the GA itself
+  // the mean over the seeds of the best at k budget / G simulations (G =
+  // min(budget, 100)), from where every seed's run has its first generation
+  BestCurve mean_curve;
+};
+struct LibrarySines {
+  int sines = 0;
+  std::vector<LibraryAlgorithm> algorithms;  // in the settings' order
+  optimise::Algorithm best = optimise::Algorithm::kGa;  // the highest mean best at the budget
+};
+struct OptimisersLibraryResult {
+  LibrarySettings settings;
+  std::vector<LibraryRun> runs;
+  std::vector<LibrarySines> summary;  // per number of sines, ascending
+};
+const io::Table<OptimisersLibraryResult>& OptimisersLibraryFields();
+
 // ---------------------------------------------------------------- provenance.json, timing.json
 
 // What made an experiment's results: the command, file, scale, version and
@@ -322,6 +381,7 @@ struct ExperimentResult {
   std::optional<RobotResult> robot_result;
   std::optional<EnginesResult> engines;
   std::optional<RobustResult> robust;
+  std::optional<OptimisersLibraryResult> optimisers_library;
 };
 
 // The result file's text (JSON, two-space indent, newline at the end).
