@@ -15,6 +15,11 @@ inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitWriteFailed = 4;  // a full disk, a read-only or deleted directory
 inline constexpr int kExitInternalError = 70;  // a bug: an error no check caught (EX_SOFTWARE)
 
+// What --mpi answers in a build without MPI (evolve, experiment).
+inline constexpr const char* kNoMpiInThisBuild =
+    "--mpi: this tetrabot was built without MPI (install libopenmpi-dev and configure with "
+    "-DTETRABOT_MPI=ON)";
+
 // A subcommand registers its action here; main runs the one that was chosen.
 using Action = std::function<int()>;
 

@@ -119,11 +119,7 @@ int Run(const EvolveOptions& o) {
     };
   }
 #else
-  if (o.mpi) {
-    throw io::InputError(
-        "--mpi: this tetrabot was built without MPI (install libopenmpi-dev "
-        "and configure with -DTETRABOT_MPI=ON)");
-  }
+  if (o.mpi) throw io::InputError(kNoMpiInThisBuild);
 #endif
   options.progress = MakeProgress(o.quiet);
   options.interrupt = &g_interrupt;

@@ -12,6 +12,12 @@
 
 #include "commands.h"
 #include "tetrabot/experiment/experiment.h"
+#include "tetrabot/io/error.h"
+#include "tetrabot/optimise/run.h"
+#ifdef TETRABOT_HAVE_MPI
+#include "tetrabot/model/spec_io.h"
+#include "tetrabot/optimise/mpi_evaluator.h"
+#endif
 
 namespace tetrabot::cli {
 namespace {
@@ -33,6 +39,7 @@ struct ExperimentCliOptions {
   int threads = 0;
   bool resume = false;
   bool quiet = false;
+  bool mpi = false;
 };
 
 // One progress line on stderr for all runs: rewritten in place on a terminal
@@ -73,8 +80,61 @@ experiment::ExperimentProgressFn ProgressLine() {
   };
 }
 
+#ifdef TETRABOT_HAVE_MPI
+// Under mpirun (--mpi): rank 0 runs the experiments and writes every file;
+// each evolution run, one at a time, hands its evaluations to the other
+// ranks through an MpiEvaluator of its own, which the workers serve in turn.
+// Once rank 0 is done (or fails), the workers are told there is no more.
+class MpiRuns {
+ public:
+  MpiRuns(const optimise::MpiSession& session, int threads)
+      : session_(session), threads_(threads) {}
+  ~MpiRuns() {
+    // an unstarted evaluator tells the workers there is no job
+    if (!workers_gone_) optimise::MpiEvaluator none(session_, threads_);
+  }
+  experiment::RunEvaluationFn Fn() {
+    return [this](optimise::RunOptions& o) {
+      auto* ev = new optimise::MpiEvaluator(session_, threads_);
+      o.evaluator = ev;
+      o.on_start = [ev](const model::RobotSpec& robot, const optimise::EvolveConfig& c) {
+        ev->Start(model::ToYaml(robot), c);
+      };
+      return std::shared_ptr<optimise::Evaluator>(ev, [this](optimise::Evaluator* e) {
+        // a run that failed before it began told the workers there is none
+        if (!static_cast<optimise::MpiEvaluator*>(e)->started()) workers_gone_ = true;
+        delete e;
+      });
+    };
+  }
+
+ private:
+  const optimise::MpiSession& session_;
+  int threads_;
+  bool workers_gone_ = false;
+};
+#endif
+
 int Run(const ExperimentCliOptions& o) {
+#ifdef TETRABOT_HAVE_MPI
+  std::unique_ptr<optimise::MpiSession> mpi;
+  std::unique_ptr<MpiRuns> runs;
+  if (o.mpi) {
+    mpi = std::make_unique<optimise::MpiSession>();
+    if (mpi->rank() != 0) {
+      while (optimise::RunMpiWorker(*mpi, o.threads)) {
+      }
+      return kExitOk;
+    }
+    runs = std::make_unique<MpiRuns>(*mpi, o.threads);
+  }
+#else
+  if (o.mpi) throw io::InputError(kNoMpiInThisBuild);
+#endif
   experiment::ExperimentOptions opts;
+#ifdef TETRABOT_HAVE_MPI
+  if (runs) opts.run_evaluation = runs->Fn();
+#endif
   opts.scale = o.scale;
   opts.engine = sim::ParseEngine(o.engine, "--engine");
   if (o.verify_engine) opts.verify_engine = sim::ParseEngine(*o.verify_engine, "--verify-engine");
@@ -87,6 +147,7 @@ int Run(const ExperimentCliOptions& o) {
   opts.command += " --out " + o.out + " --scale " + o.scale;
   if (opts.engine != sim::EngineKind::kOde) opts.command += " --engine " + o.engine;
   if (o.verify_engine) opts.command += " --verify-engine " + *o.verify_engine;
+  if (o.mpi) opts.command += " --mpi";
   std::signal(SIGINT, OnExperimentSignal);
   std::signal(SIGTERM, OnExperimentSignal);
   const experiment::ExperimentsResult r = experiment::RunExperiments(o.files, o.out, opts);
@@ -117,7 +178,8 @@ void AddExperiment(CLI::App& app, Action& action) {
                       " (ode: the paper's)")
       ->capture_default_str();
   sub->add_option("--verify-engine", opts->verify_engine,
-                  "optimisers experiments: re-evaluate each run's final best and population in "
+                  "optimisers and optimisers-library experiments: re-evaluate each run's final "
+                  "best and population in "
                   "this engine too (" +
                       sim::kEngineNames.List() +
                       "); in result.json and the report; a resume must give the same");
@@ -125,6 +187,10 @@ void AddExperiment(CLI::App& app, Action& action) {
                   "threads, 0 = every core (results do not depend on it)")
       ->capture_default_str();
   sub->add_flag("--resume", opts->resume, "continue the experiments in --out");
+  sub->add_flag("--mpi", opts->mpi,
+                "under mpirun: the evolution runs (optimisers, optimisers-library, robust) one "
+                "at a time, each run's evaluations over the ranks (--threads per rank); the "
+                "same files");
   sub->add_flag("--quiet", opts->quiet, "no progress line");
   sub->callback([opts, &action] { action = [opts] { return Run(*opts); }; });
 }

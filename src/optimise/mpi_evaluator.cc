@@ -181,10 +181,10 @@ std::vector<Evaluation> MpiEvaluator::Evaluate(const Problem& p, const std::vect
   return out;
 }
 
-void RunMpiWorker(const MpiSession& session, int threads) {
+bool RunMpiWorker(const MpiSession& session, int threads) {
   Job job;
   BroadcastJob(job);
-  if (!job.go) return;
+  if (!job.go) return false;
   const model::RobotSpec robot = model::ParseRobotSpec(job.robot_yaml, "robot from rank 0");
   const auto model = std::make_shared<const model::Model>(model::Compile(robot));
   const EvolveConfig config = ParseEvolveConfig(job.config_yaml, "config from rank 0");
@@ -196,7 +196,7 @@ void RunMpiWorker(const MpiSession& session, int threads) {
   for (;;) {
     const MPI_Status probe = WaitProbe(0, MPI_ANY_TAG);
     const std::vector<double> msg = Receive(probe);
-    if (probe.MPI_TAG == kTagStop) return;
+    if (probe.MPI_TAG == kTagStop) return true;
     const size_t n = static_cast<size_t>(msg.at(0));
     // rank 0's conditions: made here when they change (once a generation)
     const size_t k = static_cast<size_t>(msg.at(1)), values = static_cast<size_t>(msg.at(2));

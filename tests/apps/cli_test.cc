@@ -1092,6 +1092,43 @@ TEST_F(CliTest, EvolveUnderMpiWithConditionsIsByteIdentical) {
   EXPECT_NE(ReadFile(dir_ / "three" / "result.json").find("\"held_out\""), std::string::npos);
 }
 
+// `experiment --mpi`: the evolution runs one at a time, each over the ranks,
+// give the files of one process (the workers serve run after run); bad
+// input stops every rank with nothing written.
+TEST_F(CliTest, ExperimentUnderMpiIsByteIdentical) {
+  // the tiny scale at one number of sines and one seed: every algorithm once
+  const std::string shipped =
+      ReadFile(fs::path(TETRABOT_SOURCE_DIR) / "experiments" / "optimisers-library.yaml");
+  Write("lib.yaml", Replace(Replace(shipped, "    sines: [2, 4]\n", "    sines: [2]\n"),
+                            "    seeds: [1, 2, 3]\n", "    seeds: [1]\n"));
+  const std::string file = "lib.yaml";
+  RunResult one = Run({"experiment", file, "--out", "one", "--scale", "tiny", "--quiet"});
+  ASSERT_EQ(one.exit_code, 0) << Describe(one);
+  RunResult three = RunMpi(
+      3, {"experiment", file, "--out", "three", "--scale", "tiny", "--quiet", "--mpi", "--threads",
+          "1"},
+      dir_);
+  ASSERT_EQ(three.exit_code, 0) << Describe(three);
+  const fs::path a = dir_ / "one/optimisers-library", b = dir_ / "three/optimisers-library";
+  EXPECT_EQ(ReadFile(b / "result.json"), ReadFile(a / "result.json"));
+  int runs = 0;
+  for (const auto& e : fs::directory_iterator(a / "runs")) {
+    const fs::path other = b / "runs" / e.path().filename();
+    for (const char* f : {"history.csv", "best.json", "population.json"}) {
+      EXPECT_EQ(ReadFile(other / f), ReadFile(e.path() / f)) << e.path().filename() << "/" << f;
+    }
+    ++runs;
+  }
+  EXPECT_EQ(runs, 6);
+  Write("bad.yaml", Replace(shipped, "algorithms: [ga, hillclimb", "algorithms: [ga, hc"));
+  const RunResult bad = RunMpi(
+      3, {"experiment", "bad.yaml", "--out", "bad", "--scale", "tiny", "--quiet", "--mpi"}, dir_);
+  EXPECT_EQ(bad.exit_code, 2) << Describe(bad);
+  EXPECT_NE(bad.err.find("tetrabot: error: bad.yaml:"), std::string::npos) << bad.err;
+  EXPECT_EQ(Count(bad.err, "tetrabot: error:"), 1u) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
 TEST_F(CliTest, EvolveUnderMpiBadInputStopsEveryRank) {
   fs::create_directories(dir_ / "busy");
   Write("busy/keep.txt", "mine");

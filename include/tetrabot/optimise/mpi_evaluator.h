@@ -45,6 +45,9 @@ class MpiEvaluator final : public Evaluator {
   void Start(const std::string& robot_yaml, const EvolveConfig& config);
   std::vector<Evaluation> Evaluate(const Problem& p, const std::vector<Genome>& genomes) override;
   int workers() const override;
+  // Start was called (with several ranks): the destructor ends the job;
+  // otherwise it tells the workers there is none
+  bool started() const { return started_; }
 
  private:
   const MpiSession& session_;
@@ -55,9 +58,11 @@ class MpiEvaluator final : public Evaluator {
 };
 
 // The loop of a worker rank: waits for the job, evaluates work items until
-// told to stop. Returns when the run ends (or had no job). Throws
-// io::InputError if rank 0's robot spec does not parse (rank 0 validated it,
-// so a bug), and what its evaluator throws.
-void RunMpiWorker(const MpiSession& session, int threads);
+// told to stop. Returns when the run ends (true) or when told there is no
+// job (false): a worker that serves several runs in turn (`tetrabot
+// experiment --mpi`, one MpiEvaluator per run) calls it until it returns
+// false. Throws io::InputError if rank 0's robot spec does not parse (rank 0
+// validated it, so a bug), and what its evaluator throws.
+bool RunMpiWorker(const MpiSession& session, int threads);
 
 }  // namespace tetrabot::optimise
