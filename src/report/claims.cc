@@ -355,27 +355,27 @@ std::vector<Claim> Claims(const Results& results) {
       Claim c{"The best optimiser at equal simulations, " + std::to_string(x.sines) +
                   " sines (issue 16, not the paper)",
               "the paper's GA; expected: CMA-ES beats it", "", ""};
-      c.ours = std::string(optimise::ToString(x.best)) + " " + Fmt(best->budget_best_cm.mean, 1) +
-               " cm" +
-               (best == ga ? " (the GA itself)"
-                           : ", the GA " + Fmt(ga->budget_best_cm.mean, 1) + " cm") +
-               " (means over " + std::to_string(ga->budget_best_cm.n) + " seeds at " +
-               std::to_string(lib->settings.budget) + " simulations)";
+      const std::string over = "means over " + std::to_string(ga->budget_best_cm.n) +
+                               " seeds at " + std::to_string(lib->settings.budget) +
+                               " simulations";
+      c.ours = std::string(optimise::ToString(x.best)) +
+               (best == ga ? ", the GA itself: " + Fmt(best->budget_best_cm.mean, 1) + " cm"
+                           : " " + Fmt(best->budget_best_cm.mean, 1) + " cm, the GA " +
+                                 Fmt(ga->budget_best_cm.mean, 1) + " cm");
       if (!cmaes) {
+        c.ours += "; " + over;
         c.verdict = "not run (cmaes is not among the algorithms)";
       } else {
         const records::UTest& t = *cmaes->against_ga;
-        const std::string test =
-            "p = " + PValue(t.p) + ", r = " + Signed(t.rank_biserial, 2);
-        if (cmaes != best) {
-          c.ours += "; cmaes " + Fmt(cmaes->budget_best_cm.mean, 1) + " cm (" + test + ")";
-        } else {
-          c.ours += " (" + test + ")";
-        }
+        const std::string test = PEquals(t.p) + ", r = " + Signed(t.rank_biserial, 2);
+        c.ours += (cmaes != best ? "; cmaes " + Fmt(cmaes->budget_best_cm.mean, 1) + " cm" : "") +
+                  " (" + test + " against the GA); " + over;
         const bool ahead = cmaes->budget_best_cm.mean > ga->budget_best_cm.mean;
-        c.verdict = ahead && t.p < 0.05 ? "met: CMA-ES beats the GA (" + test + " < 0.05)"
+        const bool significant = t.p < 0.05;
+        c.verdict = ahead && significant ? "met: CMA-ES beats the GA, significant at the 0.05 level (" + test + ")"
                     : ahead ? "not met: CMA-ES ahead of the GA, not significantly (" + test + ")"
-                            : "not met: CMA-ES does not beat the GA (" + test + ")";
+                    : significant ? "not met: the GA beats CMA-ES, significant at the 0.05 level (" + test + ")"
+                                  : "not met: CMA-ES does not beat the GA (" + test + ")";
         c.verdict += note;
       }
       out.push_back(c);

@@ -39,6 +39,8 @@ std::string Range(const records::Stats& s, int decimals) {
 
 std::string PValue(double p) { return p < 0.001 ? "< 0.001" : Fmt(p, 3); }
 
+std::string PEquals(double p) { return p < 0.001 ? "p < 0.001" : "p = " + Fmt(p, 3); }
+
 namespace {
 
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
@@ -541,9 +543,9 @@ void OptimisersLibrary(Document& d, const records::OptimisersLibraryResult& j) {
                        optimise::ToString(x.best) + " (" + MeanSd(best->budget_best_cm, 1) +
                        " cm)";
     if (best != ga) {
-      text += ", against the GA's " + MeanSd(ga->budget_best_cm, 1) + " cm (p = " +
-              PValue(best->against_ga->p) + ", r = " + Signed(best->against_ga->rank_biserial, 2) +
-              ")";
+      text += ", against the GA's " + MeanSd(ga->budget_best_cm, 1) + " cm (" +
+              PEquals(best->against_ga->p) + ", r = " +
+              Signed(best->against_ga->rank_biserial, 2) + ")";
     }
     d.Paragraph(text + ".");
   }

@@ -18,7 +18,8 @@ std::string Fmt(double x, int decimals);
 std::string Signed(double x, int decimals);
 std::string MeanSd(const records::Stats& stats, int decimals);  // mean ± sd (sd when n > 1)
 std::string Range(const records::Stats& stats, int decimals);   // min–max
-std::string PValue(double p);  // 3 decimals, "< 0.001" below
+std::string PValue(double p);   // 3 decimals, "< 0.001" below
+std::string PEquals(double p);  // "p = 0.016", "p < 0.001"
 
 // DIR/*/result.json, or DIR/result.json when DIR is one experiment's directory
 Results LoadResults(const std::string& dir);
