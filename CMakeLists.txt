@@ -128,7 +128,9 @@ add_library(tetrabot
   src/io/svg.cc
   src/experiment/spec.cc
   src/experiment/run.cc
+  src/experiment/evolutions.cc
   src/experiment/optimisers.cc
+  src/experiment/optimisers_library.cc
   src/experiment/gaits.cc
   src/experiment/surfaces.cc
   src/experiment/robot.cc
