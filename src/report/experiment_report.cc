@@ -485,7 +485,7 @@ void Robust(Document& d, const records::RobustResult& j) {
 
 // each algorithm's colour, the same in every figure (by the enum's order)
 const char* kAlgorithmColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
-                                  "#ff7f0e", "#8c564b", "#e377c2"};
+                                  "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f"};
 static_assert(std::size(kAlgorithmColors) == optimise::kAlgorithmNames.size());
 
 void OptimisersLibrary(Document& d, const records::OptimisersLibraryResult& j) {

@@ -27,8 +27,9 @@ struct Evaluation {
   double fitness = 0.0;  // m; kUnhealthyFitness when unhealthy
   bool healthy = true;
   // the second objective of a problem that has one (SecondObjective); none
-  // otherwise, and when unhealthy
-  std::optional<double> second;
+  // otherwise, and when unhealthy (initialised, so that {fitness, healthy}
+  // initialises it too)
+  std::optional<double> second = std::nullopt;
 };
 
 // A second objective, for a Pareto front (pagmo's NSGA-II) against the distance.
