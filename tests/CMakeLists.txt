@@ -13,6 +13,7 @@ add_executable(tetrabot_tests
   sim/mujoco_test.cc
   sim/native_test.cc
   formats/replay_test.cc
+  formats/trajectory_test.cc
   optimise/operators_test.cc
   optimise/algorithm_test.cc
   optimise/run_test.cc
