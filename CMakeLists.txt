@@ -101,6 +101,7 @@ add_library(tetrabot
   src/sim/episode.cc
   src/sim/engine.cc
   src/sim/power.cc
+  src/sim/episode_inputs.cc
   src/sim/ode/ode_engine.cc
   src/formats/trajectory.cc
   src/formats/replay.cc

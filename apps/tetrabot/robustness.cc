@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "commands.h"
-#include "engine_choice.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
@@ -20,6 +19,7 @@
 #include "tetrabot/records/robustness.h"
 #include "tetrabot/report/robustness_figures.h"
 #include "tetrabot/robust/robustness.h"
+#include "tetrabot/sim/episode_inputs.h"
 
 namespace tetrabot::cli {
 namespace {
@@ -93,7 +93,7 @@ int Run(const RobustnessCliOptions& o) {
   // ---- every input checked before anything is simulated or written
   const model::RobotSpec robot = model::ResolveRobotSpec(o.robot);
   const control::Controller controller = control::ResolveController(o.controller);
-  const EngineChoice engine = ChooseEngine(o.engine, o.controller);
+  const sim::EngineChoice engine = sim::ChooseEngine(o.engine, o.controller);
   robust::ConditionsSpec spec =
       o.conditions.empty() ? robust::DefaultConditions() : robust::ReadConditionsFile(o.conditions);
   const std::string source = o.conditions.empty() ? "default conditions" : o.conditions;

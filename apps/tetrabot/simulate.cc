@@ -5,7 +5,6 @@
 #include <optional>
 
 #include "commands.h"
-#include "engine_choice.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/formats/replay.h"
 #include "tetrabot/formats/trajectory.h"
@@ -17,6 +16,7 @@
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/records/episode.h"
 #include "tetrabot/sim/episode.h"
+#include "tetrabot/sim/episode_inputs.h"
 
 namespace tetrabot::cli {
 namespace {
@@ -68,10 +68,10 @@ int Run(const SimulateOptions& o) {
   control::Controller controller = control::ResolveController(o.controller);
   if (!o.permute.empty())
     controller.permutation = control::ParsePermutation(o.permute, "--permute");
-  CheckRange("--duration", o.duration, 0.0, 86400.0, true, "s");
-  if (o.dt) model::CheckTimeStep(spec, *o.dt, "--dt");
-  model::CheckEpisodeSteps(o.duration, o.dt.value_or(spec.simulation.dt), "--duration");
-  control::CheckResolvedAt(controller, o.dt.value_or(spec.simulation.dt), o.controller);
+  sim::EpisodeSettings settings;
+  settings.duration = o.duration;
+  settings.dt = o.dt;
+  sim::CheckEpisodeInputs(spec, controller, settings, {.controller = o.controller});
   if (o.stride < 1) throw io::InputError("--trajectory-stride: must be >= 1");
   if (!o.trajectory.empty()) CheckWritable(o.trajectory);
   if (!o.replay.empty()) {
@@ -85,15 +85,12 @@ int Run(const SimulateOptions& o) {
   }
   // a best.json says the engine its fitness came from: its replay uses that
   // engine unless --engine says otherwise (the text and JSON name it)
-  const EngineChoice chosen = ChooseEngine(o.engine, o.controller);
+  const sim::EngineChoice chosen = sim::ChooseEngine(o.engine, o.controller);
   const sim::EngineKind engine = chosen.engine;
   const std::string& engine_name = chosen.name;
   const model::Model model = model::Compile(spec, o.robot);
 
-  sim::EpisodeSettings settings;
   settings.engine = engine;
-  settings.duration = o.duration;
-  settings.dt = o.dt;
   // a replay picks its frames from every step; the CSV takes every stride-th of them
   const bool record = !o.trajectory.empty() || !o.replay.empty();
   settings.record_stride = !o.replay.empty() ? 1 : o.trajectory.empty() ? 0 : o.stride;

@@ -54,6 +54,21 @@ void Validate(const Controller& c, const std::string& source) {
   }
 }
 
+Controller ControllerOfGenome(std::vector<double> genome, const std::string& source) {
+  const int per_sine = GenomeLength(1);
+  const auto length = static_cast<long long>(genome.size());
+  if (length == 0 || length % per_sine != 0) {
+    throw io::InputError(source + ": length " + std::to_string(length) +
+                         ", expected a positive multiple of " + std::to_string(per_sine) +
+                         " (4 params x 4 motors x n sines)");
+  }
+  Controller c;
+  c.sines_per_motor = static_cast<int>(length / per_sine);
+  c.genome = std::move(genome);
+  Validate(c, source);
+  return c;
+}
+
 GenomeBounds Bounds(const model::GenomeSpec& s, int n) {
   GenomeBounds b;
   const int len = GenomeLength(n);

@@ -71,6 +71,22 @@ TEST(Controller, BoundsFollowTheGenomeSpec) {
   EXPECT_EQ(b.upper[GeneIndex(2, 0, 1, kPhase)], s.phase_max);
 }
 
+// A bare genome (the Python module's arrays): n from its length, checked as a file's genome
+TEST(Controller, ControllerOfGenomeTakesTheSinesFromTheLength) {
+  const Controller c = ControllerOfGenome(Sample(3).genome, "genomes[0]");
+  EXPECT_EQ(c.sines_per_motor, 3);
+  EXPECT_EQ(c.genome, Sample(3).genome);
+  EXPECT_EQ(c.permutation, kIdentityPermutation);
+  EXPECT_EQ(ErrorOf([] { ControllerOfGenome(std::vector<double>(17, 0.0), "genomes[2]"); }),
+            "genomes[2]: length 17, expected a positive multiple of 16 (4 params x 4 motors x n "
+            "sines)");
+  EXPECT_NE(ErrorOf([] { ControllerOfGenome({}, "g"); }), "");
+  std::vector<double> fast(16, 0.0);
+  fast[kFrequency] = -1.0;
+  EXPECT_EQ(ErrorOf([&] { ControllerOfGenome(fast, "g"); }),
+            "g: field 'genome[2]' (frequency): must be >= 0 rad/s");
+}
+
 TEST(ControllerJson, RoundTripIsExact) {
   Controller c = Sample(3);
   c.genome[5] = 0.1 + 0.2;

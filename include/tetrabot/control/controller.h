@@ -57,6 +57,11 @@ struct Controller {
 // permutation of 0..3.
 void Validate(const Controller& c, const std::string& source);
 
+// The controller of a bare genome (this layout; identity permutation), its
+// sines per motor from its length L = 16 n. Throws io::InputError naming
+// `source` unless L is a positive multiple of 16 and Validate passes.
+Controller ControllerOfGenome(std::vector<double> genome, const std::string& source);
+
 // Throws io::InputError (naming `source`, the motor and term, and the
 // allowed range) if a sine of `c` is too fast for the time step `dt`: each
 // must take 8 steps a period (frequency dt <= pi/4), the rule
