@@ -293,12 +293,37 @@ set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
 target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_viewer tetrabot_report tetrabot_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 
+# ---- the Python module (python/, issue 18): optional at build time (Debian's
+# pybind11-dev, python3-dev and python3-numpy, which scripts/setup installs),
+# built for Debian's /usr/bin/python3 where it exists (-DPython3_EXECUTABLE=
+# picks another)
+option(TETRABOT_PYTHON "The Python module (where pybind11 and Python 3.11 with NumPy are found)" ON)
+if(TETRABOT_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+  endif()
+  find_package(Python3 3.11 COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND)
+    find_package(pybind11 2.10 CONFIG)
+  endif()
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(STATUS "Python 3.11 with NumPy, or pybind11, not found: building without the Python module")
+    set(TETRABOT_PYTHON OFF)
+  else()
+    message(STATUS "The Python module for ${Python3_EXECUTABLE} ${Python3_VERSION}, NumPy ${Python3_NumPy_VERSION}")
+    add_subdirectory(python)
+  endif()
+endif()
+
 # ---- cmake --install, find_package(tetrabot), cpack -G DEB
 include(cmake/install.cmake)
 
 if(TETRABOT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(TETRABOT_PYTHON)
+    add_subdirectory(python/tests)
+  endif()
 endif()
 if(TETRABOT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
