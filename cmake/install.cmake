@@ -4,7 +4,8 @@
 #   dev     P/lib/libtetrabot{,_viewer,_report}.a,
 #           P/include/tetrabot/**.h,
 #           P/lib/cmake/tetrabot/ (find_package(tetrabot)) -> package libtetrabot-dev
-#   python  (none yet) the Python module, into P's Python site directory, see below
+#   python  P/lib/python3/dist-packages/tetrabot.cpython-*.so (Debian's
+#           interpreter; TETRABOT_PYTHON_INSTALL_DIR)   -> package python3-tetrabot
 # tests/install/install_test.sh installs the build into a temporary prefix,
 # builds tests/install/consumer against it and checks both packages.
 include(CMakePackageConfigHelpers)
@@ -35,11 +36,23 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tetrabotConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/tetrabotConfigVersion.cmake
         DESTINATION ${TETRABOT_CMAKE_DIR} COMPONENT dev)
 
-# ---- the Python module (issue 18, not written yet): its install rule goes
-# here, into the prefix's Python site directory (Python3_SITEARCH made
-# relative to the prefix, so that --prefix P puts it under P), as component
-# `python` with a package of its own (python3-tetrabot below);
-# tests/install/install_test.sh then imports it from P.
+# ---- the Python module (python/), into the prefix's Python site directory:
+# relative to the prefix, so that --prefix P puts it under P. For Debian's
+# interpreter its place for packages (scheme deb_system:
+# lib/python3/dist-packages, on Debian's sys.path under /usr, where the
+# package python3-tetrabot puts it); for another, its own platlib
+# (lib/python3.X/site-packages). tests/install/install_test.sh imports it
+# from P.
+if(TARGET tetrabot_python)
+  execute_process(
+    COMMAND ${Python3_EXECUTABLE} -c
+            "import sysconfig; s = 'deb_system' if 'deb_system' in sysconfig.get_scheme_names() else 'posix_prefix'; print(sysconfig.get_path('platlib', s, vars={'base': '', 'platbase': ''}).lstrip('/'))"
+    OUTPUT_VARIABLE _python_dir OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  set(TETRABOT_PYTHON_INSTALL_DIR "${_python_dir}" CACHE STRING
+      "The Python module's directory, relative to the install prefix")
+  install(TARGETS tetrabot_python LIBRARY DESTINATION ${TETRABOT_PYTHON_INSTALL_DIR}
+          COMPONENT python)
+endif()
 
 # ---- the Debian packages (cpack -G DEB), one per component: the CLI needs
 # the shared libraries it links, the development files need the -dev
@@ -52,11 +65,16 @@ set(CPACK_PACKAGE_CONTACT "Tetrabot maintainers <maintainers@users.noreply.h-see
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL cli dev)
+if(TARGET tetrabot_python)
+  list(APPEND CPACK_COMPONENTS_ALL python)
+endif()
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_CLI_PACKAGE_NAME tetrabot)
 set(CPACK_DEBIAN_CLI_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME libtetrabot-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-tetrabot)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
 set(CPACK_COMPONENT_CLI_DESCRIPTION
     "${PROJECT_DESCRIPTION}\nThe command-line tool: tetrabot simulate, evolve, analyze, view, experiment, report, robustness.")
 set(CPACK_COMPONENT_DEV_DESCRIPTION
@@ -66,6 +84,17 @@ set(CPACK_COMPONENT_DEV_DESCRIPTION
 # versions its symbols need: exact for this build (MPI, MuJoCo in or out),
 # where a hand-written list would drift from what is linked.
 set(CPACK_DEBIAN_CLI_PACKAGE_SHLIBDEPS ON)
+# The Python module's: the same for the libraries it links, and the
+# interpreter it was built for (its ABI: this minor version) with NumPy,
+# which it imports
+if(TARGET tetrabot_python)
+  set(CPACK_COMPONENT_PYTHON_DESCRIPTION
+      "${PROJECT_DESCRIPTION}\nThe Python module tetrabot: specs, simulate, evaluate_batch, evolve.")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS ON)
+  math(EXPR _python_next "${Python3_VERSION_MINOR} + 1")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS
+      "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${_python_next}), python3-numpy")
+endif()
 # The development files' Depends: the Debian package holding each file that
 # find_package(tetrabot) uses again (tetrabotConfig.cmake.in), asked of dpkg
 # for the files this configure found (none where dpkg is absent).

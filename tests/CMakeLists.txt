@@ -100,9 +100,16 @@ set_tests_properties(escape_browser PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromiu
 # the install (issue 18): cmake --install into a temporary prefix, a consumer
 # project built against it (one episode, every header alone) and the Debian
 # packages cpack -G DEB makes, installed into a throw-away root
-# (tests/install/install_test.sh)
+# (tests/install/install_test.sh); with the Python module, its import from
+# the prefix and its package
+if(TETRABOT_PYTHON)
+  set(_install_python ${Python3_EXECUTABLE} ${TETRABOT_PYTHON_INSTALL_DIR})
+else()
+  set(_install_python none none)
+endif()
 add_test(NAME install_package
          COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CPACK_COMMAND} ${CMAKE_GENERATOR}
-                 ${CMAKE_CXX_COMPILER} ${CMAKE_INSTALL_LIBDIR} ${PROJECT_VERSION})
+                 ${CMAKE_CXX_COMPILER} ${CMAKE_INSTALL_LIBDIR} ${PROJECT_VERSION}
+                 ${_install_python})
 set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 600)

@@ -19,15 +19,20 @@
 #     packages have no maintainer scripts: nothing outside DIR changes), and
 #     the CLI runs from there. Not as root it adds --force-not-root (dpkg
 #     then installs the files as the user's), so CI needs no root for it.
-# (The Python module, once it exists: import it from P's site directory after
-# step 3.)
-# Usage: install_test.sh BUILD SOURCE CMAKE CPACK GENERATOR CXX LIBDIR VERSION
+# With the Python module built (PYTHON: its interpreter, PYDIR: its place
+# relative to the prefix; both "none" without it), after step 3 PYTHON
+# imports it from P/PYDIR alone (PYTHONPATH) and runs one short simulate;
+# a third package, python3-tetrabot, holds it (its Depends: the package of
+# every shared library it links, python3 and python3-numpy), and after step
+# 5 it imports from the throw-away root too.
+# Usage: install_test.sh BUILD SOURCE CMAKE CPACK GENERATOR CXX LIBDIR VERSION PYTHON PYDIR
 set -euo pipefail
-if [ $# -ne 8 ]; then
-  echo "usage: $0 BUILD SOURCE CMAKE CPACK GENERATOR CXX LIBDIR VERSION" >&2
+if [ $# -ne 10 ]; then
+  echo "usage: $0 BUILD SOURCE CMAKE CPACK GENERATOR CXX LIBDIR VERSION PYTHON PYDIR" >&2
   exit 2
 fi
-build=$1 source=$2 cmake=$3 cpack=$4 generator=$5 cxx=$6 libdir=$7 version=$8
+build=$1 source=$2 cmake=$3 cpack=$4 generator=$5 cxx=$6 libdir=$7 version=$8 python=$9
+pydir=${10}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/tetrabot-install.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
@@ -92,12 +97,38 @@ quiet "$tmp/consumer-build.log" "$cmake" --build "$consumer" -j"${JOBS:-2}"
 "$consumer/consumer" >"$tmp/consumer.txt" 2>&1 || { cat "$tmp/consumer.txt" >&2; fail "the consumer"; }
 sed 's/^/   /' "$tmp/consumer.txt"
 
+# PYTHON imports the module from SITE (and only from there) and simulates
+import_module() {
+  local site=$1 log=$2
+  PYTHONPATH="$site" PYTHONNOUSERSITE=1 "$python" -c '
+import sys, tetrabot
+site = sys.argv[1]
+assert tetrabot.__file__.startswith(site + "/"), tetrabot.__file__
+r = tetrabot.simulate("demo", duration=0.2)
+assert r.healthy, r
+print("tetrabot", tetrabot.__version__, "from", tetrabot.__file__[len(site) + 1:],
+      "simulate: healthy, %.2f cm" % r.distance_cm)
+' "$site" >"$log" 2>&1 || { cat "$log" >&2; fail "$python: import tetrabot from $site"; }
+}
+if [ "$python" != none ]; then
+  echo "== the Python module from the prefix"
+  module=$(cd "$prefix" && ls "$pydir"/tetrabot.*.so 2>/dev/null) || fail "no module in P/$pydir"
+  import_module "$prefix/$pydir" "$tmp/python.txt"
+  sed 's/^/   /' "$tmp/python.txt"
+fi
+
 echo "== cpack -G DEB"
 debs=$tmp/debs
 (cd "$build" && quiet "$tmp/cpack.log" "$cpack" -G DEB -B "$debs")
 cli_deb=$(ls "$debs"/tetrabot_"$version"_*.deb 2>/dev/null) || fail "no tetrabot_${version}_*.deb made"
 dev_deb=$(ls "$debs"/libtetrabot-dev_"$version"_*.deb 2>/dev/null) ||
   fail "no libtetrabot-dev_${version}_*.deb made"
+all_debs=("$cli_deb" "$dev_deb")
+if [ "$python" != none ]; then
+  python_deb=$(ls "$debs"/python3-tetrabot_"$version"_*.deb 2>/dev/null) ||
+    fail "no python3-tetrabot_${version}_*.deb made"
+  all_debs+=("$python_deb")
+fi
 # a Depends field as one package name a line (alternatives split, versions dropped)
 depends_of() {
   dpkg-deb --field "$1" Depends | sed 's/[,|]/\n/g' | sed 's/(.*)//; s/ //g' | grep -v '^$' | sort -u
@@ -114,7 +145,7 @@ package_of() {
   done
   fail "no Debian package holds $1"
 }
-for deb in "$cli_deb" "$dev_deb"; do
+for deb in "${all_debs[@]}"; do
   dpkg-deb --info "$deb" >"$tmp/info.txt" || fail "dpkg-deb --info $deb"
   for field in Package Version Architecture Maintainer Description Depends; do
     grep -q "^ $field: ." "$tmp/info.txt" || fail "$(basename "$deb") has no $field"
@@ -122,18 +153,31 @@ for deb in "$cli_deb" "$dev_deb"; do
   [ "$(dpkg-deb --field "$deb" Version)" = "$version" ] || fail "$(basename "$deb"): not version $version"
   echo "   $(basename "$deb"): Depends: $(dpkg-deb --field "$deb" Depends)"
 done
-# the CLI: each shared library bin/tetrabot needs (its ELF NEEDED entries,
-# where ldd finds them), by its package
-depends_of "$cli_deb" >"$tmp/cli-depends.txt"
-readelf -d "$prefix/bin/tetrabot" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' >"$tmp/needed.txt"
-[ -s "$tmp/needed.txt" ] || fail "readelf lists no shared library of bin/tetrabot"
-while read -r lib; do
-  path=$(ldd "$prefix/bin/tetrabot" | awk -v l="$lib" '$1 == l && $3 ~ /^\// { print $3 }')
-  [ -n "$path" ] || fail "ldd does not find $lib"
-  pkg=$(package_of "$path")
-  grep -qxF "$pkg" "$tmp/cli-depends.txt" || fail "tetrabot's Depends lacks $pkg ($lib)"
-done <"$tmp/needed.txt"
-echo "   tetrabot depends on the package of each of its $(wc -l <"$tmp/needed.txt") shared libraries"
+# the CLI (and the Python module): each shared library the ELF file needs
+# (its NEEDED entries, where ldd finds them), by its package
+expect_shlib_depends() {
+  local deb=$1 elf=$2 name=$3
+  depends_of "$deb" >"$tmp/depends.txt"
+  readelf -d "$elf" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' >"$tmp/needed.txt"
+  [ -s "$tmp/needed.txt" ] || fail "readelf lists no shared library of $elf"
+  while read -r lib; do
+    # ("NAME => PATH (ADDRESS)"; the dynamic loader, which a module with
+    # thread-local storage needs, as "PATH (ADDRESS)")
+    path=$(ldd "$elf" | awk -v l="$lib" '$1 == l && $3 ~ /^\// { print $3 }
+      $1 ~ /^\// && $2 ~ /^\(/ && substr($1, length($1) - length(l)) == "/" l { print $1 }')
+    [ -n "$path" ] || fail "ldd does not find $lib"
+    pkg=$(package_of "$path")
+    grep -qxF "$pkg" "$tmp/depends.txt" || fail "$name's Depends lacks $pkg ($lib)"
+  done <"$tmp/needed.txt"
+  echo "   $name depends on the package of each of its $(wc -l <"$tmp/needed.txt") shared libraries"
+}
+expect_shlib_depends "$cli_deb" "$prefix/bin/tetrabot" tetrabot
+if [ "$python" != none ]; then
+  expect_shlib_depends "$python_deb" "$prefix/$module" python3-tetrabot
+  for pkg in python3 python3-numpy; do
+    grep -qxF "$pkg" "$tmp/depends.txt" || fail "python3-tetrabot's Depends lacks $pkg"
+  done
+fi
 # the development files: every package configuration the consumer's
 # find_package(tetrabot) found, and ODE's pkg-config library, by its package
 depends_of "$dev_deb" >"$tmp/dev-depends.txt"
@@ -165,10 +209,15 @@ contents_of() {
 }
 contents_of "$cli_deb" >"$tmp/cli-files.txt"
 contents_of "$dev_deb" >"$tmp/dev-files.txt"
+: >"$tmp/python-files.txt"
+if [ "$python" != none ]; then
+  contents_of "$python_deb" >"$tmp/python-files.txt"
+  expect_listed "$tmp/python-files.txt" python3-tetrabot "$module"
+fi
 expect_listed "$tmp/cli-files.txt" "the tetrabot package" bin/tetrabot
 expect_listed "$tmp/dev-files.txt" "libtetrabot-dev" "$libdir/libtetrabot.a" \
   include/tetrabot/sim/episode.h "$libdir/cmake/tetrabot/tetrabotConfig.cmake"
-sort "$tmp/cli-files.txt" "$tmp/dev-files.txt" >"$tmp/packaged.txt"
+sort "$tmp/cli-files.txt" "$tmp/dev-files.txt" "$tmp/python-files.txt" >"$tmp/packaged.txt"
 diff "$tmp/installed.txt" "$tmp/packaged.txt" || fail "the packages' files differ from the prefix's"
 echo "   dpkg-deb --contents: the packages hold the prefix's $(wc -l <"$tmp/packaged.txt") files under /usr"
 
@@ -179,14 +228,20 @@ not_root=()
 mkdir -p "$root/var/lib/dpkg/info" "$root/var/lib/dpkg/updates" "$root/var/lib/dpkg/triggers"
 cp /var/lib/dpkg/status "$root/var/lib/dpkg/status"
 quiet "$tmp/dpkg.log" dpkg --root="$root" --log="$tmp/dpkg-actions.log" --no-triggers \
-  "${not_root[@]}" -i "$cli_deb" "$dev_deb"
-for p in tetrabot libtetrabot-dev; do
+  "${not_root[@]}" -i "${all_debs[@]}"
+packages=(tetrabot libtetrabot-dev)
+[ "$python" = none ] || packages+=(python3-tetrabot)
+for p in "${packages[@]}"; do
   [ "$(dpkg-query --root="$root" -W -f='${Status}' "$p")" = "install ok installed" ] ||
     fail "dpkg did not install $p into the throw-away root"
 done
 got=$("$root/usr/bin/tetrabot" --version) || fail "tetrabot from the throw-away root"
 [ "$got" = "tetrabot $version" ] || fail "the root's tetrabot --version says '$got'"
 [ -f "$root/usr/$libdir/cmake/tetrabot/tetrabotConfig.cmake" ] || fail "no tetrabotConfig.cmake in the root"
-echo "   both installed ${not_root[*]} (their Depends all installed here); usr/bin/tetrabot runs: $got"
+echo "   ${packages[*]} installed ${not_root[*]} (their Depends all installed here); usr/bin/tetrabot runs: $got"
+if [ "$python" != none ]; then
+  import_module "$root/usr/$pydir" "$tmp/root-python.txt"
+  echo "   $(cat "$tmp/root-python.txt")"
+fi
 echo "checked the Debian packages by: dpkg -i into a throw-away root, and dpkg-deb --info, --contents"
 echo "install_package: all checks passed"
