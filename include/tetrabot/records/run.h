@@ -67,16 +67,16 @@ optimise::Verification ParseVerify(const std::string& text, const std::string& f
 // rewritten after every generation, fastest first.
 struct FrontMember {
   double distance_cm = 0;               // cm, the fitness (nominal with robustness)
-  std::optional<double> power_w;        // W, mean electrical power (the power front)
-  std::optional<double> robustness_cm;  // cm, the conditions' aggregate (the robustness front)
-  std::vector<double> genome;           // its genes (control/controller.h's layout)
+  std::optional<double> power_w{};        // W, mean electrical power (the power front)
+  std::optional<double> robustness_cm{};  // cm, the conditions' aggregate (the robustness front)
+  std::vector<double> genome{};           // its genes (control/controller.h's layout)
 };
 struct FrontRecord {
   optimise::SecondObjective objective = optimise::SecondObjective::kPower;
   int generation = 0;
   int sines_per_motor = 0;
   double duration_s = 0;  // s, each episode
-  std::vector<FrontMember> members;
+  std::vector<FrontMember> members{};
 };
 const io::Table<FrontMember>& FrontMemberFields();
 const io::Table<FrontRecord>& FrontFields();

@@ -47,9 +47,9 @@ enum class Convergence {
 //    pso_gen needs it: called again, it restarts its particles from their
 //    best positions, and 2.18 does not serialise its velocities.
 struct Setup {
-  pagmo::algorithm algorithm;  // stepped: seeded, verbosity 0, memory on
+  pagmo::algorithm algorithm{};  // stepped: seeded, verbosity 0, memory on
   // replayed: the algorithm of `generations` generations, seeded, verbosity 0
-  std::function<pagmo::algorithm(unsigned generations)> replayed;
+  std::function<pagmo::algorithm(unsigned generations)> replayed{};
   int population = 0;          // individuals of generation 0
   Convergence convergence = Convergence::kNone;
   double ftol = 0, xtol = 0;  // for kPopulationFlat (ftol also kStateUnchanged)
