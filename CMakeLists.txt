@@ -42,10 +42,18 @@ target_compile_options(tetrabot_warnings INTERFACE -Wall -Wextra -Wpedantic
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(tetrabot_warnings INTERFACE -Wno-restrict)
 endif()
+# Under AddressSanitizer Eigen stops trusting malloc's 16-byte alignment and
+# frees through its own aligned allocator, while Debian's libpagmo (built
+# without it) allocated its CMA-ES and xNES vectors with plain malloc: a
+# pagmo object destroyed in our code would free them the wrong way. glibc's
+# and ASan's malloc both return 16-byte aligned blocks, so the sanitised
+# builds keep Eigen's usual setting, libpagmo's.
+set(_tetrabot_eigen_as_libpagmo EIGEN_MALLOC_ALREADY_ALIGNED=1)
 if(TETRABOT_SANITIZE)
   target_compile_options(tetrabot_warnings INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(tetrabot_warnings INTERFACE -fsanitize=address,undefined)
+  add_compile_definitions(${_tetrabot_eigen_as_libpagmo})
 endif()
 # libFuzzer harnesses of the file readers (fuzz/, run by scripts/fuzz): clang
 # only; everything is built instrumented for the fuzzer (its coverage) with
@@ -57,6 +65,7 @@ if(TETRABOT_FUZZ)
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
+  add_compile_definitions(${_tetrabot_eigen_as_libpagmo})
   add_link_options(-fsanitize=address,undefined)
 endif()
 
