@@ -22,6 +22,14 @@ using io::InputError;
 
 namespace {
 
+// Whether a file is there; a name the file system cannot even look up (too
+// long, say: the fuzzer's) is not there, and the caller's one line says so.
+bool ExistsQuietly(const std::string& path) {
+  std::error_code ec;
+  return fs::exists(path, ec) && !ec;
+}
+
+
 std::string Where(const std::string& file, const YAML::Node& node) {
   const YAML::Mark m = node.Mark();
   return m.line < 0 ? file : file + ":" + std::to_string(m.line + 1);
@@ -48,7 +56,7 @@ ControllerRef ReadController(const YAML::Node& n, const std::string& file, const
     const std::string s = n.Scalar();
     const bool builtin = scenarios::Find(s + ".controller.json").has_value();
     c.name = Resolve(s, file, builtin);
-    if (!builtin && !fs::exists(c.name)) {
+    if (!builtin && !ExistsQuietly(c.name)) {
       throw InputError(Where(file, n) + ": " + key + ": '" + s +
                        "' is neither a built-in controller nor a file (looked for " + c.name + ")");
     }
@@ -208,7 +216,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& path,
   const auto names = model::BuiltinRobotNames();
   const bool builtin = std::find(names.begin(), names.end(), robot) != names.end();
   e.robot = Resolve(robot, path, builtin);
-  if (!builtin && !fs::exists(e.robot)) {
+  if (!builtin && !ExistsQuietly(e.robot)) {
     throw InputError(Where(path, root["robot"]) + ": robot: '" + robot +
                      "' is neither a built-in robot nor a file (looked for " + e.robot + ")");
   }
