@@ -167,17 +167,26 @@ constexpr auto kVisitDe = [](auto& v, auto& c) {
 
 void ValidateNothingMore(const EvolveConfig&, const std::string&) {}
 
+// DE and SADE alike: pagmo's exit test after each generation, and the
+// population scored again in each generation's conditions (pagmo's DE
+// refuses stochastic problems)
+pagmo_adapter::Setup DifferentialEvolution(pagmo::algorithm a, int population, double ftol,
+                                           double xtol) {
+  return {.algorithm = std::move(a),
+          .population = population,
+          .convergence = Convergence::kPopulationFlat,
+          .ftol = ftol,
+          .xtol = xtol,
+          .rescore_population = true};
+}
+
 std::unique_ptr<Optimiser> MakeDe(const EvolveConfig& c, const Problem& problem) {
   const DeConfig& a = c.de;
-  pagmo_adapter::Setup s{.algorithm = pagmo::algorithm(pagmo::de(
-                             1u, a.F, a.CR, static_cast<unsigned>(a.variant), a.ftol, a.xtol,
-                             Seed(c))),
-                         .population = a.population,
-                         .convergence = Convergence::kPopulationFlat,
-                         .ftol = a.ftol,
-                         .xtol = a.xtol,
-                         .rescore_population = true};
-  return Make(std::move(s), c, problem);
+  return Make(DifferentialEvolution(pagmo::algorithm(pagmo::de(1u, a.F, a.CR,
+                                                               static_cast<unsigned>(a.variant),
+                                                               a.ftol, a.xtol, Seed(c))),
+                                    a.population, a.ftol, a.xtol),
+              c, problem);
 }
 
 // ---- SADE
@@ -194,16 +203,12 @@ constexpr auto kVisitSade = [](auto& v, auto& c) {
 
 std::unique_ptr<Optimiser> MakeSade(const EvolveConfig& c, const Problem& problem) {
   const SadeConfig& a = c.sade;
-  pagmo_adapter::Setup s{.algorithm = pagmo::algorithm(pagmo::sade(
-                             1u, static_cast<unsigned>(a.variant),
-                             static_cast<unsigned>(a.variant_adptv), a.ftol, a.xtol, true,
-                             Seed(c))),
-                         .population = a.population,
-                         .convergence = Convergence::kPopulationFlat,
-                         .ftol = a.ftol,
-                         .xtol = a.xtol,
-                         .rescore_population = true};
-  return Make(std::move(s), c, problem);
+  return Make(DifferentialEvolution(
+                  pagmo::algorithm(pagmo::sade(1u, static_cast<unsigned>(a.variant),
+                                               static_cast<unsigned>(a.variant_adptv), a.ftol,
+                                               a.xtol, true, Seed(c))),
+                  a.population, a.ftol, a.xtol),
+              c, problem);
 }
 
 // ---- PSO (generational)
