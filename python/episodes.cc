@@ -24,6 +24,10 @@ namespace {
 sim::EpisodeInputNames Names(const std::string& controller) {
   return {.duration = "duration", .dt = "dt", .controller = controller};
 }
+const sim::ServoLinkNames kLinkNames{.update_rate = "update_rate",
+                                     .position_steps = "position_resolution",
+                                     .position_range = "position_range",
+                                     .latency = "latency_ms"};
 
 // the samples as one array a channel: N values, or N x width
 Record TrajectoryOf(const std::vector<sim::Sample>& samples) {
@@ -44,7 +48,8 @@ Record TrajectoryOf(const std::vector<sim::Sample>& samples) {
 
 SimulationResult Simulate(py::handle controller_in, py::handle robot, std::optional<std::string> engine,
                           double duration, std::optional<double> dt,
-                          std::optional<std::vector<int>> permutation, bool trajectory, int stride) {
+                          std::optional<std::vector<int>> permutation, bool trajectory, int stride,
+                          const sim::ServoLinkOptions& link) {
   // ---- every input checked before simulating anything, as the CLI does
   const model::RobotSpec spec = SpecOf(robot);
   std::string source;
@@ -63,6 +68,8 @@ SimulationResult Simulate(py::handle controller_in, py::handle robot, std::optio
   const std::string file = IsPath(controller_in) ? source : std::string();
   const sim::EngineChoice chosen = sim::ChooseEngine(engine, file, "engine");
   settings.engine = chosen.engine;
+  // firmware in the loop: the arguments, else a controller file's episode.link
+  settings.link = sim::ChooseLink(link, file, kLinkNames);
   settings.record_stride = trajectory ? stride : 0;
   const std::string spec_source = SpecSource(robot);
 
@@ -82,13 +89,15 @@ SimulationResult Simulate(py::handle controller_in, py::handle robot, std::optio
 }
 
 py::array_t<double> EvaluateBatch(py::handle genomes_in, py::handle robot, const std::string& engine,
-                                  double duration, std::optional<double> dt, int threads) {
+                                  double duration, std::optional<double> dt, int threads,
+                                  const sim::ServoLinkOptions& link) {
   const model::RobotSpec spec = SpecOf(robot);
   const std::vector<std::vector<double>> genomes = RowsOf(genomes_in, "genomes");
   sim::EpisodeSettings settings;
   settings.engine = sim::ParseEngine(engine, "engine");
   settings.duration = duration;
   settings.dt = dt;
+  settings.link = sim::MakeServoLink(link, kLinkNames);
   // each genome as simulate would take it, named by its row
   int sines = 0;
   for (size_t i = 0; i < genomes.size(); ++i) {
@@ -116,25 +125,51 @@ py::array_t<double> EvaluateBatch(py::handle genomes_in, py::handle robot, const
 
 void AddEpisodes(py::module_& m) {
   m.attr("UNHEALTHY_FITNESS") = optimise::kUnhealthyFitness;
-  m.def("simulate", &Simulate, py::arg("controller"), py::arg("robot") = "default",
-        py::arg("engine") = py::none(), py::arg("duration") = paper::kEpisodeDurationS,
-        py::arg("dt") = py::none(), py::arg("permutation") = py::none(),
-        py::arg("trajectory") = false, py::arg("stride") = 1,
+  m.def(
+      "simulate",
+      [](py::handle controller, py::handle robot, std::optional<std::string> engine,
+         double duration, std::optional<double> dt, std::optional<std::vector<int>> permutation,
+         bool trajectory, int stride, std::optional<double> update_rate,
+         std::optional<int> position_resolution, std::optional<double> position_range,
+         std::optional<double> latency_ms) {
+        return Simulate(controller, robot, engine, duration, dt, permutation, trajectory, stride,
+                        {update_rate, position_resolution, position_range, latency_ms});
+      },
+      py::arg("controller"), py::arg("robot") = "default", py::arg("engine") = py::none(),
+      py::arg("duration") = paper::kEpisodeDurationS, py::arg("dt") = py::none(),
+      py::arg("permutation") = py::none(), py::arg("trajectory") = false, py::arg("stride") = 1,
+      py::arg("update_rate") = py::none(), py::arg("position_resolution") = py::none(),
+      py::arg("position_range") = py::none(), py::arg("latency_ms") = py::none(),
         "One episode from rest, as `tetrabot simulate`: the controller (a Controller, a dict, a "
         "JSON file, a built-in name or a genome array) on the robot (a RobotSpec, a dict, a YAML "
         "file or a built-in name) in `engine` (ode, mujoco, native; default: a controller file's "
         "episode.engine, else ode) for `duration` s at step `dt` (default: the spec's). "
         "`permutation`: motor i driven by channel permutation[i]. With trajectory=True every "
-        "stride-th step is recorded. Returns a SimulationResult; raises ValueError with the "
-        "CLI's message for bad input. Runs without the GIL.");
-  m.def("evaluate_batch", &EvaluateBatch, py::arg("genomes"), py::arg("robot") = "default",
-        py::arg("engine") = "ode", py::arg("duration") = paper::kEpisodeDurationS,
-        py::arg("dt") = py::none(), py::arg("threads") = 0,
+        "stride-th step is recorded. `update_rate` (Hz), `position_resolution` (goals over "
+        "`position_range` degrees, default 300) and `latency_ms` command the servos as firmware "
+        "does (simulate --update-rate ...; default: a controller file's episode.link, else a set "
+        "point every step). Returns a SimulationResult; raises ValueError with the CLI's message "
+        "for bad input. Runs without the GIL.");
+  m.def(
+      "evaluate_batch",
+      [](py::handle genomes, py::handle robot, const std::string& engine, double duration,
+         std::optional<double> dt, int threads, std::optional<double> update_rate,
+         std::optional<int> position_resolution, std::optional<double> position_range,
+         std::optional<double> latency_ms) {
+        return EvaluateBatch(genomes, robot, engine, duration, dt, threads,
+                             {update_rate, position_resolution, position_range, latency_ms});
+      },
+      py::arg("genomes"), py::arg("robot") = "default", py::arg("engine") = "ode",
+      py::arg("duration") = paper::kEpisodeDurationS, py::arg("dt") = py::none(),
+      py::arg("threads") = 0, py::arg("update_rate") = py::none(),
+      py::arg("position_resolution") = py::none(), py::arg("position_range") = py::none(),
+      py::arg("latency_ms") = py::none(),
         "The fitness (m: the distance of one episode from rest, UNHEALTHY_FITNESS for an episode "
         "that blew up) of each row of a 2-D array of genomes (16 n columns), as evolve scores "
         "them: the robot settled once, the episodes on the library's thread pool (`threads`, "
-        "0: every core) without the GIL. Bit-identical to `tetrabot simulate` of each genome, "
-        "whatever the thread count.");
+        "0: every core) without the GIL, through the firmware link `update_rate`, "
+        "`position_resolution`, `position_range` and `latency_ms` give (as simulate). "
+        "Bit-identical to `tetrabot simulate` of each genome, whatever the thread count.");
 }
 
 }  // namespace tetrabot::python

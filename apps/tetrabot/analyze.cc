@@ -257,6 +257,7 @@ void AddAnalyze(CLI::App& app, Action& action) {
   AddAnalyzeResonance(analyze, action);
   AddAnalyzePower(analyze, action);
   AddAnalyzeEngines(analyze, action);
+  AddAnalyzeFirmware(analyze, action);
 }
 
 }  // namespace tetrabot::cli

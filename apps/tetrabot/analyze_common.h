@@ -53,5 +53,6 @@ void AddAnalyzeRolling(CLI::App* analyze, Action& action);
 void AddAnalyzeResonance(CLI::App* analyze, Action& action);
 void AddAnalyzePower(CLI::App* analyze, Action& action);
 void AddAnalyzeEngines(CLI::App* analyze, Action& action);
+void AddAnalyzeFirmware(CLI::App* analyze, Action& action);
 
 }  // namespace tetrabot::cli

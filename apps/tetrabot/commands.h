@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "tetrabot/sim/episode_inputs.h"
+
 namespace tetrabot::cli {
 
 // Exit codes
@@ -13,12 +15,31 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitUnhealthy = 3;  // the simulation blew up (reported, not hidden)
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitWriteFailed = 4;  // a full disk, a read-only or deleted directory
+inline constexpr int kExitMissionIncomplete = 5;  // steer: a waypoint not reached in time
+// a program it needs (view --video: chromium, ffmpeg) is missing or failed (EX_UNAVAILABLE)
+inline constexpr int kExitUnavailable = 69;
+inline constexpr int kExitInterrupted = 130;   // Ctrl-C or SIGTERM (128 + SIGINT)
 inline constexpr int kExitInternalError = 70;  // a bug: an error no check caught (EX_SOFTWARE)
 
 // What --mpi answers in a build without MPI (evolve, experiment).
 inline constexpr const char* kNoMpiInThisBuild =
     "--mpi: this tetrabot was built without MPI (install libopenmpi-dev and configure with "
     "-DTETRABOT_MPI=ON)";
+
+// The firmware link's options (firmware in the loop), shared by simulate
+// and evolve: their values, unchecked, in `link` (sim::MakeServoLink checks).
+inline void AddLinkOptions(CLI::App* sub, sim::ServoLinkOptions& link) {
+  sub->add_option("--update-rate", link.update_rate_hz,
+                  "firmware in the loop: goals sent to the servos per second, (0, 1000] Hz "
+                  "(default: a set point every step)");
+  sub->add_option("--position-resolution", link.position_steps,
+                  "firmware in the loop: goal positions over --position-range (1024 for the "
+                  "paper's DX-117; default: continuous)");
+  sub->add_option("--position-range", link.position_range_deg,
+                  "the span of --position-resolution, degrees (default 300, the DX-117's)");
+  sub->add_option("--latency", link.latency_ms,
+                  "firmware in the loop: delay from sampling a goal to its effect, ms (default 0)");
+}
 
 // A subcommand registers its action here; main runs the one that was chosen.
 using Action = std::function<int()>;
@@ -31,5 +52,7 @@ void AddView(CLI::App& app, Action& action);
 void AddExperiment(CLI::App& app, Action& action);
 void AddReport(CLI::App& app, Action& action);
 void AddRobustness(CLI::App& app, Action& action);
+void AddExport(CLI::App& app, Action& action);
+void AddSteer(CLI::App& app, Action& action);
 
 }  // namespace tetrabot::cli

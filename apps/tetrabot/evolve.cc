@@ -12,6 +12,7 @@
 #include "tetrabot/io/error.h"
 #include "tetrabot/model/spec_io.h"
 #include "tetrabot/optimise/run.h"
+#include "tetrabot/sim/episode_inputs.h"
 #ifdef TETRABOT_HAVE_MPI
 #include "tetrabot/optimise/mpi_evaluator.h"
 #endif
@@ -44,8 +45,10 @@ struct EvolveOptions {
   std::string resume;
   bool quiet = false;
   bool mpi = false;
+  bool symmetric = false;
   bool robot_given = false;
   bool config_given = false;
+  sim::ServoLinkOptions link;  // firmware in the loop (the config's firmware section)
 };
 
 std::string Clock(double s) {
@@ -94,6 +97,17 @@ int Run(const EvolveOptions& o) {
   if (resume && !o.out.empty()) {
     throw io::InputError("give one of --out DIR (a new run) and --resume DIR, not both");
   }
+  if (resume && o.symmetric) {
+    throw io::InputError(
+        "--symmetric: a resumed run keeps its config.yaml's 'symmetric'; give it with --out");
+  }
+  if (resume && o.link.given()) {
+    throw io::InputError(
+        "--update-rate, --position-resolution, --position-range, --latency: a run's firmware "
+        "is in its config.yaml and cannot change on --resume");
+  }
+  // checked before anything runs, as simulate checks them
+  const control::ServoLink link = sim::MakeServoLink(o.link);
   std::optional<double> time_budget;
   if (o.time_budget) time_budget = optimise::ParseDuration(*o.time_budget, "--time-budget");
 
@@ -153,9 +167,14 @@ int Run(const EvolveOptions& o) {
     }
     if (o.engine) config.engine = sim::ParseEngine(*o.engine, "--engine");
     if (o.seed) config.seed = *o.seed;
+    if (o.symmetric) config.symmetric = true;
     if (o.max_generations) config.stop.max_generations = *o.max_generations;
     if (time_budget) config.stop.time_budget = *time_budget;
     if (o.eval_budget) config.stop.eval_budget = *o.eval_budget;
+    if (o.link.update_rate_hz) config.firmware.update_rate_hz = link.update_rate_hz;
+    if (o.link.position_steps) config.firmware.position_steps = link.position_steps;
+    if (o.link.position_range_deg) config.firmware.position_range_deg = link.position_range_deg;
+    if (o.link.latency_ms) config.firmware.latency_ms = *o.link.latency_ms;
     optimise::Validate(config, src);  // naming where the values came from
     optimise::CheckWithRobot(config, robot, src);
     r = optimise::StartRun(robot, config, dir, options);
@@ -225,8 +244,12 @@ void AddEvolve(CLI::App& app, Action& action) {
   sub->add_option("--max-generations", o->max_generations, "generation cap, 0 = none");
   sub->add_option("--time-budget", o->time_budget, "wall-time cap, e.g. 90s, 10m, 2h");
   sub->add_option("--eval-budget", o->eval_budget, "cap on simulated episodes, 0 = none");
+  AddLinkOptions(sub, o->link);
   sub->add_option("--out", o->out, "new run directory (default: runs/evolve-DATE-TIME)");
   sub->add_option("--resume", o->resume, "continue the run in this directory");
+  sub->add_flag("--symmetric", o->symmetric,
+                "hold the top motor idle (its A and B at 0): the gait's cyclic permutations "
+                "of the base motors then head 120 degrees apart (steer); config 'symmetric'");
   sub->add_flag("--quiet", o->quiet, "no progress display");
   sub->add_flag("--mpi", o->mpi,
                 "distribute evaluations over MPI ranks (run under mpirun; --threads per rank)");

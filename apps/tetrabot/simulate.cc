@@ -33,6 +33,7 @@ struct SimulateOptions {
   std::string replay;        // replay file for `tetrabot view`
   double replay_fps = 60.0;  // frames per simulated second in the replay
   bool json = false;
+  sim::ServoLinkOptions link;  // firmware in the loop
 };
 
 void CheckRange(const char* option, double x, double lo, double hi, bool open_lo,
@@ -62,6 +63,18 @@ std::string PermutationText(const control::Permutation& p) {
          std::to_string(p[3]);
 }
 
+// the firmware's link in words, e.g. "goals at 50 Hz, 1024 steps over 300 deg, 10 ms late"
+std::string LinkText(const control::ServoLink& l) {
+  std::string text = l.update_rate_hz > 0 ? "goals at " + io::Shortest(l.update_rate_hz) + " Hz"
+                                          : "a goal every step";
+  if (l.position_steps > 0) {
+    text += ", " + std::to_string(l.position_steps) + " steps over " +
+            io::Shortest(l.position_range_deg) + " deg";
+  }
+  if (l.latency_s > 0) text += ", " + io::Shortest(l.latency_s * 1e3) + " ms late";
+  return text;
+}
+
 int Run(const SimulateOptions& o) {
   // ---- check every input before simulating anything
   const model::RobotSpec spec = model::ResolveRobotSpec(o.robot);
@@ -71,6 +84,7 @@ int Run(const SimulateOptions& o) {
   sim::EpisodeSettings settings;
   settings.duration = o.duration;
   settings.dt = o.dt;
+  settings.link = sim::ChooseLink(o.link, o.controller);
   sim::CheckEpisodeInputs(spec, controller, settings, {.controller = o.controller});
   if (o.stride < 1) throw io::InputError("--trajectory-stride: must be >= 1");
   if (!o.trajectory.empty()) CheckWritable(o.trajectory);
@@ -129,6 +143,13 @@ int Run(const SimulateOptions& o) {
     j["engine"] = engine_name;
     j["permutation"] = controller.permutation;
     j["sines_per_motor"] = controller.sines_per_motor;
+    if (settings.link.active()) {
+      const control::ServoLink& l = settings.link;
+      j["link"] = {{"update_rate_hz", l.update_rate_hz},
+                   {"position_steps", l.position_steps},
+                   {"position_range_deg", l.position_range_deg},
+                   {"latency_ms", l.latency_s * 1e3}};
+    }
     j.update(io::Write(r, records::EpisodeFields()));
     if (!o.trajectory.empty()) j["trajectory"] = o.trajectory;
     if (!o.replay.empty()) {
@@ -140,6 +161,9 @@ int Run(const SimulateOptions& o) {
     std::printf("robot       %s (%s)\n", o.robot.c_str(), spec.name.c_str());
     std::printf("controller  %s, %d sines per motor, permutation %s\n", o.controller.c_str(),
                 controller.sines_per_motor, PermutationText(controller.permutation).c_str());
+    if (settings.link.active()) {
+      std::printf("link        %s\n", LinkText(settings.link).c_str());
+    }
     std::printf("episode     %.3f s from rest, dt = %.3g ms, %d steps, engine %s\n", r.duration_s,
                 r.dt_s * 1e3, r.steps, engine_name.c_str());
     if (r.healthy()) {
@@ -195,6 +219,7 @@ void AddSimulate(CLI::App& app, Action& action) {
       ->capture_default_str();
   sub->add_option("--permute", opts->permute,
                   "motor i is driven by controller channel P[i], e.g. 0,2,3,1");
+  AddLinkOptions(sub, opts->link);
   sub->add_option("--replay", opts->replay,
                   "write a replay (JSON) of the episode for `tetrabot view` to this file");
   sub->add_option("--replay-fps", opts->replay_fps, "frames per simulated second in the replay")

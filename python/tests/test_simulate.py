@@ -96,3 +96,29 @@ def test_a_best_json_brings_its_engine(tmp_path):
 
 def test_simulate_releases_the_gil():
     assert runs_without_the_gil(lambda: tetrabot.simulate("demo", duration=40.0))
+
+
+def test_firmware_in_the_loop_as_the_cli(tmp_path):
+    # the servos commanded as firmware does: the CLI's episode bit for bit,
+    # a best.json's episode.link replayed, and out-of-range values refused
+    r = tetrabot.simulate("demo", duration=1.0, update_rate=30, position_resolution=1024,
+                          latency_ms=10)
+    cli = cli_json("simulate", "--controller", "demo", "--duration", "1", "--update-rate", "30",
+                   "--position-resolution", "1024", "--latency", "10", "--json")
+    assert r.distance_cm == cli["distance_cm"]
+    assert r.distance_cm != tetrabot.simulate("demo", duration=1.0).distance_cm
+    import json
+    c = json.loads(tetrabot.load_controller("demo").to_json())
+    c["episode"] = {"engine": "ode", "link": {"update_rate_hz": 30, "position_steps": 1024,
+                                              "position_range_deg": 300, "latency_ms": 10}}
+    best = tmp_path / "best.json"
+    best.write_text(json.dumps(c))
+    assert tetrabot.simulate(best, duration=1.0).distance_cm == r.distance_cm
+    with pytest.raises(ValueError, match=r"^update_rate: 0 is out of range, allowed \(0, 1000\] Hz$"):
+        tetrabot.simulate("demo", update_rate=0)
+    with pytest.raises(ValueError, match=r"^position_resolution: 1 is out of range"):
+        tetrabot.simulate("demo", position_resolution=1)
+    genomes = np.array([tetrabot.load_controller("demo").genome])
+    linked = tetrabot.evaluate_batch(genomes, duration=1.0, update_rate=30,
+                                     position_resolution=1024, latency_ms=10)
+    assert linked[0] * 100 == pytest.approx(r.distance_cm, rel=1e-12)

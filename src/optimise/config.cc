@@ -13,6 +13,22 @@ namespace {
 using io::InputError;
 using io::yaml::Range;
 
+// The firmware section (version 6).
+template <class V, class C>
+void VisitFirmware(V& v, C& c) {
+  v.Section("firmware",
+            "firmware in the loop: the servos commanded as the firmware will (all 0: a set "
+            "point every step, the paper's)");
+  v.Field("firmware.update_rate_hz", c.firmware.update_rate_hz, Range{0, 1000}, "Hz",
+          "goals sent per second, sampled at j / rate; 0 = every step");
+  v.Field("firmware.position_steps", c.firmware.position_steps, Range{0, 1048576}, "1",
+          "goal positions over position_range_deg (DX-117: 1024); 0 = continuous, else >= 2");
+  v.Field("firmware.position_range_deg", c.firmware.position_range_deg, Range{0, 360, true}, "deg",
+          "the span of the goal positions (DX-117: 300)");
+  v.Field("firmware.latency_ms", c.firmware.latency_ms, Range{0, 1000}, "ms",
+          "from sampling a goal to its effect");
+}
+
 // The field table: the run's fields, each registered algorithm's section (in
 // the order of Algorithms()), the caps.
 template <class V, class C>
@@ -27,6 +43,8 @@ void VisitConfig(V& v, C& c) {
   v.Field("duration", c.duration, Range{0, 3600, true}, "s", "paper II.C: 7.5 s from rest");
   v.Field("cache_capacity", c.cache_capacity, Range{0, 1e8}, "1",
           "genomes whose fitness is remembered (survivors, repeated children)");
+  EnumChoice(v, "symmetric", c.symmetric, kSymmetricNames,
+             "true: the top motor idle (A = B = 0), gaits turn 120 deg by permutation");
   for (const AlgorithmEntry* a : Algorithms()) a->section.Visit(v, c);
   v.Section("stop", "caps besides convergence");
   v.Field("stop.max_generations", c.stop.max_generations, Range{0, 1e9}, "1",
@@ -34,6 +52,7 @@ void VisitConfig(V& v, C& c) {
   v.Field("stop.eval_budget", c.stop.eval_budget, Range{0, 1e15}, "1", "simulations; 0 = none");
   v.Field("stop.time_budget", c.stop.time_budget, Range{0, 1e9}, "s",
           "wall time; 0 = none (a time cap makes the end point depend on the machine)");
+  VisitFirmware(v, c);
 }
 
 auto Visit = [](auto& v, auto& c) { VisitConfig(v, c); };
@@ -63,6 +82,25 @@ void UpgradeFromVersion2(YAML::Node& root, const std::string& source) {
                      ": unknown field 'engine' (new in version 3: give version: 3)");
   }
   root["engine"] = sim::ToString(sim::EngineKind::kOde);
+}
+
+// Version 5 and older had neither `symmetric` nor the firmware section:
+// their runs drove every motor freely, with a set point every step (the
+// section's defaults).
+void UpgradeFromVersion5(YAML::Node& root, const std::string& source) {
+  const YAML::Node& in = root;
+  for (const char* key : {"symmetric", "firmware"}) {
+    if (in[key]) {
+      throw InputError(io::yaml::At(source, in[key]) + ": unknown field '" + key +
+                       "' (new in version 6: give version: 6)");
+    }
+  }
+  root["symmetric"] = kSymmetricNames(false);
+  std::ostringstream out;
+  io::yaml::Writer writer{out};
+  EvolveConfig defaults;
+  VisitFirmware(writer, defaults);
+  root["firmware"] = YAML::Load(out.str())["firmware"];
 }
 
 // Sections new in a later version than the file's (pagmo2's algorithms, new
@@ -98,8 +136,18 @@ sim::EpisodeSettings EpisodeSettingsOf(const EvolveConfig& c) {
   sim::EpisodeSettings s;
   s.engine = c.engine;
   s.duration = c.duration;
+  s.link = LinkOf(c.firmware);
   if (SecondObjectiveOf(c) == SecondObjective::kPower) s.record_stride = 1;
   return s;
+}
+
+control::ServoLink LinkOf(const FirmwareConfig& f) {
+  control::ServoLink link;
+  link.update_rate_hz = f.update_rate_hz;
+  link.position_steps = f.position_steps;
+  link.position_range_deg = f.position_range_deg;
+  link.latency_s = f.latency_ms * 1e-3;
+  return link;
 }
 
 SecondObjective SecondObjectiveOf(const EvolveConfig& c) {
@@ -139,7 +187,17 @@ void Validate(const EvolveConfig& c, const std::string& source) {
     throw InputError(source + ": field 'algorithm': not allowed, allowed " +
                      kAlgorithmNames.List());
   }
+  if (c.firmware.position_steps == 1) {
+    throw InputError(source +
+                     ": field 'firmware.position_steps': 1 is not allowed, allowed 0 "
+                     "(continuous) or [2, 1048576]");
+  }
   a->validate(c, source);
+  if (c.symmetric && c.algorithm == Algorithm::kNsga2) {
+    throw InputError(source +
+                     ": field 'symmetric': not with algorithm nsga2 (pagmo's NSGA-II refuses the "
+                     "zero-width bounds that hold the top motor idle)");
+  }
   if (!sim::EngineBuilt(c.engine)) {
     throw InputError(source + ": field 'engine': '" + sim::ToString(c.engine) +
                      "' is not in this build: " + sim::EngineHint(c.engine));
@@ -150,6 +208,12 @@ void CheckWithRobot(const EvolveConfig& c, const model::RobotSpec& robot,
                     const std::string& source) {
   model::CheckEpisodeSteps(c.duration, robot.simulation.dt, source + ": field 'duration'");
   if (c.conditions) robust::CheckAgainst(*c.conditions, robot, source, c.duration);
+  const model::GenomeSpec& g = robot.genome;
+  if (c.symmetric && !(g.offset_min <= 0 && g.offset_max >= 0 && g.amplitude_min <= 0)) {
+    throw InputError(source +
+                     ": field 'symmetric': the top motor idle needs genome.offset_min <= 0 <= "
+                     "genome.offset_max and genome.amplitude_min <= 0 in the robot");
+  }
 }
 
 EvolveConfig ParseEvolveConfig(const std::string& text, const std::string& source) {
@@ -158,15 +222,16 @@ EvolveConfig ParseEvolveConfig(const std::string& text, const std::string& sourc
   // (whose check then names what the file says)
   const YAML::Node& in = root;
   const YAML::Node v = in["version"];
-  const int version =
-      v && v.IsScalar() &&
-              (v.Scalar() == "1" || v.Scalar() == "2" || v.Scalar() == "3" || v.Scalar() == "4")
-          ? std::stoi(v.Scalar())
-          : kEvolveFormatVersion;
+  const int version = v && v.IsScalar() &&
+                              (v.Scalar() == "1" || v.Scalar() == "2" || v.Scalar() == "3" ||
+                               v.Scalar() == "4" || v.Scalar() == "5")
+                          ? std::stoi(v.Scalar())
+                          : kEvolveFormatVersion;
   io::yaml::CheckKeys<EvolveConfig>(root, source, kEvolveFormat, version,
                                     {"extends", "conditions"}, Visit);
   if (version == 1) UpgradeFromVersion1(root, source);
   if (version <= 2) UpgradeFromVersion2(root, source);
+  if (version <= 5) UpgradeFromVersion5(root, source);
   AddSectionsNewerThan(root, version, source);
   EvolveConfig c;
   const YAML::Node extends = in["extends"];

@@ -13,12 +13,14 @@ Evaluation Score(const sim::EpisodeResult& r) {
 }  // namespace
 
 Problem::Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
-                 const sim::EpisodeSettings& settings)
+                 const sim::EpisodeSettings& settings, bool symmetric)
     : sines_(sines_per_motor),
       bounds_(control::Bounds(model->spec.genome, sines_per_motor)),
       engine_(settings.engine),
       scenarios_(std::make_shared<const robust::Scenarios>(std::move(model), settings)),
-      nominal_(scenarios_) {}
+      nominal_(scenarios_) {
+  if (symmetric) control::HoldTopMotorIdle(bounds_, sines_per_motor);
+}
 
 Problem::Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness,
                  sim::EngineKind engine)

@@ -37,7 +37,7 @@ class Run {
         config_(config),
         options_(options),
         model_(std::make_shared<const model::Model>(model::Compile(robot, dir + "/robot.yaml"))),
-        problem_(model_, config.sines_per_motor, EpisodeSettingsOf(config)),
+        problem_(model_, config.sines_per_motor, EpisodeSettingsOf(config), config.symmetric),
         owned_evaluator_(options.evaluator ? nullptr : MakeEvaluator(options.threads)),
         cached_(options.evaluator ? *options.evaluator : *owned_evaluator_, config.cache_capacity),
         optimiser_(MakeOptimiser(config, problem_)),
@@ -232,9 +232,9 @@ class Run {
   void WriteFiles() {
     io::WriteFileAtomically(dir_ + "/history.csv", HistoryCsv(history_));
     io::WriteFileAtomically(dir_ + "/timing.csv", TimingCsv(timing_));
-    io::WriteFileAtomically(
-        dir_ + "/best.json",
-        BestJson(problem_, optimiser_->Best(), optimiser_->generation(), config_.duration));
+    io::WriteFileAtomically(dir_ + "/best.json",
+                            BestJson(problem_, optimiser_->Best(), optimiser_->generation(),
+                                     config_.duration, config_.firmware));
     const std::vector<Individual> front = optimiser_->Front();
     if (!front.empty()) {
       io::WriteFileAtomically(dir_ + "/front.json",

@@ -151,13 +151,21 @@ std::string TimingCsv(const std::vector<TimingRow>& rows) {
 // ---- best.json, population.json, result.json
 
 std::string BestJson(const Problem& problem, const Individual& best, int generation,
-                     double duration) {
+                     double duration, const FirmwareConfig& firmware) {
   json j = json::parse(control::ToJson(problem.ControllerOf(best.genome)));
   j["fitness_cm"] = best.eval.fitness * 100.0;
   j["healthy"] = best.eval.healthy;
   j["generation"] = generation;
   j["episode"] = {
       {"duration_s", duration}, {"engine", sim::ToString(problem.engine())}, {"robot", "robot.yaml"}};
+  // firmware in the loop: simulate replays through the same link (the
+  // section's values as given: latency_ms in ms, not converted twice)
+  if (LinkOf(firmware).active()) {
+    j["episode"]["link"] = {{"update_rate_hz", firmware.update_rate_hz},
+                            {"position_steps", firmware.position_steps},
+                            {"position_range_deg", firmware.position_range_deg},
+                            {"latency_ms", firmware.latency_ms}};
+  }
   return j.dump(2) + "\n";
 }
 

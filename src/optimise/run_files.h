@@ -49,9 +49,10 @@ struct Checkpoint {
 std::string HistoryCsv(const std::vector<HistoryRow>& rows);
 std::string TimingCsv(const std::vector<TimingRow>& rows);
 // best.json: the controller of `best` (loadable by `tetrabot simulate`), its
-// fitness in cm and the episode it was measured in (duration in s).
+// fitness in cm and the episode it was measured in (duration in s, engine,
+// and the firmware link when it is not the perfect one).
 std::string BestJson(const Problem& problem, const Individual& best, int generation,
-                     double duration);
+                     double duration, const FirmwareConfig& firmware);
 // population.json: the final population.
 // front.json of an NSGA-II run's front (records::FrontRecord).
 std::string FrontJson(const std::vector<Individual>& front, SecondObjective objective,

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "episode_parts.h"
+#include "tetrabot/sim/mission.h"
 #include "tetrabot/sim/servo.h"
 
 namespace tetrabot::sim {
@@ -144,13 +145,14 @@ class Stepper {
   World& backend() { return *backend_; }
   const World& backend() const { return *backend_; }
   void set_controller(const control::Controller* c) { c_ = c; }
+  void set_link(const control::ServoLink& link) { link_ = link; }
 
   // servos toward the set points at time t (or 0 while settling), and the
   // spring forces on both bodies for the step from t; the dc servo is
   // loaded by its spring's torque of the last ApplySprings
   void Prepare(double t, bool controlled) {
+    CommandSetPoints(t, controlled);
     for (int i = 0; i < model::kMotors; ++i) {
-      setpoint_[i] = controlled ? c_->SetPoint(i, t) : 0.0;
       if (dc_servo_) {
         StepDcServo(dc_, setpoint_[i], load_[i], dt_, servo_[i]);
       } else {
@@ -160,6 +162,23 @@ class Stepper {
     ApplySprings();
     if (dc_servo_) {
       for (int i = 0; i < model::kMotors; ++i) load_[i] = MotorTorque(i);
+    }
+  }
+
+  // the set points at time t: the controller's, through the firmware's link
+  // when it has one (control/servo_link.h: the goal sampled, rounded and
+  // delayed, 0 before the first arrives); 0 while settling
+  void CommandSetPoints(double t, bool controlled) {
+    const long goal = controlled && link_.active() ? control::GoalIndex(link_, t) : 0;
+    if (!controlled || goal == -1) {
+      setpoint_.fill(0.0);
+    } else if (!link_.active()) {
+      for (int i = 0; i < model::kMotors; ++i) setpoint_[i] = c_->SetPoint(i, t);
+    } else {
+      const double goal_t = control::GoalTime(link_, t, goal);
+      for (int i = 0; i < model::kMotors; ++i) {
+        setpoint_[i] = control::Quantise(link_, c_->SetPoint(i, goal_t));
+      }
     }
   }
 
@@ -272,6 +291,7 @@ class Stepper {
  private:
   const model::Model& m_;
   const control::Controller* c_ = nullptr;
+  control::ServoLink link_{};
   double dt_;
   std::unique_ptr<World> backend_;
   ServoLimits limits_;
@@ -367,6 +387,7 @@ EpisodeResult Drive(Stepper& stepper, const control::Controller& controller,
   const double dt = stepper.dt();
   World& backend = stepper.backend();
   stepper.set_controller(&controller);
+  stepper.set_link(settings.link);
   bool healthy = stepper.status() == Status::kOk;
   EpisodeResult r;
   r.dt_s = dt;
@@ -468,5 +489,68 @@ EpisodeResult RunEpisode(const model::Model& model, const control::Controller& c
   const std::unique_ptr<Stepper> stepper = Settle(model, *engine, settings);
   return Drive(*stepper, controller, settings, trajectory);
 }
+
+// ---------------------------------------------------------------- missions
+// (sim/mission.h): the generic loop of Drive, its step count and clock
+// running on across Runs
+
+namespace {
+EpisodeSettings MissionSettings(EpisodeSettings s) {
+  s.duration = 0.0;  // each Run gives its own
+  return s;
+}
+Pose PoseOf(const Kinematics& frame) {
+  return Pose{frame.position.x(), frame.position.y(), Yaw(frame.rotation)};
+}
+}  // namespace
+
+Mission::Mission(const model::Model& model, const EpisodeSettings& settings)
+    : model_(model), settings_(MissionSettings(settings)) {
+  engine_ = EngineFor(model_, settings_, CheckedStep(model_, settings_));
+  stepper_ = Settle(model_, *engine_, settings_);
+}
+
+Mission::~Mission() = default;
+
+Segment Mission::Run(const control::Controller& controller, double duration,
+                     std::vector<Sample>* trajectory) {
+  CheckController(controller);
+  const double dt = stepper_->dt();
+  if (!(duration >= 0.0 && duration / dt <= model::kMaxEpisodeSteps)) {
+    throw std::invalid_argument("Mission::Run: duration must be in [0, kMaxEpisodeSteps] steps");
+  }
+  Segment seg;
+  seg.start_s = time();
+  seg.start = pose();
+  const long steps = std::llround(duration / dt);
+  const int stride = settings_.record_stride;
+  stepper_->set_controller(&controller);
+  stepper_->set_link(settings_.link);  // firmware in the loop, as Drive's
+  bool healthy = stepper_->status() == Status::kOk;
+  for (long k = 0; k < steps && healthy; ++k) {
+    const double t = static_cast<double>(steps_) * dt;  // as Drive's k * dt
+    stepper_->Prepare(t, true);
+    if (trajectory != nullptr && stride > 0 && steps_ % stride == 0) {
+      stepper_->Record(t, *trajectory);
+    }
+    healthy = stepper_->Advance(t);
+    ++steps_;
+  }
+  stepper_->set_controller(nullptr);
+  seg.end_s = healthy ? time() : stepper_->failed_at();
+  seg.end = pose();
+  seg.status = stepper_->status();
+  seg.reason = stepper_->reason();
+  return seg;
+}
+
+double Mission::time() const { return static_cast<double>(steps_) * stepper_->dt(); }
+long Mission::steps() const { return steps_; }
+double Mission::dt() const { return stepper_->dt(); }
+Pose Mission::pose() const { return PoseOf(stepper_->frame()); }
+BodyState Mission::frame() const { return stepper_->backend().GetState(Body::kFrame); }
+BodyState Mission::sphere() const { return stepper_->backend().GetState(Body::kSphere); }
+Status Mission::status() const { return stepper_->status(); }
+const std::string& Mission::reason() const { return stepper_->reason(); }
 
 }  // namespace tetrabot::sim

@@ -98,7 +98,7 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
   c.hillclimb.mutation_rate = 0.25;
   c.hillclimb.gaussian_sigma = 0.5;
   const std::string yaml = ToYaml(c);
-  EXPECT_NE(yaml.find("version: 5\n"), std::string::npos);
+  EXPECT_NE(yaml.find("version: 6\n"), std::string::npos);
   EXPECT_NE(yaml.find("  mutation: gaussian "), std::string::npos) << yaml;
   const EvolveConfig back = ParseEvolveConfig(yaml, "c.yaml");
   EXPECT_EQ(back.hillclimb.mutation, Mutation::kGaussian);
@@ -110,12 +110,15 @@ TEST(EvolveConfigYaml, TheHillClimberHasItsOwnMutationSettings) {
 }
 
 // The config as version 3 wrote it: no sections of pagmo2's algorithms
-// (each a blank line, its comment, its name and its fields).
+// nor the firmware section (each a blank line, its comment, its name and
+// its fields).
 std::string Version3(const EvolveConfig& c) {
   std::string yaml = ToYaml(c);
-  yaml.replace(yaml.find("version: 5"), 10, "version: 3");
+  yaml.replace(yaml.find("version: 6"), 10, "version: 3");
+  const size_t symmetric = yaml.find("\nsymmetric: ");
+  yaml.erase(symmetric, yaml.find('\n', symmetric + 1) - symmetric);
   for (const char* section : {"\ncmaes:\n", "\nxnes:\n", "\nde:\n", "\nsade:\n", "\npso_gen:\n",
-                              "\nnsga2:\n"}) {
+                              "\nnsga2:\n", "\nfirmware:\n"}) {
     const size_t name = yaml.find(section);
     const size_t from = yaml.rfind("\n\n", name);
     const size_t to = yaml.find("\n\n", name);
@@ -174,7 +177,7 @@ TEST(EvolveConfigYaml, AVersion1HillClimberMutatesWithTheGaSettings) {
             std::string::npos);
   // a version this program does not read
   EXPECT_NE(InputErrorOf([] {
-              ParseEvolveConfig("format: tetrabot-evolve\nversion: 6\nextends: default\n",
+              ParseEvolveConfig("format: tetrabot-evolve\nversion: 7\nextends: default\n",
                                 "v.yaml");
             }).find("field 'version'"),
             std::string::npos);
@@ -186,6 +189,32 @@ TEST(EvolveConfigYaml, AVersion3FileTakesTheDefaultsOfPagmosSections) {
   c.ga.population = 40;
   // a complete version-3 file: the same run, its pagmo sections the defaults
   EXPECT_EQ(ToYaml(ParseEvolveConfig(Version3(c), "v3.yaml")), ToYaml(c));
+}
+
+// Version 6's firmware section: it round-trips, becomes the episodes'
+// servo link, and a version-5 file (which had none) is the perfect link.
+TEST(EvolveConfigYaml, TheFirmwareSectionIsTheEpisodesServoLink) {
+  EvolveConfig c;
+  c.firmware.update_rate_hz = 50;
+  c.firmware.position_steps = 1024;
+  c.firmware.latency_ms = 12.5;
+  const EvolveConfig back = ParseEvolveConfig(ToYaml(c), "fw.yaml");
+  EXPECT_EQ(ToYaml(back), ToYaml(c));
+  const control::ServoLink link = EpisodeSettingsOf(back).link;
+  EXPECT_EQ(link.update_rate_hz, 50);
+  EXPECT_EQ(link.position_steps, 1024);
+  EXPECT_EQ(link.position_range_deg, 300);
+  EXPECT_DOUBLE_EQ(link.latency_s, 0.0125);
+  EXPECT_FALSE(EpisodeSettingsOf(EvolveConfig{}).link.active());
+  std::string v5 = ToYaml(EvolveConfig{});
+  v5.replace(v5.find("version: 6"), 10, "version: 5");
+  v5.erase(v5.rfind("\n\n", v5.find("\nfirmware:\n")));
+  v5 += "\n";
+  const size_t symmetric = v5.find("\nsymmetric: ");  // version 6's other field
+  v5.erase(symmetric, v5.find('\n', symmetric + 1) - symmetric);
+  EXPECT_EQ(ToYaml(ParseEvolveConfig(v5, "v5.yaml")), ToYaml(EvolveConfig{}));
+  c.firmware.position_steps = 1;
+  EXPECT_THROW(Validate(c, "x"), io::InputError);
 }
 
 TEST(EvolveConfigYaml, TheEngineIsAFieldAndVersion2FilesAreOdes) {
@@ -225,6 +254,42 @@ TEST(EvolveConfigYaml, TheEngineIsAFieldAndVersion2FilesAreOdes) {
               }).find("libmujoco-dev"),
               std::string::npos);
   }
+}
+
+TEST(EvolveConfigYaml, SymmetricIsAFieldAndVersion5FilesAreNotSymmetric) {
+  EvolveConfig c;
+  EXPECT_FALSE(c.symmetric);
+  c.symmetric = true;
+  const std::string yaml = ToYaml(c);
+  EXPECT_NE(yaml.find("\nsymmetric: true "), std::string::npos) << yaml;
+  EXPECT_TRUE(ParseEvolveConfig(yaml, "s.yaml").symmetric);
+  EXPECT_EQ(ToYaml(ParseEvolveConfig(yaml, "s.yaml")), yaml);
+  // a version-5 file drives every motor freely
+  EXPECT_FALSE(
+      ParseEvolveConfig("format: tetrabot-evolve\nversion: 5\nextends: default\n", "v5.yaml")
+          .symmetric);
+  EXPECT_NE(InputErrorOf([] {
+              ParseEvolveConfig(
+                  "format: tetrabot-evolve\nversion: 5\nextends: default\n"
+                  "symmetric: true\n",
+                  "v5.yaml");
+            }).find("v5.yaml:4: unknown field 'symmetric' (new in version 6"),
+            std::string::npos);
+  EXPECT_NE(InputErrorOf([] {
+              ParseEvolveConfig(
+                  "format: tetrabot-evolve\nversion: 6\nextends: default\n"
+                  "symmetric: maybe\n",
+                  "v6.yaml");
+            }).find("allowed false, true"),
+            std::string::npos);
+  // pagmo's NSGA-II refuses zero-width bounds (a pagmo exception, exit 70, before this check)
+  EXPECT_NE(InputErrorOf([] {
+              ParseEvolveConfig(
+                  "format: tetrabot-evolve\nversion: 6\nextends: default\n"
+                  "algorithm: nsga2\nsymmetric: true\n",
+                  "n.yaml");
+            }).find("n.yaml: field 'symmetric': not with algorithm nsga2"),
+            std::string::npos);
 }
 
 }  // namespace

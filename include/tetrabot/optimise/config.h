@@ -162,6 +162,19 @@ struct StopConfig {
   double time_budget = 0.0;   // s of wall time; 0 = none (not deterministic: see README)
 };
 
+// Firmware in the loop (its section "firmware"; control/servo_link.h): the
+// servos commanded as the firmware that will run the gait does. All 0: a
+// set point every step, the paper's simulation.
+struct FirmwareConfig {
+  double update_rate_hz = 0;  // Hz, goals per second; 0: every step
+  int position_steps = 0;     // goal positions over position_range_deg; 0: continuous
+  double position_range_deg = control::kDx117PositionRangeDeg;  // deg
+  double latency_ms = 0;  // ms, from sampling a goal to its effect
+};
+
+// The servo link of a firmware section.
+control::ServoLink LinkOf(const FirmwareConfig& f);
+
 struct EvolveConfig {
   Algorithm algorithm = Algorithm::kGa;                  // the optimiser that runs
   sim::EngineKind engine = sim::EngineKind::kOde;        // the physics engine of every episode
@@ -169,6 +182,10 @@ struct EvolveConfig {
   long long seed = 1;                                    // of the run's random generator
   double duration = paper::kEpisodeDurationS;            // s, episode length (paper II.C)
   int cache_capacity = 200;  // fitness cache entries (recently used genomes); 0 = no cache
+  // the top motor (motor 0) idle: its offsets A and amplitudes B held at 0
+  // (zero-width bounds), so the gait keeps the robot's 3-fold symmetry and
+  // its cyclic permutations head 120 degrees apart (evolve --symmetric)
+  bool symmetric = false;
   GaConfig ga;
   HillClimbConfig hillclimb;
   CmaesConfig cmaes;
@@ -178,6 +195,7 @@ struct EvolveConfig {
   PsoGenConfig pso_gen;
   Nsga2Config nsga2;
   StopConfig stop;
+  FirmwareConfig firmware;
   // randomised conditions (robust/conditions.h): every genome of generation
   // g scored over the same K conditions drawn from (seed, g), its fitness
   // their aggregate; none: the nominal episode alone (the paper)
@@ -193,7 +211,11 @@ inline constexpr const char* kEvolveFormat = "tetrabot-evolve";
 // engine there was).
 // 4: pagmo2's single-objective algorithms' sections; 5: NSGA-II's. Older
 // files are still read, the sections they lack taking the defaults.
-inline constexpr int kEvolveFormatVersion = 5;
+// 6: `symmetric`, and the firmware section (firmware in the loop). Older
+// files are still read, as not symmetric and with the perfect link they ran
+// with.
+inline constexpr int kEvolveFormatVersion = 6;
+inline constexpr NameTable<bool, 2> kSymmetricNames{{"false", "true"}};
 
 // The episode every genome of a run of `c` is scored in (every step
 // recorded when the power is an objective).

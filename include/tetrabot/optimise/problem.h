@@ -52,8 +52,9 @@ class Problem {
   // robot is settled once, here (sim::Start), and every episode starts from a
   // copy of that state. Throws what sim::Start throws (std::invalid_argument,
   // sim::EngineUnavailable).
+  // `symmetric`: the top motor idle (control::HoldTopMotorIdle's bounds).
   Problem(std::shared_ptr<const model::Model> model, int sines_per_motor,
-          const sim::EpisodeSettings& settings);
+          const sim::EpisodeSettings& settings, bool symmetric = false);
   // Any fitness over the genome layout of `sines_per_motor` sines (tests,
   // analyses), with the bounds of `genome`; its engine is `engine`.
   Problem(const model::GenomeSpec& genome, int sines_per_motor, FitnessFn fitness,

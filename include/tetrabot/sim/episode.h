@@ -10,6 +10,7 @@
 
 #include "tetrabot/common/names.h"
 #include "tetrabot/control/controller.h"
+#include "tetrabot/control/servo_link.h"
 #include "tetrabot/model/model.h"
 #include "tetrabot/model/paper.h"
 #include "tetrabot/sim/engine.h"
@@ -34,6 +35,9 @@ struct EpisodeSettings {
   double start_yaw = 0.0;
   // trajectory recording: every `record_stride`-th step; 0 records nothing
   int record_stride = 0;
+  // how the servos are commanded (firmware in the loop); the default link
+  // commands the controller's set point at every step
+  control::ServoLink link{};
 };
 
 // Why an episode stopped early; kOk when it ran to the end. Checked after

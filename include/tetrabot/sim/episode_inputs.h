@@ -53,4 +53,36 @@ struct EpisodeInputNames {
 void CheckEpisodeInputs(const model::RobotSpec& spec, const control::Controller& controller,
                         const EpisodeSettings& settings, const EpisodeInputNames& names);
 
+// ---------------------------------------------------------------- the servo link
+// The firmware's link (control/servo_link.h) as a front end's options give
+// it: each given value checked against its range (an update rate in
+// (0, 1000] Hz, position steps in [2, 2^20], a position range in (0, 360]
+// degrees, a latency in [0, 1000] ms), the rest the perfect link's. Throws
+// io::InputError naming the option and the allowed range.
+struct ServoLinkOptions {
+  std::optional<double> update_rate_hz = std::nullopt;
+  std::optional<int> position_steps = std::nullopt;
+  std::optional<double> position_range_deg = std::nullopt;
+  std::optional<double> latency_ms = std::nullopt;
+  bool given() const {
+    return update_rate_hz || position_steps || position_range_deg || latency_ms;
+  }
+};
+struct ServoLinkNames {
+  std::string update_rate = "--update-rate";
+  std::string position_steps = "--position-resolution";
+  std::string position_range = "--position-range";
+  std::string latency = "--latency";
+};
+control::ServoLink MakeServoLink(const ServoLinkOptions& options, const ServoLinkNames& names = {});
+
+// The link of a command that runs a controller: the options when any is
+// given, else the controller file's (an evolve run's best.json records the
+// firmware its fitness came through: field 'episode.link'), else the perfect
+// link. Throws io::InputError naming the option (as `names` call them) or
+// the file's field. A `controller` that is no file (a built-in's name, or
+// "") has no link of its own.
+control::ServoLink ChooseLink(const ServoLinkOptions& options, const std::string& controller,
+                              const ServoLinkNames& names = {});
+
 }  // namespace tetrabot::sim

@@ -9,6 +9,9 @@
 // Included only by the native engine's sources (see lanes.h).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include "kernel.h"
 
 namespace tetrabot::sim::native::TETRABOT_NATIVE_ISA {
@@ -63,6 +66,49 @@ inline void SetPoints(Genes<T>& g, int k, double t, double dt, T* out) {
       const T c1 = cs[j] * cd[j] - sn[j] * sd[j];
       sn[j] = s1;
       cs[j] = c1;
+    }
+    out[m] = x;
+  }
+}
+
+// The set points through the firmware's link (control/servo_link.h, whose
+// GoalIndex, GoalTime and Quantise these lines repeat: code inline in two
+// instruction sets' objects must not be shared): at step time t, the goal
+// sampled at the latest t_j = j / rate with t_j + latency <= t, each lane's
+// set point at t_j as Controller::SetPoint computes it (std::sin, term by
+// term), rounded to the goal positions; 0 before the first goal arrives.
+// Recomputed only when the goal changes (`held`, the goal's index).
+template <class T>
+inline void LinkGoals(const DriveSpec& spec, const LaneGenome* genomes, int count, double t,
+                      long& held, T* out) {
+  constexpr int K = LanesOf<T>();
+  const double since = t - spec.link_latency_s;
+  long goal;
+  double goal_t;
+  if (spec.link_rate_hz > 0) {
+    const double j = std::floor(since * spec.link_rate_hz + 1e-9);
+    goal = j < 0.0 ? -1 : static_cast<long>(j);
+    goal_t = static_cast<double>(goal) / spec.link_rate_hz;
+  } else {
+    goal = since < -1e-12 ? -1 : std::max(held, -1L) + 1;  // every step its own goal, from 0
+    goal_t = std::fmax(0.0, since);
+  }
+  if (goal == held) return;
+  held = goal;
+  const int n = spec.sines_per_motor;
+  for (int m = 0; m < kVertices; ++m) {
+    T x = Splat(0.0, T{});
+    for (int lane = 0; lane < K; ++lane) {
+      const LaneGenome& g = genomes[lane < count ? lane : 0];
+      double v = 0.0;
+      if (goal >= 0) {
+        const double* term = g.genes + g.permutation[m] * n * 4;
+        for (int j = 0; j < n; ++j, term += 4) {
+          v += term[0] + term[1] * std::sin(term[2] * goal_t + term[3]);
+        }
+        if (spec.link_step_rad > 0) v = std::round(v / spec.link_step_rad) * spec.link_step_rad;
+      }
+      Set(x, lane, v);
     }
     out[m] = x;
   }
@@ -206,9 +252,15 @@ inline void DriveWith(const Params& P, const DriveSpec& spec, const StartState& 
   T max_hop = LowestClearance(P, s, rf);
   const bool record = recorder != nullptr && spec.record_stride > 0;
   int k = 0;
+  const bool linked = spec.linked();
+  long held = -2;  // the link's goal in s.setpoint (none yet)
   for (; k < spec.steps && stopped < K; ++k) {
     const double t = k * P.dt;
-    SetPoints(genes, k, t, P.dt, s.setpoint);
+    if (linked) {
+      LinkGoals(spec, genomes, count, t, held, s.setpoint);
+    } else {
+      SetPoints(genes, k, t, P.dt, s.setpoint);
+    }
     const R3<T> rs = Rotation(s.sphere);
     Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;
     SpringOut<T> springs;
@@ -259,7 +311,11 @@ inline void DriveWith(const Params& P, const DriveSpec& spec, const StartState& 
   }
   // the final instant's motors and springs (never stepped), when it falls on the stride
   if (record && K == 1 && GetMask(running, 0) && k % spec.record_stride == 0) {
-    SetPoints(genes, k, k * P.dt, P.dt, s.setpoint);
+    if (linked) {
+      LinkGoals(spec, genomes, count, k * P.dt, held, s.setpoint);
+    } else {
+      SetPoints(genes, k, k * P.dt, P.dt, s.setpoint);
+    }
     const R3<T> rs = Rotation(s.sphere);
     Wrench<T> wf{{zero, zero, zero}, {zero, zero, zero}}, ws = wf;
     SpringOut<T> springs;

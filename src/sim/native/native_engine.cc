@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <stdexcept>
 
 #include "../engines.h"
@@ -225,6 +226,13 @@ class NativeKernel final : public detail::EpisodeKernel {
                     m.spec.health.max_penetration};
     spec_.steps = static_cast<int>(std::llround(settings.duration / p_.dt));
     spec_.record_stride = settings.record_stride;
+    const control::ServoLink& link = settings.link;
+    spec_.link_rate_hz = link.update_rate_hz;
+    spec_.link_step_rad =
+        link.position_steps > 0
+            ? link.position_range_deg * (std::numbers::pi / 180.0) / link.position_steps
+            : 0.0;
+    spec_.link_latency_s = link.latency_s;
     const BodyState frame = FromArray(start_.frame);
     start_position_ = frame.position;
     start_yaw_ = detail::Yaw(KinematicsOf(start_.frame).rotation);

@@ -115,6 +115,11 @@ struct DriveSpec {
   int sines_per_motor = 1;  // the same in every lane
   Health health;
   int record_stride = 0;  // with a recorder (one lane only): every this many steps
+  // the firmware's link (control::ServoLink; all 0: a set point every step)
+  double link_rate_hz = 0;    // goals per second, 0: every step
+  double link_step_rad = 0;   // one goal position, 0: continuous
+  double link_latency_s = 0;  // s
+  bool linked() const { return link_rate_hz > 0 || link_step_rad > 0 || link_latency_s > 0; }
 };
 
 // One lane's outcome: its status is decided by the episode's own check

@@ -1,12 +1,13 @@
 # Tetrabot evolution config. Every field: value  # unit; meaning.
 format: tetrabot-evolve
-version: 5
+version: 6
 algorithm: ga                     # one of ga, hillclimb, cmaes, xnes, de, sade, pso_gen, nsga2; paper II.C: GA, hill climber to compare
 engine: ode                       # one of ode, mujoco, native; physics engine; the paper's is ODE (a run never mixes two)
 sines_per_motor: 2                # 1; paper: n = 2 (2, 4, 8 in the optimiser comparison)
 seed: 1                           # 1; random generator seed
 duration: 7.5                     # s; paper II.C: 7.5 s from rest
 cache_capacity: 200               # 1; genomes whose fitness is remembered (survivors, repeated children)
+symmetric: false                  # one of false, true; true: the top motor idle (A = B = 0), gaits turn 120 deg by permutation
 
 # genetic algorithm, paper II.C
 ga:
@@ -91,3 +92,10 @@ stop:
   max_generations: 1              # 1; 0 = none; the default keeps the main job under 15 min on 2 cores
   eval_budget: 0                  # 1; simulations; 0 = none
   time_budget: 0                  # s; wall time; 0 = none (a time cap makes the end point depend on the machine)
+
+# firmware in the loop: the servos commanded as the firmware will (all 0: a set point every step, the paper's)
+firmware:
+  update_rate_hz: 0               # Hz; goals sent per second, sampled at j / rate; 0 = every step
+  position_steps: 0               # 1; goal positions over position_range_deg (DX-117: 1024); 0 = continuous, else >= 2
+  position_range_deg: 300         # deg; the span of the goal positions (DX-117: 300)
+  latency_ms: 0                   # ms; from sampling a goal to its effect
