@@ -83,6 +83,25 @@ GenomeBounds Bounds(const model::GenomeSpec& s, int n) {
   return b;
 }
 
+void HoldTopMotorIdle(GenomeBounds& b, int n) {
+  for (int term = 0; term < n; ++term) {
+    for (int param : {kOffset, kAmplitude}) {
+      const int i = GeneIndex(n, 0, term, param);
+      b.lower[i] = 0.0;
+      b.upper[i] = 0.0;
+    }
+  }
+}
+
+bool TopMotorIdle(const Controller& c) {
+  for (int term = 0; term < c.sines_per_motor; ++term) {
+    for (int param : {kOffset, kAmplitude}) {
+      if (c.genome[GeneIndex(c.sines_per_motor, 0, term, param)] != 0.0) return false;
+    }
+  }
+  return true;
+}
+
 Permutation ParsePermutation(const std::string& text, const std::string& source) {
   Permutation p{};
   std::stringstream in(text);

@@ -141,5 +141,6 @@ records::RobotResult RunRobot(Context& c);
 records::EnginesResult RunEngines(Context& c);
 records::RobustResult RunRobust(Context& c);
 records::OptimisersLibraryResult RunOptimisersLibrary(Context& c);
+records::SteeringResult RunSteering(Context& c);
 
 }  // namespace tetrabot::experiment

@@ -216,6 +216,9 @@ void RunKind(Context& c, records::ExperimentResult& r) {
     case Kind::kOptimisersLibrary:
       r.optimisers_library = RunOptimisersLibrary(c);
       return;
+    case Kind::kSteering:
+      r.steering = RunSteering(c);
+      return;
   }
 }
 

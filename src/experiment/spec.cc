@@ -222,9 +222,9 @@ Experiment ParseExperiment(const std::string& text, const std::string& path,
   }
 
   if (const YAML::Node cond = root["conditions"]) {
-    if (e.kind != Kind::kRobust) {
+    if (e.kind != Kind::kRobust && e.kind != Kind::kSteering) {
       throw InputError(Where(path, cond) + ": conditions: kind " + ToString(e.kind) +
-                       " does not use them (only kind robust)");
+                       " does not use them (only kinds robust and steering)");
     }
     e.conditions = robust::ParseConditions(cond, path, "conditions");
   }

@@ -862,6 +862,75 @@ const Table<OptimisersLibraryResult>& OptimisersLibraryFields() {
   return t;
 }
 
+// ---------------------------------------------------------------- steering
+
+namespace {
+
+const Table<SteeringSettings>& SteeringSettingsFields() {
+  using R = SteeringSettings;
+  static const Table<R> t{
+      Nested<R, ControllerUsed>("controller", "the gait whose permutations steer", &R::controller,
+                                ControllerUsedFields),
+      Member("waypoints_x_m", "m", "each waypoint's x offset from the start", &R::waypoints_x_m),
+      Member("waypoints_y_m", "m", "each waypoint's y offset from the start", &R::waypoints_y_m),
+      Member("tolerance_m", "m", "a waypoint is reached within this", &R::tolerance_m),
+      Member("measure_s", "s", "each gait measured from rest over this long", &R::measure_s),
+      Member("max_segment_s", "s", "the longest segment between re-plans", &R::max_segment_s),
+      Member("max_time_s", "s", "a mission gives up after this long", &R::max_time_s),
+      Member("adapt", "1", "share each segment moves its gait's model", &R::adapt),
+      Member("switch_cost_m", "m", "what a plan must gain to switch gait", &R::switch_cost_m),
+      Member("held_out_samples", "1", "missions on held-out conditions", &R::held_out_samples),
+      Member("conditions", "", "the conditions section (YAML)", &R::conditions),
+  };
+  return t;
+}
+
+const Table<SteeringWaypoint>& SteeringWaypointFields() {
+  using R = SteeringWaypoint;
+  static const Table<R> t{
+      Member("x_m", "m", "offset from the start", &R::x_m),
+      Member("y_m", "m", "offset from the start", &R::y_m),
+      Member("reached", "", "within the tolerance", &R::reached),
+      Member("miss_cm", "cm", "closest approach while it was the target", &R::miss_cm),
+      Member("time_s", "s", "mission time reached (or of the closest approach)", &R::time_s),
+  };
+  return t;
+}
+
+const Table<SteeringMission>& SteeringMissionFields() {
+  using R = SteeringMission;
+  static const Table<R> t{
+      Member("condition", "", "nominal, or held-out N (the set's N-th)", &R::condition),
+      Member("values", "", "the condition's value per varied parameter", &R::values),
+      Member("complete", "", "every waypoint reached", &R::complete),
+      Member("healthy", "", "the simulation stayed healthy", &R::healthy),
+      Member("reason", "", "why it stopped short", &R::reason),
+      Member("duration_s", "s", "mission time at its end", &R::duration_s),
+      Member("switches", "1", "gait switches", &R::switches),
+      Member("model_resets", "1", "times the learned gait models were forgotten", &R::model_resets),
+      List<R, SteeringWaypoint>("waypoints", "each waypoint", &R::waypoints,
+                                SteeringWaypointFields),
+  };
+  return t;
+}
+
+}  // namespace
+
+const Table<SteeringResult>& SteeringFields() {
+  using R = SteeringResult;
+  static const Table<R> t{
+      Nested<R, SteeringSettings>("settings", "the missions' settings", &R::settings,
+                                  SteeringSettingsFields),
+      Nested<R, SteeringMission>("nominal", "the mission on the experiment's robot", &R::nominal,
+                                 SteeringMissionFields),
+      List<R, SteeringMission>("held_out", "the mission on each held-out condition", &R::held_out,
+                               SteeringMissionFields),
+      Member("held_out_complete", "1", "held-out missions that reached every waypoint",
+             &R::held_out_complete),
+  };
+  return t;
+}
+
 // ---------------------------------------------------------------- the file
 
 namespace {
@@ -900,6 +969,7 @@ std::string ToJson(const ExperimentResult& r) {
   Append(j, r.engines, EnginesFields());
   Append(j, r.robust, RobustFields());
   Append(j, r.optimisers_library, OptimisersLibraryFields());
+  Append(j, r.steering, SteeringFields());
   return j.dump(2) + "\n";
 }
 
@@ -935,6 +1005,9 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
       r.optimisers_library =
           io::ReadFields<OptimisersLibraryResult>(j, OptimisersLibraryFields(), w);
       break;
+    case experiment::Kind::kSteering:
+      r.steering = io::ReadFields<SteeringResult>(j, SteeringFields(), w);
+      break;
     case experiment::Kind::kEngines: {
       r.engines = io::ReadFields<EnginesResult>(j, EnginesFields(), w);
       // every gait has one episode per engine, and each agreement names one
@@ -969,6 +1042,9 @@ ExperimentResult ParseExperimentResult(const std::string& text, const std::strin
       io::AddNames(known, OptimisersLibraryFields());
       break;
     case experiment::Kind::kEngines: io::AddNames(known, EnginesFields()); break;
+    case experiment::Kind::kSteering:
+      io::AddNames(known, SteeringFields());
+      break;
   }
   io::RefuseUnknownKeys(j, known, w);
   return r;

@@ -337,6 +337,30 @@ std::vector<Claim> Claims(const Results& results) {
                          : "not met (mean over the seeds < 90 %)";
     out.push_back(c);
   }
+  // not the paper's: this project's steering target, a row only where the
+  // steering experiment ran
+  if (const records::SteeringResult* st = Find(results, &ExperimentResult::steering)) {
+    const records::SteeringMission& n = st->nominal;
+    Claim c{
+        "Steering by gait switches: every waypoint reached within 15 cm on the default "
+        "robot (not the paper)",
+        "no figure (the paper does not steer); target: every waypoint within 15 cm", "", ""};
+    std::string misses, times;
+    bool within = n.healthy && !n.waypoints.empty();
+    for (const records::SteeringWaypoint& w : n.waypoints) {
+      misses += (misses.empty() ? "" : " / ") + Fmt(w.miss_cm, 1);
+      times += (times.empty() ? "" : " / ") + (w.reached ? Fmt(w.time_s, 1) : std::string("-"));
+      within = within && w.reached && w.miss_cm <= 15.0 + 1e-9;
+    }
+    const std::string scale = ScaleOf(results, experiment::Kind::kSteering);
+    c.ours = std::to_string(n.waypoints.size()) + " waypoints: misses " + misses + " cm at " +
+             times + " s; held-out: " + std::to_string(st->held_out_complete) + " of " +
+             std::to_string(st->held_out.size()) + " reach every waypoint" +
+             (scale == "paper" ? "" : " (scale " + scale + ", not the paper's)");
+    c.verdict = within ? "met (every waypoint within 15 cm)"
+                       : "not met (a waypoint missed by more than 15 cm, or not reached)";
+    out.push_back(c);
+  }
   // not the paper's either: the library's optimisers at equal simulations
   // (issue 16), a row per number of sines where that experiment ran; the
   // paper's GA-against-hill-climber rows stay as they are

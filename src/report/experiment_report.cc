@@ -483,6 +483,58 @@ void Robust(Document& d, const records::RobustResult& j) {
            "at or below a distance ratio; a robust gait's curve stays right of the half line.");
 }
 
+void Steering(Document& d, const records::SteeringResult& j) {
+  const records::SteeringSettings& s = j.settings;
+  std::string targets;
+  for (size_t i = 0; i < s.waypoints_x_m.size(); ++i) {
+    targets += (i == 0 ? "" : ", ") + std::string("(") + Fmt(s.waypoints_x_m[i], 2) + ", " +
+               Fmt(s.waypoints_y_m[i], 2) + ")";
+  }
+  d.Paragraph(
+      "The gait's six permutations (its three cyclic ones of the base motors and their "
+      "mirrors), each measured from rest over " +
+      Fmt(s.measure_s, 1) + " s, visit the waypoints " + targets +
+      " m from the start in order, in one continuous simulation: the planner re-plans from "
+      "the simulated pose at each switch (segments of at most " +
+      Fmt(s.max_segment_s, 2) + " s; each segment moves its gait's model " + Pct(s.adapt) +
+      " of the way to what it did). A waypoint is reached within " + Fmt(100 * s.tolerance_m, 0) +
+      " cm; a mission gives up after " + Fmt(s.max_time_s, 0) +
+      " s. The same mission runs on the experiment's robot (nominal) and on the first " +
+      std::to_string(s.held_out_samples) +
+      " held-out conditions of the set below (its seed and what it varies; nothing is trained "
+      "here), each its own robot, start heading and latency.");
+  ControllerLine(d, s.controller);
+  d.Code(s.conditions);
+  std::vector<std::string> header{"mission"};
+  for (size_t i = 0; i < s.waypoints_x_m.size(); ++i) {
+    header.push_back("waypoint " + std::to_string(i + 1) + ": miss, time");
+  }
+  header.insert(header.end(), {"mission time (s)", "switches", "outcome"});
+  std::vector<std::vector<std::string>> rows;
+  const auto row = [&](const records::SteeringMission& m) {
+    std::vector<std::string> r{m.condition};
+    for (const records::SteeringWaypoint& w : m.waypoints) {
+      r.push_back(Fmt(w.miss_cm, 1) + " cm, " +
+                  (w.reached ? Fmt(w.time_s, 1) + " s" : std::string("not reached")));
+    }
+    r.push_back(Fmt(m.duration_s, 1));
+    r.push_back(std::to_string(m.switches));
+    r.push_back(m.complete ? "every waypoint reached" : m.reason);
+    rows.push_back(r);
+  };
+  row(j.nominal);
+  for (const records::SteeringMission& m : j.held_out) row(m);
+  d.Table(header, rows);
+  d.Paragraph(
+      "Miss: the closest approach while the waypoint was the target; time: the mission "
+      "time it was reached. Nominal: " +
+      std::string(j.nominal.complete ? "every waypoint reached"
+                                     : "NOT every waypoint reached (" + j.nominal.reason + ")") +
+      " in " + Fmt(j.nominal.duration_s, 1) +
+      " s. Held-out: " + std::to_string(j.held_out_complete) + " of " +
+      std::to_string(j.held_out.size()) + " conditions reach every waypoint.");
+}
+
 // each algorithm's colour, the same in every figure (by the enum's order)
 const char* kAlgorithmColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                   "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f"};
@@ -707,6 +759,7 @@ Document ExperimentReport(const std::string& dir, const Results& results) {
       if (j.engines) Engines(d, *j.engines);
       if (j.robust) Robust(d, *j.robust);
       if (j.optimisers_library) OptimisersLibrary(d, *j.optimisers_library);
+      if (j.steering) Steering(d, *j.steering);
     }
   }
   return d;

@@ -390,6 +390,72 @@ TEST_F(ExperimentCliTest, RobustExperimentComparesNominalAndRobustGaitsOnTheHeld
                  {"bad.yaml", "conditions: kind optimisers does not use them"});
 }
 
+// experiments/steering.yaml at the tiny scale: the nominal mission and one
+// held-out mission, each waypoint's miss and time in result.json, the same
+// file for any thread count, the report's section and claims row; bad
+// settings are refused before anything is written.
+TEST_F(ExperimentCliTest, SteeringExperimentRecordsEachMissionsMissesAndTimes) {
+  for (const char* threads : {"1", "2"}) {
+    const RunResult r =
+        Run({"experiment", Experiments("steering"), "--out", std::string("t") + threads, "--scale",
+             "tiny", "--quiet", "--threads", threads});
+    ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  }
+  EXPECT_EQ(Results(dir_ / "t1"), Results(dir_ / "t2"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / "t1/steering/result.json"));
+  EXPECT_EQ(j["kind"], "steering");
+  EXPECT_EQ(j["settings"]["waypoints_x_m"].size(), 3u);
+  EXPECT_EQ(j["settings"]["held_out_samples"], 1);
+  EXPECT_EQ(j["settings"]["tolerance_m"], 0.15);
+  EXPECT_EQ(j["settings"]["controller"]["label"], "symmetric");
+  EXPECT_EQ(j["nominal"]["condition"], "nominal");
+  EXPECT_TRUE(j["nominal"]["values"].empty());
+  ASSERT_EQ(j["held_out"].size(), 1u);
+  EXPECT_EQ(j["held_out"][0]["condition"], "held-out 1");
+  EXPECT_EQ(j["held_out"][0]["values"].size(), 9u);  // one per varied parameter
+  for (const nlohmann::json& m : {j["nominal"], j["held_out"][0]}) {
+    ASSERT_EQ(m["waypoints"].size(), 3u);
+    for (const auto& w : m["waypoints"]) {
+      EXPECT_GE(w["miss_cm"].get<double>(), 0.0);
+      EXPECT_LE(w["time_s"].get<double>(), m["duration_s"].get<double>());
+      EXPECT_TRUE(w["reached"].is_boolean());
+    }
+    EXPECT_TRUE(m["healthy"].get<bool>());
+    // 4 s of mission at the tiny scale: the time cap, with the waypoints left
+    EXPECT_FALSE(m["complete"].get<bool>());
+    EXPECT_NE(m["reason"].get<std::string>().find("time cap"), std::string::npos);
+    EXPECT_GT(m["switches"].get<int>(), 0);
+  }
+  EXPECT_EQ(j["held_out_complete"], 0);
+  RunResult r = Run({"report", "t1"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string md = ReadFile(dir_ / "t1/report.md");
+  EXPECT_NE(md.find("`steering`"), std::string::npos);
+  EXPECT_NE(md.find("every waypoint reached within 15 cm on the default robot"), std::string::npos);
+  EXPECT_NE(md.find("not met"), std::string::npos) << md;
+  EXPECT_NE(md.find("| held-out 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("0 of 1 reach every waypoint (scale tiny"), std::string::npos) << md;
+
+  const std::string text = ReadFile(Experiments("steering"));
+  std::string bad = text;
+  bad.replace(bad.find("waypoints_y: [0, 1, 1]"), 22, "waypoints_y: [0, 1]");
+  ExpectRejected(bad, {"bad.yaml", "settings.waypoints_x", "as many of each"});
+  bad = text;
+  bad.replace(bad.find("tolerance: 0.15"), 15, "tolerance: 0");
+  ExpectRejected(bad, {"bad.yaml", "settings.tolerance", "out of range"});
+  bad = text;
+  bad.replace(bad.find("max_time: 400"), 13, "max_time: -1");  // the quick scale's
+  ExpectRejected(bad, {"bad.yaml", "scales.quick.max_time", "out of range"});
+  bad = text;
+  bad.replace(bad.find("controller: symmetric"), 21, "controller: nosuch");
+  ExpectRejected(bad, {"bad.yaml", "settings.controller", "nosuch"});
+  const size_t from = text.find("conditions:"), to = text.find("settings:");
+  ASSERT_NE(from, std::string::npos);
+  ExpectRejected(text.substr(0, from) + text.substr(to), {"bad.yaml", "conditions: missing"});
+  ExpectRejected(Replace(text, "  switch_cost: 0 ", "  switch_cost: 0\n  colour: 1 "),
+                 {"bad.yaml", "settings.colour", "unknown key for kind steering"});
+}
+
 // experiments/optimisers-library.yaml at the tiny scale: every algorithm's
 // runs at the same budget, each read at its last generation within it, the
 // same files for any thread count, and the report's table, figures and

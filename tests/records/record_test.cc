@@ -178,7 +178,7 @@ TEST(ExperimentRecord, EveryCommittedResultRoundTripsByteForByte) {
     EXPECT_EQ(ToJson(r), text) << e.path();
     ++files;
   }
-  EXPECT_EQ(files, 15) << "seven experiments in docs/results/paper, eight in quick";
+  EXPECT_EQ(files, 17) << "eight experiments in docs/results/paper, nine in quick";
 }
 
 // A provenance of version 1 (before engines) is ODE's; version 1 has no
@@ -228,7 +228,7 @@ TEST(ExperimentRecord, EveryCommittedProvenanceAndTimingRoundTripsByteForByte) {
       ++files;
     }
   }
-  EXPECT_EQ(files, 30);
+  EXPECT_EQ(files, 34);  // two per experiment: result.json's 17
 }
 
 TEST(ExperimentRecord, AResultOfAnotherFormatOrAnUnknownKindIsRefused) {

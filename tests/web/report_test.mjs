@@ -166,10 +166,11 @@ try {
       };
     });
     check(claims !== null, 'experiments report: the "Paper versus this implementation" table is there');
-    // the paper's 14 claims, the robust experiment's row (issue 15) and the
+    // the paper's 14 claims, the robust experiment's row (issue 15), the
     // library comparison's best optimiser per n (issue 16; n = 2 and 4 at the tiny scale)
-    check(claims && claims.data.length === 17 && claims.data.every((n) => n === claims.header.length),
-      `experiments report: 17 data rows, each with every column (${claims && claims.data.length} rows of ${claims && claims.header.join(' | ')})`);
+    // and the steering experiment's row
+    check(claims && claims.data.length === 18 && claims.data.every((n) => n === claims.header.length),
+      `experiments report: 18 data rows, each with every column (${claims && claims.data.length} rows of ${claims && claims.header.join(' | ')})`);
     check(claims && claims.header.includes('Verdict') && claims.verdicts > 0,
       `experiments report: verdicts are marked (${claims && claims.verdicts} coloured)`);
 

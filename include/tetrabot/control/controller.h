@@ -75,6 +75,17 @@ struct GenomeBounds {
 };
 GenomeBounds Bounds(const model::GenomeSpec& spec, int sines_per_motor);
 
+// The top motor (motor 0) idle: its offsets A and amplitudes B of every term
+// get the zero-width bounds [0, 0] (its C and D keep theirs and do nothing).
+// Such a gait keeps the robot's 3-fold symmetry about the vertical, so its
+// cyclic permutations of the base motors turn it by 120 degrees (README
+// "Directions by permutation"). Every optimiser draws and mutates within the
+// bounds, so the genomes it makes have these genes exactly 0.
+void HoldTopMotorIdle(GenomeBounds& bounds, int sines_per_motor);
+
+// Whether motor 0's set point is 0 at all times: every term's A and B are 0.
+bool TopMotorIdle(const Controller& c);
+
 // Parses "1,2,0,3" (a permutation of 0..3); throws io::InputError.
 Permutation ParsePermutation(const std::string& text, const std::string& source);
 

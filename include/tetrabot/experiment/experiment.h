@@ -9,12 +9,13 @@
 //   version: 1
 //   name: optimisers              # [a-z0-9-]+, the subdirectory of --out it writes
 //   kind: optimisers              # optimisers | best-gait | prototype-gait | surfaces | robot
-//                                 # | engines | robust | optimisers-library
+//                                 # | engines | robust | optimisers-library | steering
 //   title: "..."                  # for the report
 //   description: "..."            # optional
 //   robot: default                # a built-in robot or a spec file (relative to this file)
 //   settings: {...}               # the kind's settings at the paper's scale
-//   conditions: {...}             # randomised conditions (robust/conditions.h; kind robust)
+//   conditions: {...}             # randomised conditions (robust/conditions.h; kinds robust
+//                                 # and steering)
 //   scales:                       # named overrides of settings; quick and paper required
 //     paper: {}
 //     quick: {population: 30}
@@ -76,11 +77,12 @@ enum class Kind {
   kEngines,
   kRobust,
   kOptimisersLibrary,  // issue 16: pagmo2's optimisers against the GA at equal simulations
+  kSteering,           // waypoints by gait switches, nominal and on held-out conditions
 };
 // Each kind's name in experiment and result files, in the enum's order.
-inline constexpr NameTable<Kind, 8> kKindNames{{"optimisers", "best-gait", "prototype-gait",
+inline constexpr NameTable<Kind, 9> kKindNames{{"optimisers", "best-gait", "prototype-gait",
                                                 "surfaces", "robot", "engines", "robust",
-                                                "optimisers-library"}};
+                                                "optimisers-library", "steering"}};
 inline const char* ToString(Kind k) { return kKindNames(k); }
 
 // A controller an experiment uses.

@@ -322,6 +322,42 @@ struct OptimisersLibraryResult {
 };
 const io::Table<OptimisersLibraryResult>& OptimisersLibraryFields();
 
+// ---------------------------------------------------------------- steering
+
+// Waypoints visited by gait switches (steer::RunMission), on the default
+// robot and on the first held-out conditions of the conditions section.
+struct SteeringSettings {
+  ControllerUsed controller;
+  std::vector<double> waypoints_x_m, waypoints_y_m;  // m, offsets from the start, in order
+  double tolerance_m = 0, measure_s = 0, max_segment_s = 0, max_time_s = 0, adapt = 0,
+         switch_cost_m = 0;
+  int held_out_samples = 0;  // missions on held-out conditions
+  std::string conditions;    // the conditions section, as YAML (robust::ToYaml)
+};
+struct SteeringWaypoint {
+  double x_m = 0, y_m = 0;  // m, its offset from the start
+  bool reached = false;     // within the tolerance
+  double miss_cm = 0;       // cm, the closest approach while it was the target
+  double time_s = 0;        // s, mission time it was reached (or of the closest approach)
+};
+struct SteeringMission {
+  std::string condition;       // nominal, held-out 1, held-out 2, ...
+  std::vector<double> values;  // the condition's value per varied parameter (nominal: none)
+  bool complete = false;       // every waypoint reached
+  bool healthy = false;
+  std::string reason;     // why it stopped short (unhealthy, or the time cap); empty when complete
+  double duration_s = 0;  // s, mission time at its end
+  int switches = 0, model_resets = 0;
+  std::vector<SteeringWaypoint> waypoints;
+};
+struct SteeringResult {
+  SteeringSettings settings;
+  SteeringMission nominal;
+  std::vector<SteeringMission> held_out;  // in the set's order
+  int held_out_complete = 0;              // of them, those that reached every waypoint
+};
+const io::Table<SteeringResult>& SteeringFields();
+
 // ---------------------------------------------------------------- provenance.json, timing.json
 
 // What made an experiment's results: the command, file, scale, version and
@@ -382,6 +418,7 @@ struct ExperimentResult {
   std::optional<EnginesResult> engines;
   std::optional<RobustResult> robust;
   std::optional<OptimisersLibraryResult> optimisers_library;
+  std::optional<SteeringResult> steering;
 };
 
 // The result file's text (JSON, two-space indent, newline at the end).
