@@ -1,7 +1,11 @@
-// tetrabot view: one self-contained HTML page showing replays in 3D.
+// tetrabot view: one self-contained HTML page showing replays in 3D, or a
+// video of them (the same page rendered by headless Chromium, frame by frame).
+#include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -9,17 +13,41 @@
 #include "tetrabot/formats/replay.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
+#include "tetrabot/viewer/video.h"
 #include "tetrabot/viewer/viewer.h"
 
 namespace tetrabot::cli {
 namespace {
+
+std::atomic<bool> g_video_interrupt{false};
+
+// Ctrl-C or SIGTERM while a video renders: it stops at the next frame and
+// cleans up (browser, encoder, temporary files). Later signals change
+// nothing: ending the process then would leave the encoder's partial file
+// and the browser's profile behind (SIGKILL still ends it).
+extern "C" void OnVideoSignal(int) { g_video_interrupt.store(true); }
 
 struct ViewOptions {
   std::vector<std::string> replays;
   std::string out;
   std::string title;  // the page's title; from the replays when empty
   bool compare = false;
+  std::string video;              // .mp4 or .gif; none when empty
+  int fps = 30;                   // of the video
+  std::string size = "1280x720";  // of the video, WIDTHxHEIGHT
+  std::string chromium;           // the browser; found on PATH when empty
+  std::string ffmpeg;             // the encoder; found on PATH when empty
 };
+
+// "WIDTHxHEIGHT" as numbers (the ranges are the library's to check).
+std::pair<int, int> ParseSize(const std::string& size) {
+  static const std::regex form("([0-9]{1,5})x([0-9]{1,5})");
+  std::smatch m;
+  if (!std::regex_match(size, m, form)) {
+    throw io::InputError("--size " + size + ": must be WIDTHxHEIGHT in pixels, such as 1280x720");
+  }
+  return {std::stoi(m[1].str()), std::stoi(m[2].str())};
+}
 
 int Run(const ViewOptions& o) {
   // ---- check every input before writing anything
@@ -30,10 +58,24 @@ int Run(const ViewOptions& o) {
   if (o.compare && o.replays.size() < 2) {
     throw io::InputError("view: --compare needs at least two replays");
   }
-  const std::filesystem::path out(o.out);
-  const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(dir)) {
-    throw io::InputError(o.out + ": cannot write: directory " + dir.string() + " does not exist");
+  if (o.out.empty() && o.video.empty()) {
+    throw io::InputError("view: give --out PAGE.html, --video VIDEO.mp4|.gif or both");
+  }
+  if (!o.out.empty()) {
+    const std::filesystem::path out(o.out);
+    const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(dir)) {
+      throw io::InputError(o.out + ": cannot write: directory " + dir.string() + " does not exist");
+    }
+  }
+  viewer::VideoOptions video;
+  if (!o.video.empty()) {
+    video.out = o.video;
+    video.fps = o.fps;
+    std::tie(video.width, video.height) = ParseSize(o.size);
+    video.chromium = o.chromium;
+    video.ffmpeg = o.ffmpeg;
+    viewer::CheckVideoOptions(video);
   }
   std::vector<std::string> texts;
   std::string title = o.title;
@@ -44,8 +86,33 @@ int Run(const ViewOptions& o) {
       title += (title.empty() ? "" : " vs ") + (r.title.empty() ? file : r.title);
     }
   }
-  io::WriteFileAtomically(o.out, viewer::PageHtml(texts, "Tetrabot: " + title));
-  std::cout << "wrote " << o.out << " (open it in a browser; it needs no network)\n";
+  title = "Tetrabot: " + title;
+  if (!o.out.empty()) {
+    io::WriteFileAtomically(o.out, viewer::PageHtml(texts, title));
+    std::cout << "wrote " << o.out << " (open it in a browser; it needs no network)\n";
+  }
+  if (!o.video.empty()) {
+    // a line at every tenth of the frames
+    video.progress = [](int done, int total) {
+      if (done == total || done % std::max(1, total / 10) == 0) {
+        std::cout << "video: " << done << "/" << total << " frames\n" << std::flush;
+      }
+    };
+    video.interrupted = [] { return g_video_interrupt.load(); };
+    std::signal(SIGINT, OnVideoSignal);
+    std::signal(SIGTERM, OnVideoSignal);
+    try {
+      const viewer::VideoResult r = viewer::RenderVideo(texts, title, video);
+      std::cout << "wrote " << o.video << " (" << r.frames << " frames at " << o.fps
+                << " frames/s, " << video.width << "x" << video.height << ")\n";
+    } catch (const viewer::VideoInterrupted& e) {
+      std::cerr << "tetrabot: " << e.what() << "\n";
+      return kExitInterrupted;
+    } catch (const viewer::VideoError& e) {
+      std::cerr << "tetrabot: error: " << e.what() << "\n";
+      return kExitUnavailable;
+    }
+  }
   return kExitOk;
 }
 
@@ -54,12 +121,30 @@ int Run(const ViewOptions& o) {
 void AddView(CLI::App& app, Action& action) {
   auto opts = std::make_shared<ViewOptions>();
   CLI::App* sub = app.add_subcommand(
-      "view", "write a self-contained HTML page showing replays (simulate --replay) in 3D");
+      "view",
+      "write a self-contained HTML page or a video (MP4, GIF) showing replays (simulate "
+      "--replay) in 3D");
   sub->add_option("replays", opts->replays, "replay files (JSON, from simulate --replay)")
       ->required();
-  sub->add_option("-o,--out", opts->out, "the HTML file to write")->required();
+  sub->add_option("-o,--out", opts->out, "the HTML file to write");
   sub->add_option("--title", opts->title, "the page's title (default: the replays' titles)");
   sub->add_flag("--compare", opts->compare, "show several replays side by side on one ground");
+  CLI::Option* video = sub->add_option(
+      "--video", opts->video,
+      "a video to write (.mp4: H.264, .gif), rendered by headless Chromium at the replay's own "
+      "times and encoded by ffmpeg");
+  sub->add_option("--fps", opts->fps, "the video's frames per second of replay time, 1 to 120")
+      ->capture_default_str()
+      ->needs(video);
+  sub->add_option("--size", opts->size,
+                  "the video's WIDTHxHEIGHT in pixels, even, 64 to 3840 x 64 to 2160")
+      ->capture_default_str()
+      ->needs(video);
+  sub->add_option("--chromium", opts->chromium,
+                  "the browser that renders the video (default: chromium on PATH)")
+      ->needs(video);
+  sub->add_option("--ffmpeg", opts->ffmpeg, "the encoder of the video (default: ffmpeg on PATH)")
+      ->needs(video);
   sub->callback([opts, &action] { action = [opts] { return Run(*opts); }; });
 }
 

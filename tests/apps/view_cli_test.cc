@@ -102,6 +102,75 @@ TEST_F(ViewCliTest, BadInputWritesNothing) {
   ExpectRefused({"view", "a.replay.json"}, {"--out"});
 }
 
+// --video: every bad option refused (exit 2, one line) before Chromium
+// starts; nothing written. The videos themselves: tests/web/video_test.mjs.
+TEST_F(ViewCliTest, VideoBadInputWritesNothing) {
+  Replay("a.replay.json");
+  Write("demo.controller.json", DemoController());
+  const std::vector<std::string> a{"view", "a.replay.json"};
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> args = a;
+    args.insert(args.end(), more.begin(), more.end());
+    return args;
+  };
+  ExpectRefused(with({"--video", "x.avi"}), {"x.avi", ".mp4 or .gif"});
+  ExpectRefused(with({"--video", "x"}), {".mp4 or .gif"});
+  ExpectRefused(with({"--video", "no/such/dir/x.mp4"}), {"no/such/dir"});
+  ExpectRefused(with({"--video", "x.mp4", "--fps", "0"}), {"--fps", "[1, 120]"});
+  ExpectRefused(with({"--video", "x.mp4", "--fps", "121"}), {"--fps", "[1, 120]"});
+  ExpectRefused(with({"--video", "x.mp4", "--fps", "2.5"}), {"--fps"});
+  ExpectRefused(with({"--video", "x.gif", "--size", "1281x720"}), {"--size", "even"});
+  ExpectRefused(with({"--video", "x.gif", "--size", "1280x721"}), {"--size", "even"});
+  ExpectRefused(with({"--video", "x.mp4", "--size", "62x64"}), {"--size", "[64, 3840]"});
+  ExpectRefused(with({"--video", "x.mp4", "--size", "3842x720"}), {"--size", "[64, 3840]"});
+  ExpectRefused(with({"--video", "x.mp4", "--size", "1280x2162"}), {"--size", "[64, 2160]"});
+  ExpectRefused(with({"--video", "x.mp4", "--size", "1280"}), {"--size", "WIDTHxHEIGHT"});
+  ExpectRefused(with({"--video", "x.mp4", "--size", "99999999x720"}), {"--size", "WIDTHxHEIGHT"});
+  ExpectRefused(with({"--video", "x.mp4", "--chromium", "no-such-chromium"}),
+                {"--chromium", "no-such-chromium"});
+  ExpectRefused(with({"--fps", "10", "-o", "x.html"}), {"--fps", "--video"});
+  ExpectRefused(with({"--size", "640x360", "-o", "x.html"}), {"--size", "--video"});
+  ExpectRefused({"view", "demo.controller.json", "--video", "x.mp4"},
+                {"demo.controller.json", "not a tetrabot replay"});
+  ExpectRefused({"view", "a.replay.json", "a.replay.json", "--video", "x.mp4"}, {"--compare"});
+}
+
+// No chromium or ffmpeg to be found: one line naming what to install, exit
+// 69 (EX_UNAVAILABLE), nothing written, before any browser starts.
+TEST_F(ViewCliTest, VideoNamesAMissingChromiumOrFfmpeg) {
+  Replay("a.replay.json");
+  const fs::path empty = dir_ / "empty-bin";
+  fs::create_directory(empty);
+  const auto no_path = [empty] { setenv("PATH", empty.c_str(), 1); };
+  const std::set<std::string> before = Listing();
+  const RunResult r = Run({"view", "a.replay.json", "--video", "a.mp4"}, no_path);
+  EXPECT_EQ(r.exit_code, 69) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("chromium"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("scripts/setup"), std::string::npos) << r.err;
+  // a chromium given, no ffmpeg on PATH (any executable will do: none starts)
+  const RunResult f =
+      Run({"view", "a.replay.json", "--video", "a.gif", "--chromium", "/bin/sh"}, no_path);
+  EXPECT_EQ(f.exit_code, 69) << Describe(f);
+  ExpectOneLine(f.err);
+  EXPECT_NE(f.err.find("ffmpeg"), std::string::npos) << f.err;
+  EXPECT_NE(f.err.find("scripts/setup"), std::string::npos) << f.err;
+  EXPECT_EQ(Listing(), before);
+}
+
+// A "browser" that exits at once: one line saying chromium failed, exit 69,
+// nothing written, no temporary file left (the encoder is stopped too).
+TEST_F(ViewCliTest, VideoReportsABrowserThatDies) {
+  Replay("a.replay.json");
+  const std::set<std::string> before = Listing();
+  const RunResult r =
+      Run({"view", "a.replay.json", "--video", "a.mp4", "--chromium", "/bin/false"});
+  EXPECT_EQ(r.exit_code, 69) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_NE(r.err.find("chromium failed"), std::string::npos) << r.err;
+  EXPECT_EQ(Listing(), before);
+}
+
 TEST_F(ViewCliTest, SimulateRefusesABadReplayRequestBeforeSimulating) {
   ExpectRefused({"simulate", "--controller", "demo", "--replay", "no/dir/a.replay.json",
                  "--trajectory", "t.csv"},

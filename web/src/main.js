@@ -2,6 +2,9 @@
 // the viewer's element and its replays (JSON in <script type="application/json"
 // class="tetrabot-replay" data-for="ID">), and exposes the state for tests as
 // window.tetrabotViewer = {ready, error, frameCount, currentFrame, seek(i), ...}.
+// With "video" in the page's query (page.html?video) it starts in video mode
+// (no controls, a fixed camera, drawn only by seekTime): what
+// `tetrabot view --video` captures.
 import { ReplayError, decodeReplay } from './replay.js';
 import { Viewer, showError } from './viewer.js';
 
@@ -25,7 +28,7 @@ function start() {
     return;
   }
   try {
-    window.tetrabotViewer = new Viewer(container, replays).api();
+    window.tetrabotViewer = new Viewer(container, replays, { video: new URLSearchParams(window.location.search).has('video') }).api();
   } catch (e) {
     fail(`the 3D view could not start (${e.message}); this browser may lack WebGL.`);
   }

@@ -77,6 +77,14 @@ export function frameAt(replay, t) {
   return lo;
 }
 
+// Index of the frame nearest to time t (the earlier of two equally near):
+// what a video shows at its frame times, never an interpolated pose.
+export function nearestFrame(replay, t) {
+  const ts = replay.columns.t;
+  const i = frameAt(replay, t);
+  return i + 1 < replay.count && ts[i + 1] - t < t - ts[i] ? i + 1 : i;
+}
+
 // Pose of both bodies at frame i: positions (m) and quaternions [w, x, y, z].
 export function framePose(replay, i) {
   const c = replay.columns;

@@ -1,9 +1,13 @@
 // The viewer: one scene with one robot per replay (side by side on one ground
 // when comparing), a shared clock, the controls (play, pause, scrub, speed,
 // follow, reset view) and the panel (time, distance, speed, gait phase).
+// In video mode (`tetrabot view --video`) there are no controls and no
+// animation loop: a fixed camera frames every robot's whole path, and each
+// seekTime(t) draws the frames nearest to t, so that a capture is the same
+// whatever the machine's speed.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { distanceAt, frameAt, framePose } from './replay.js';
+import { distanceAt, frameAt, framePose, nearestFrame } from './replay.js';
 import { Robot } from './robot.js';
 
 const ACCENTS = [0x2563eb, 0xdc2626, 0x16a34a, 0x9333ea, 0xea580c, 0x0891b2];
@@ -26,6 +30,9 @@ const CSS = `
 .tetrabot-viewer .tv-bar button,.tetrabot-viewer .tv-bar select{font:inherit;padding:2px 8px}
 .tetrabot-viewer .tv-time{font-variant-numeric:tabular-nums;min-width:9em;text-align:right}
 .tetrabot-viewer .tv-error{position:absolute;inset:0;display:flex;align-items:center;justify-content:center;padding:24px}
+.tetrabot-viewer.tv-video{font-size:max(8px,1.8vh)}
+.tetrabot-viewer.tv-video .tv-legend{font-size:.85em}
+@media (max-height:239px){.tetrabot-viewer.tv-video .tv-panel{display:none}}
 .tetrabot-viewer .tv-error div{max-width:560px;background:#fff;border-left:4px solid #b91c1c;padding:14px 18px;border-radius:4px;box-shadow:0 1px 4px rgba(0,0,0,.2)}
 `;
 
@@ -56,14 +63,21 @@ export function showError(container, message) {
 }
 
 export class Viewer {
-  constructor(container, replays) {
+  // `video`: video mode (above)
+  constructor(container, replays, { video = false } = {}) {
     injectStyle();
     container.classList.add('tetrabot-viewer');
+    // the whole viewport, however small (the pages' CSS asks for 360 px and more)
+    if (video) {
+      container.classList.add('tv-video');
+      container.style.minHeight = '0';
+    }
     this.container = container;
     this.replays = replays;
-    this.playing = true;
+    this.video = video;
+    this.playing = !video;
     this.speed = 1;
-    this.follow = true;
+    this.follow = !video;
     this.loop = true;
     this.time = 0;
     this.firstPlayedAt = null;
@@ -76,7 +90,8 @@ export class Viewer {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     this.scene = new THREE.Scene();
-    this.scene.background = new THREE.Color(0xeef1f5);
+    this.sky = new THREE.Color(0xeef1f5);
+    this.scene.background = this.sky;
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x9ca3af, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.6);
     sun.position.set(2, -3, 5);
@@ -85,9 +100,9 @@ export class Viewer {
     this.camera.up.set(0, 0, 1);
 
     // ---- ground: a 40 m plane textured with a 10 cm and 1 m grid
-    const ground = new THREE.Mesh(new THREE.PlaneGeometry(40, 40),
+    this.ground = new THREE.Mesh(new THREE.PlaneGeometry(40, 40),
       new THREE.MeshStandardMaterial({ map: this.gridTexture(40), roughness: 1 }));
-    this.scene.add(ground);
+    this.scene.add(this.ground);
 
     // ---- robots, side by side across the y axis
     this.robots = replays.map((r, i) => {
@@ -100,13 +115,21 @@ export class Viewer {
     this.buildUi();
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = false;
+    // video: the panel's numbers first, so that the framing leaves it its room
+    if (video) this.showTime(0);
     this.resetView();
     this.resize();
-    new ResizeObserver(() => this.resize()).observe(container);
+    new ResizeObserver(() => {
+      this.resize();
+      if (this.video) this.render();
+    }).observe(container);
     this.showTime(0);
     this.last = null;
     this.ready = true;
-    this.renderer.setAnimationLoop((now) => this.tick(now));
+    if (video) {
+      this.videoView();  // again: the panel has its numbers now, and its height
+      this.render();
+    } else this.renderer.setAnimationLoop((now) => this.tick(now));
   }
 
   // one 1 m tile: 10 cm lines and a darker 1 m line, repeated `tiles` times
@@ -152,6 +175,7 @@ export class Viewer {
     const maxForce = Math.max(...this.robots.map((r) => r.maxForce));
     this.panel.append(el('div', { class: 'tv-legend' }, 'spring tension 0', el('i'), `${maxForce.toFixed(0)} N · grey: slack · orange: vertex on the ground`));
     c.append(this.panel);
+    if (this.video) return;
 
     // control bar
     this.playButton = el('button', { type: 'button', title: 'play / pause (space)' });
@@ -184,6 +208,7 @@ export class Viewer {
   }
 
   updateButton() {
+    if (!this.playButton) return;
     this.playButton.textContent = this.playing ? '❚❚ Pause' : '▶ Play';
   }
 
@@ -195,11 +220,81 @@ export class Viewer {
   }
 
   resetView() {
+    if (this.video) {
+      this.videoView();
+      return;
+    }
     const c = this.centre();
     const far = 1.0 + 0.6 * (this.robots.length - 1);
     this.camera.position.set(c.x + 0.8 * far, c.y - 1.25 * far, 0.7 * far);
     this.controls.target.set(c.x, c.y, 0.15);
     this.controls.update();
+  }
+
+  // The fixed camera of video mode: from the same side as resetView's, far
+  // enough that the sphere around every robot's whole path (its frame's
+  // centre from start to end, padded by the robot's size) fits the view.
+  videoView() {
+    const lo = new THREE.Vector3(Infinity, Infinity, 0);
+    const hi = new THREE.Vector3(-Infinity, -Infinity, 0);
+    let size = 0;
+    for (const robot of this.robots) {
+      const r = robot.replay;
+      const p = r.columns.frame_position;
+      for (let i = 0; i < r.count; ++i) {
+        lo.x = Math.min(lo.x, p[3 * i] + robot.offset.x);
+        lo.y = Math.min(lo.y, p[3 * i + 1] + robot.offset.y);
+        hi.x = Math.max(hi.x, p[3 * i] + robot.offset.x);
+        hi.y = Math.max(hi.y, p[3 * i + 1] + robot.offset.y);
+      }
+      const g = r.geometry;
+      for (const v of g.vertices) size = Math.max(size, Math.hypot(...v) + g.vertex_radius);
+    }
+    size = Math.max(size, 0.1);
+    const centre = lo.clone().add(hi).multiplyScalar(0.5);
+    centre.z = 0.5 * size;
+    const radius = Math.hypot(0.5 * (hi.x - lo.x) + size, 0.5 * (hi.y - lo.y) + size, size);
+    // the scene goes below the panel: its image shifted down by half the
+    // panel's height, and fitted into the height the panel leaves
+    const w = this.container.clientWidth || 800;
+    const h = this.container.clientHeight || 500;
+    // (a video under 240 px high has no panel: it would cover the scene)
+    const top = this.panel.offsetHeight ? Math.min(0.5 * h, this.panel.offsetTop + this.panel.offsetHeight) : 0;
+    this.camera.setViewOffset(w, h, 0, -top / 2, w, h);
+    const half = Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2);
+    const vfov = 2 * Math.atan(half * (h - top) / h);
+    const hfov = 2 * Math.atan(half * this.camera.aspect);
+    const distance = radius / Math.sin(Math.min(vfov, hfov) / 2);
+    const dir = new THREE.Vector3(0.8, -1.25, 0.7).normalize();
+    this.camera.position.copy(centre).addScaledVector(dir, distance);
+    this.camera.far = Math.max(80, 2 * distance + 40);
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(centre);
+    this.controls.update();
+    this.cacheGround(top);
+  }
+
+  // Video mode's ground: drawn once from the fixed camera (with the sky
+  // colour) into a texture that becomes the scene's background, so that each
+  // frame draws only the robots, their paths and shadows over it. Under
+  // SwiftShader the ground's shading was about three quarters of a 1280x720
+  // frame. (Nothing is below the ground, so nothing needs its depth.)
+  cacheGround(top) {
+    const size = this.renderer.getDrawingBufferSize(new THREE.Vector2());
+    const key = [size.x, size.y, top, ...this.camera.position.toArray()].join(' ');
+    if (key === this.groundKey) return;
+    this.groundKey = key;
+    if (this.groundTarget) this.groundTarget.dispose();
+    this.groundTarget = new THREE.WebGLRenderTarget(size.x, size.y, { type: THREE.HalfFloatType, samples: 4 });
+    this.scene.background = this.sky;
+    this.ground.visible = true;
+    for (const r of this.robots) r.root.visible = false;
+    this.renderer.setRenderTarget(this.groundTarget);
+    this.renderer.render(this.scene, this.camera);
+    this.renderer.setRenderTarget(null);
+    for (const r of this.robots) r.root.visible = true;
+    this.ground.visible = false;
+    this.scene.background = this.groundTarget.texture;
   }
 
   resize() {
@@ -210,19 +305,21 @@ export class Viewer {
     this.renderer.domElement.style.height = '100%';
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    if (this.video) this.videoView();  // the framing depends on the aspect
   }
 
   frameIndex() {
     return frameAt(this.replays[this.lead], this.time);
   }
 
-  // every robot at the clock's time, the panel and the scrub bar updated
-  showTime(t) {
+  // every robot at the clock's time (its last frame at or before it, or with
+  // `pick` = nearestFrame the nearest), the panel and the scrub bar updated
+  showTime(t, pick = frameAt) {
     this.time = Math.max(0, Math.min(this.endTime, t));
     const before = this.centre();
     this.robots.forEach((robot, k) => {
       const r = robot.replay;
-      const i = frameAt(r, this.time);
+      const i = pick(r, this.time);
       robot.show(i);
       const d = distanceAt(r, i);
       const ti = r.columns.t[i];
@@ -236,9 +333,20 @@ export class Viewer {
       this.camera.position.add(delta);
       this.controls.target.add(delta);
     }
+    if (this.video) return;
     const lead = this.replays[this.lead];
     this.slider.value = String(frameAt(lead, this.time));
     this.timeLabel.textContent = `${this.time.toFixed(2)} / ${this.endTime.toFixed(2)} s`;
+  }
+
+  // Paused at time t (s, clamped to the replays), each robot at its frame
+  // nearest to t (never an interpolated pose), and drawn; returns the lead
+  // replay's frame index.
+  seekTime(t) {
+    this.pause();
+    this.showTime(t, nearestFrame);
+    this.render();
+    return nearestFrame(this.replays[this.lead], this.time);
   }
 
   seek(i) {
@@ -295,6 +403,8 @@ export class Viewer {
       error: null,
       replayCount: this.replays.length,
       frameCount: lead.count,
+      endTime: this.endTime,  // s, of the longest replay
+      video: this.video,
       get currentFrame() { return v.frameIndex(); },
       get time() { return v.time; },
       get playing() { return v.playing; },
@@ -302,6 +412,7 @@ export class Viewer {
       get firstPlayedAt() { return v.firstPlayedAt; },
       get renderCount() { return v.renderCount; },
       seek: (i) => v.seek(i),
+      seekTime: (t) => v.seekTime(t),
       play: () => v.play(),
       pause: () => v.pause(),
       setSpeed: (s) => { v.speed = s; },
