@@ -114,6 +114,7 @@ add_library(tetrabot
   src/sim/ode/ode_engine.cc
   src/formats/trajectory.cc
   src/formats/replay.cc
+  src/firmware/export.cc
   src/robust/conditions.cc
   src/robust/robustness.cc
   src/optimise/config.cc
@@ -130,6 +131,8 @@ add_library(tetrabot
   src/analysis/spectrum.cc
   src/analysis/modes.cc
   src/analysis/directions.cc
+  src/analysis/firmware.cc
+  src/steer/steer.cc
   src/analysis/rolling.cc
   src/analysis/resonance.cc
   src/analysis/power.cc
@@ -146,6 +149,7 @@ add_library(tetrabot
   src/experiment/robot.cc
   src/experiment/engines.cc
   src/experiment/robust.cc
+  src/experiment/steering.cc
 )
 # ---- the native engine: its kernel is compiled without floating-point
 # contraction (no fused multiply-add), so that a SIMD lane gives exactly a
@@ -267,7 +271,8 @@ add_custom_command(
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake
   DEPENDS ${TETRABOT_VIEWER_BUNDLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake
   COMMENT "Embedding the viewer bundle" VERBATIM)
-add_library(tetrabot_viewer STATIC src/viewer/viewer.cc ${TETRABOT_VIEWER_EMBEDDED})
+add_library(tetrabot_viewer STATIC src/viewer/viewer.cc src/viewer/video.cc
+            ${TETRABOT_VIEWER_EMBEDDED})
 target_link_libraries(tetrabot_viewer PUBLIC tetrabot PRIVATE $<BUILD_INTERFACE:tetrabot_warnings>)
 add_library(tetrabot::viewer ALIAS tetrabot_viewer)
 
@@ -292,6 +297,7 @@ add_executable(tetrabot_cli
   apps/tetrabot/evolve.cc
   apps/tetrabot/analyze.cc
   apps/tetrabot/analyze_rolling.cc
+  apps/tetrabot/analyze_firmware.cc
   apps/tetrabot/analyze_resonance.cc
   apps/tetrabot/analyze_power.cc
   apps/tetrabot/analyze_engines.cc
@@ -299,6 +305,8 @@ add_executable(tetrabot_cli
   apps/tetrabot/experiment.cc
   apps/tetrabot/report.cc
   apps/tetrabot/robustness.cc
+  apps/tetrabot/export.cc
+  apps/tetrabot/steer.cc
 )
 set_target_properties(tetrabot_cli PROPERTIES OUTPUT_NAME tetrabot)
 target_link_libraries(tetrabot_cli PRIVATE tetrabot tetrabot_viewer tetrabot_report tetrabot_warnings CLI11::CLI11

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   tetrabot::cli::AddExperiment(app, action);
   tetrabot::cli::AddReport(app, action);
   tetrabot::cli::AddRobustness(app, action);
+  tetrabot::cli::AddExport(app, action);
+  tetrabot::cli::AddSteer(app, action);
   // a write past a file size limit (ulimit -f) fails with EFBIG and is
   // reported, instead of the signal ending the process mid-run
   std::signal(SIGXFSZ, SIG_IGN);
