@@ -2,11 +2,13 @@
 // run directory's files, determinism across seeds and thread counts, resume.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tetrabot/control/controller.h"
 #include "tetrabot/control/controller_io.h"
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
@@ -270,6 +272,61 @@ TEST_F(RunTest, BadConfigValuesNameTheField) {
     }
   }
 }
+
+// evolve --symmetric: every single-objective optimiser keeps the top motor
+// idle (motor 0's offsets A and amplitudes B exactly 0) in every genome it
+// records, while it searches the other motors. The bounds hold them: the GA
+// and the hill climber clamp to them, pagmo's algorithms are repaired to them.
+class SymmetricRun : public RunTest, public ::testing::WithParamInterface<Algorithm> {};
+
+TEST_P(SymmetricRun, EveryRecordedGenomeHoldsTheTopMotorIdle) {
+  EvolveConfig c = Small(7);
+  c.algorithm = GetParam();
+  c.symmetric = true;
+  c.sines_per_motor = 2;
+  c.duration = 0.3;
+  c.stop.max_generations = 3;
+  c.cmaes.population = c.xnes.population = 6;
+  c.de.population = c.pso_gen.population = 6;
+  c.sade.population = 7;
+  c.pso_gen.neighb_param = 4;
+  RunOptions o;
+  o.threads = 2;
+  const RunResult r = StartRun(model::RobotSpec{}, c, Dir("s"), o);
+  EXPECT_EQ(r.generations, 3);
+  const int n = c.sines_per_motor;
+  auto idle_and_searched = [n](const std::vector<double>& g, const std::string& what) {
+    ASSERT_EQ(g.size(), static_cast<size_t>(16 * n)) << what;
+    double others = 0;
+    for (int term = 0; term < n; ++term) {
+      EXPECT_EQ(g[control::GeneIndex(n, 0, term, control::kOffset)], 0.0)
+          << what << " term " << term;
+      EXPECT_EQ(g[control::GeneIndex(n, 0, term, control::kAmplitude)], 0.0)
+          << what << " term " << term;
+      for (int motor = 1; motor < 4; ++motor) {
+        others += std::abs(g[control::GeneIndex(n, motor, term, control::kAmplitude)]);
+      }
+    }
+    EXPECT_GT(others, 0.0) << what << ": the base motors are searched";
+  };
+  const control::Controller best = control::LoadController(Dir("s") + "/best.json");
+  EXPECT_TRUE(control::TopMotorIdle(best));
+  idle_and_searched(best.genome, "best.json");
+  const auto pop = nlohmann::json::parse(Read(Dir("s") + "/population.json")).at("population");
+  ASSERT_FALSE(pop.empty());
+  for (size_t i = 0; i < pop.size(); ++i) {
+    idle_and_searched(pop[i].at("genome").get<std::vector<double>>(),
+                      "population.json member " + std::to_string(i));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Optimisers, SymmetricRun,
+                         ::testing::Values(Algorithm::kGa, Algorithm::kHillClimb, Algorithm::kCmaes,
+                                           Algorithm::kXnes, Algorithm::kDe, Algorithm::kSade,
+                                           Algorithm::kPsoGen),
+                         [](const ::testing::TestParamInfo<Algorithm>& i) {
+                           return std::string(ToString(i.param));
+                         });
 
 TEST(EvolveConfigYaml, RoundTripAndDurations) {
   EvolveConfig c;
