@@ -11,8 +11,8 @@
 
 namespace tetrabot::sim {
 
-EngineChoice ChooseEngine(const std::optional<std::string>& option,
-                          const std::string& controller, const std::string& option_name) {
+EngineChoice ChooseEngine(const std::optional<std::string>& option, const std::string& controller,
+                          const std::string& option_name) {
   std::string name = ToString(EngineKind::kOde);
   std::string from = option_name;
   if (option) {
@@ -83,13 +83,11 @@ control::ServoLink MakeServoLink(const ServoLinkOptions& o, const ServoLinkNames
 
 control::ServoLink ChooseLink(const ServoLinkOptions& options, const std::string& controller,
                               const ServoLinkNames& option_names) {
-  if (options.given() || !std::filesystem::is_regular_file(controller)) {
-    return MakeServoLink(options, option_names);
-  }
+  if (!std::filesystem::is_regular_file(controller)) return MakeServoLink(options, option_names);
   const io::Json file = io::ParseJson<io::Json>(io::ReadTextFile(controller), controller);
   if (!(file.is_object() && file.contains("episode") && file["episode"].is_object() &&
         file["episode"].contains("link"))) {
-    return {};
+    return MakeServoLink(options, option_names);
   }
   const io::Json& link = file["episode"]["link"];
   const std::string field = controller + ": field 'episode.link";
@@ -107,7 +105,8 @@ control::ServoLink ChooseLink(const ServoLinkOptions& options, const std::string
     } else if (key == "position_steps") {
       if (!value.is_number_integer()) throw io::InputError(name + ": expected an integer");
       const long long steps = value.get<long long>();
-      if (steps != 0 && (steps < control::kMinPositionSteps || steps > control::kMaxPositionSteps)) {
+      if (steps != 0 &&
+          (steps < control::kMinPositionSteps || steps > control::kMaxPositionSteps)) {
         throw io::InputError(name + ": " + std::to_string(steps) +
                              " is out of range, allowed [2, 1048576] steps");
       }
@@ -124,6 +123,24 @@ control::ServoLink ChooseLink(const ServoLinkOptions& options, const std::string
                            ": unknown field, allowed latency_ms, position_range_deg, "
                            "position_steps, update_rate_hz");
     }
+  }
+  MakeServoLink(given, names);  // the file's link is checked whole, whatever replaces it
+  // each option given replaces the file's value of that field alone
+  if (options.update_rate_hz) {
+    given.update_rate_hz = options.update_rate_hz;
+    names.update_rate = option_names.update_rate;
+  }
+  if (options.position_steps) {
+    given.position_steps = options.position_steps;
+    names.position_steps = option_names.position_steps;
+  }
+  if (options.position_range_deg) {
+    given.position_range_deg = options.position_range_deg;
+    names.position_range = option_names.position_range;
+  }
+  if (options.latency_ms) {
+    given.latency_ms = options.latency_ms;
+    names.latency = option_names.latency;
   }
   return MakeServoLink(given, names);
 }

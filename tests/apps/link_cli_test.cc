@@ -67,8 +67,12 @@ TEST_F(CliTest, EvolveRecordsItsFirmwareAndResumeKeepsIt) {
       Run({"simulate", "--robot", "run/robot.yaml", "--controller", "run/best.json", "--duration",
            "2", "--json", "--update-rate", "1000"});
   ASSERT_EQ(other.exit_code, 0) << Describe(other);
+  // an option replaces its field of the run's link alone: the run's goal
+  // positions and latency stay
   EXPECT_EQ(nlohmann::json::parse(other.out)["link"]["update_rate_hz"], 1000.0);
-  EXPECT_EQ(nlohmann::json::parse(other.out)["link"]["position_steps"], 0);
+  EXPECT_EQ(nlohmann::json::parse(other.out)["link"]["position_steps"], 1024);
+  EXPECT_EQ(nlohmann::json::parse(other.out)["link"]["latency_ms"], 20.0);
+  EXPECT_NE(JsonNumber(other.out, "distance_cm"), fitness_cm);
   const std::string before = ReadFile(dir_ / "run" / "history.csv");
   ExpectRefused({"evolve", "--resume", "run", "--update-rate", "30"},
                 {"--update-rate", "cannot change on --resume"});

@@ -4,7 +4,11 @@
 // bit for bit against its scalar episode under a link.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <set>
 #include <vector>
@@ -102,6 +106,48 @@ TEST(ServoLink, FrontEndsRefuseOutOfRangeValuesNamingTheOption) {
                                      .position_range_deg = 300.0,
                                      .latency_ms = 10.0});
   EXPECT_EQ(l, Link(50, 1024, 0.01));
+}
+
+// A controller file's link (best.json's episode.link) is the link of its
+// replay; an option given beside it replaces that field alone, and is named
+// as the option when out of range, a bad field as the file's.
+TEST(ServoLink, AnOptionReplacesOnlyItsFieldOfTheFilesLink) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("tetrabot-link-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "best.json").string();
+  auto write = [&](const std::string& link) {
+    std::ofstream(file) << R"({"format": "tetrabot-controller", "episode": {"link": )" << link
+                        << "}}";
+  };
+  write(R"({"update_rate_hz": 30, "position_steps": 1024, "position_range_deg": 300,
+           "latency_ms": 0})");
+  EXPECT_EQ(sim::ChooseLink({}, file), Link(30, 1024, 0));
+  EXPECT_EQ(sim::ChooseLink({.latency_ms = 10.0}, file), Link(30, 1024, 0.01));
+  EXPECT_EQ(sim::ChooseLink({.update_rate_hz = 100.0}, file), Link(100, 1024, 0));
+  EXPECT_EQ(sim::ChooseLink({.position_steps = 4096}, file), Link(30, 4096, 0));
+  try {
+    sim::ChooseLink({.latency_ms = 2000.0}, file);
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_STREQ(e.what(), "--latency: 2000 is out of range, allowed [0, 1000] ms");
+  }
+  write(R"({"update_rate_hz": 5000})");
+  try {
+    sim::ChooseLink({.latency_ms = 10.0}, file);
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file +
+                                         ": field 'episode.link.update_rate_hz': 5000 is out of "
+                                         "range, allowed (0, 1000] Hz");
+  }
+  // a replacing option does not hide the file's bad field either
+  EXPECT_THROW(sim::ChooseLink({.update_rate_hz = 50.0}, file), io::InputError);
+  // no link in the file, or a built-in name: the options alone
+  std::ofstream(file) << R"({"format": "tetrabot-controller"})";
+  EXPECT_EQ(sim::ChooseLink({.latency_ms = 5.0}, file), Link(0, 0, 0.005));
+  EXPECT_EQ(sim::ChooseLink({.latency_ms = 5.0}, "demo"), Link(0, 0, 0.005));
+  std::filesystem::remove_all(dir);
 }
 
 // ---------------------------------------------------------------- episodes

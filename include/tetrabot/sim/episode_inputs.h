@@ -76,10 +76,11 @@ struct ServoLinkNames {
 };
 control::ServoLink MakeServoLink(const ServoLinkOptions& options, const ServoLinkNames& names = {});
 
-// The link of a command that runs a controller: the options when any is
-// given, else the controller file's (an evolve run's best.json records the
-// firmware its fitness came through: field 'episode.link'), else the perfect
-// link. Throws io::InputError naming the option (as `names` call them) or
+// The link of a command that runs a controller: the controller file's (an
+// evolve run's best.json records the firmware its fitness came through:
+// field 'episode.link'), each field that an option gives replaced by the
+// option's value (`--latency 10` adds a latency to the run's rate and goal
+// positions), the perfect link's values for the fields neither gives. Throws io::InputError naming the option (as `names` call them) or
 // the file's field. A `controller` that is no file (a built-in's name, or
 // "") has no link of its own.
 control::ServoLink ChooseLink(const ServoLinkOptions& options, const std::string& controller,
