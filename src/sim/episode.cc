@@ -113,6 +113,15 @@ void Score(EpisodeResult& r, const Tally& tally, double start_yaw, const Mat3& f
   }
 }
 
+// The controller in charge at time t: the last to take over at or before t
+// (a picosecond of slack for the clocks' rounding), else the first.
+const control::Controller& ControllerAt(const std::vector<ScheduledController>& s, double t) {
+  for (auto it = s.rbegin(); it != s.rend(); ++it) {
+    if (it->from_s <= t + 1e-12) return it->controller;
+  }
+  return s.front().controller;
+}
+
 // Everything one episode changes: the world, servos and counters. Copying a
 // stepper (Copy) copies its world exactly: how episodes share a settled start.
 class Stepper {
@@ -146,6 +155,10 @@ class Stepper {
   const World& backend() const { return *backend_; }
   void set_controller(const control::Controller* c) { c_ = c; }
   void set_link(const control::ServoLink& link) { link_ = link; }
+  // A mission's controllers by the time each took over (sim/mission.h): a
+  // goal sampled before a switch is the previous controller's, as firmware
+  // still sends the old gait's goals while they are under way. Null: c_ alone.
+  void set_schedule(const std::vector<ScheduledController>* s) { schedule_ = s; }
 
   // servos toward the set points at time t (or 0 while settling), and the
   // spring forces on both bodies for the step from t; the dc servo is
@@ -176,8 +189,9 @@ class Stepper {
       for (int i = 0; i < model::kMotors; ++i) setpoint_[i] = c_->SetPoint(i, t);
     } else {
       const double goal_t = control::GoalTime(link_, t, goal);
+      const control::Controller& c = schedule_ ? ControllerAt(*schedule_, goal_t) : *c_;
       for (int i = 0; i < model::kMotors; ++i) {
-        setpoint_[i] = control::Quantise(link_, c_->SetPoint(i, goal_t));
+        setpoint_[i] = control::Quantise(link_, c.SetPoint(i, goal_t));
       }
     }
   }
@@ -291,6 +305,7 @@ class Stepper {
  private:
   const model::Model& m_;
   const control::Controller* c_ = nullptr;
+  const std::vector<ScheduledController>* schedule_ = nullptr;
   control::ServoLink link_{};
   double dt_;
   std::unique_ptr<World> backend_;
@@ -429,9 +444,9 @@ EpisodeResult Drive(Stepper& stepper, const control::Controller& controller,
     stepper.Prepare(k * dt, true);  // the final instant's motors and springs (never stepped)
     stepper.Record(k * dt, *trajectory);
   }
-  detail::Score(r,
-                {frame_contact_steps, airborne_steps, sphere_ground_steps, sphere_frame_steps, max_hop},
-                start_yaw, stepper.frame().rotation);
+  detail::Score(
+      r, {frame_contact_steps, airborne_steps, sphere_ground_steps, sphere_frame_steps, max_hop},
+      start_yaw, stepper.frame().rotation);
   return r;
 }
 
@@ -524,8 +539,20 @@ Segment Mission::Run(const control::Controller& controller, double duration,
   seg.start = pose();
   const long steps = std::llround(duration / dt);
   const int stride = settings_.record_stride;
+  // firmware in the loop, as Drive's; the goals still under way at a switch
+  // are the previous controllers' (the schedule holds those a goal sampled
+  // from now on can still be of: a latency and an update period back)
+  const double now = time();
+  const control::ServoLink& link = settings_.link;
+  const double horizon =
+      link.latency_s + (link.update_rate_hz > 0.0 ? 1.0 / link.update_rate_hz : 0.0) + dt;
+  while (schedule_.size() > 1 && schedule_[1].from_s <= now - horizon) {
+    schedule_.erase(schedule_.begin());
+  }
+  schedule_.push_back({now, controller});
   stepper_->set_controller(&controller);
-  stepper_->set_link(settings_.link);  // firmware in the loop, as Drive's
+  stepper_->set_schedule(&schedule_);
+  stepper_->set_link(link);
   bool healthy = stepper_->status() == Status::kOk;
   for (long k = 0; k < steps && healthy; ++k) {
     const double t = static_cast<double>(steps_) * dt;  // as Drive's k * dt
@@ -537,6 +564,7 @@ Segment Mission::Run(const control::Controller& controller, double duration,
     ++steps_;
   }
   stepper_->set_controller(nullptr);
+  stepper_->set_schedule(nullptr);
   seg.end_s = healthy ? time() : stepper_->failed_at();
   seg.end = pose();
   seg.status = stepper_->status();

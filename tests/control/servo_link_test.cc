@@ -228,6 +228,54 @@ TEST(LinkedMission, SegmentsAreTheLinkedEpisodeBitForBit) {
             whole.frame_final.position.x());
 }
 
+// A switch of controllers in a mission reaches the servos as firmware's
+// would: each goal is the controller's that was in charge when it was
+// sampled, so the goals under way at a switch (the latency's, the period's)
+// are the old gait's. Segments shorter than the latency too (several
+// switches in flight at once). The same recorded set points against the rule
+// computed here, and against the switch taking effect at once, which they
+// are not.
+TEST(LinkedMission, ASwitchReachesTheServosWhenFirmwareWouldSendIt) {
+  const model::Model m = model::Compile(model::RobotSpec{});
+  const Controller a = ResolveController("evolved-n2");
+  Controller b = a, c = a;
+  b.permutation = {0, 2, 3, 1};
+  c.permutation = {0, 3, 1, 2};
+  const std::vector<std::pair<const Controller*, double>> plan = {
+      {&a, 1.0}, {&b, 0.03}, {&c, 0.5}, {&a, 0.5}};
+  for (const ServoLink& link : {Link(50, 1024, 0.02), Link(0, 0, 0.02), Link(30, 0, 0.1)}) {
+    SCOPED_TRACE("rate " + std::to_string(link.update_rate_hz) + " latency " +
+                 std::to_string(link.latency_s));
+    sim::EpisodeSettings s;
+    s.record_stride = 1;
+    s.link = link;
+    sim::Mission mission(m, s);
+    std::vector<sim::Sample> traj;
+    std::vector<double> from;  // mission time each controller took over
+    for (const auto& [controller, duration] : plan) {
+      from.push_back(mission.time());
+      ASSERT_TRUE(mission.Run(*controller, duration, &traj).healthy());
+    }
+    auto in_charge = [&](double t) {
+      std::size_t k = 0;
+      while (k + 1 < from.size() && from[k + 1] <= t + 1e-12) ++k;
+      return plan[k].first;
+    };
+    ASSERT_EQ(traj.size(), 2030u);
+    int late = 0;  // steps whose goal is the old gait's where the new one's differs
+    for (const sim::Sample& smp : traj) {
+      const long j = GoalIndex(link, smp.t);
+      const double goal_t = j == -1 ? 0.0 : GoalTime(link, smp.t, j);
+      for (int i = 0; i < 4; ++i) {
+        const double want = Expected(*in_charge(goal_t), link, i, smp.t);
+        ASSERT_NEAR(smp.motor_setpoint[i], want, 1e-12) << "motor " << i << " t " << smp.t;
+        if (std::abs(Expected(*in_charge(smp.t), link, i, smp.t) - want) > 1e-6) ++late;
+      }
+    }
+    EXPECT_GT(late, 0) << "the switches must reach the servos late for the test to tell";
+  }
+}
+
 // The native engine's batch lanes under a link are its scalar episode bit
 // for bit (its own copy of the link's rules, lane by lane).
 TEST(LinkedNative, BatchesAreTheScalarEpisodeBitForBit) {

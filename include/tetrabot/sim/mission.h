@@ -6,7 +6,10 @@
 // are those of the mission time t (not of the time since its switch), so a
 // switch between two permutations of one gait keeps every sine's phase and
 // only exchanges the channels of the motors. With one controller throughout,
-// segments are one long episode bit for bit (a test).
+// segments are one long episode bit for bit (a test). Through a firmware
+// link (settings.link) a switch reaches the servos as firmware's would: the
+// goals sampled before it (and still delayed by the latency) are the old
+// controller's, the first sampled at or after it the new one's (a test).
 //
 // It runs the generic loop (every engine's World, the native engine's too,
 // not the native engine's SIMD lane kernel). Deterministic: a pure function
@@ -26,6 +29,12 @@ namespace tetrabot::sim {
 namespace detail {
 class Stepper;
 }  // namespace detail
+
+// A controller of a mission and the mission time (s) it took over at.
+struct ScheduledController {
+  double from_s = 0.0;
+  control::Controller controller;
+};
 
 // The frame's pose on the ground plane.
 struct Pose {
@@ -80,6 +89,8 @@ class Mission {
   EpisodeSettings settings_;
   std::unique_ptr<const Engine> engine_;
   std::unique_ptr<detail::Stepper> stepper_;
+  // the controllers a goal under way may still be of (firmware in the loop)
+  std::vector<ScheduledController> schedule_;
   long steps_ = 0;
 };
 
