@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "tetrabot/control/controller_io.h"
@@ -29,8 +30,53 @@ struct ExportCliOptions {
   std::string robot = "default";
   std::optional<std::string> engine;  // else the controller file's, else ODE
   std::string permute;
-  std::string sketch = firmware::ExportOptions{}.name;
+  std::optional<std::string> sketch;  // arduino-dynamixel only
 };
+
+// The --out directory as given, less trailing separators ("o3/" is o3; "/"
+// stays "/").
+fs::path OutDirectory(std::string out) {
+  if (out.empty()) throw io::InputError("--out: an empty directory name");
+  while (out.size() > 1 && out.back() == '/') out.pop_back();
+  return out;
+}
+
+// Refuses (io::InputError naming the path) unless every file in `names`
+// can be written under `out`: `out` a directory or one to make in an
+// existing directory, each folder between a directory or absent, and no
+// file's name taken by a directory. Checked before anything is simulated.
+void CheckOutputs(const fs::path& out, const std::vector<std::string>& names) {
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw io::InputError("--out: " + out.string() + " exists and is not a directory");
+  }
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::exists(out) && !fs::is_directory(parent)) {
+    throw io::InputError("--out: " + out.string() + ": cannot create it: directory " +
+                         parent.string() + " does not exist");
+  }
+  for (const std::string& name : names) {
+    const fs::path file = out / name;
+    for (fs::path dir = file.parent_path(); dir != out; dir = dir.parent_path()) {
+      if (fs::exists(dir) && !fs::is_directory(dir)) {
+        throw io::InputError("--out: " + dir.string() +
+                             " exists and is not a directory, so it cannot hold " + file.string());
+      }
+    }
+    if (fs::is_directory(file)) {
+      throw io::InputError("--out: " + file.string() +
+                           " is a directory, so the file cannot be written");
+    }
+  }
+}
+
+// Refuses `option` unless the target is `only` (`why`: what the others lack).
+void OnlyFor(firmware::Target target, firmware::Target only, const std::string& option,
+             const std::string& why) {
+  if (target != only) {
+    throw io::InputError(option + ": only for --target " + firmware::kTargetNames(only) + " (" +
+                         why + ")");
+  }
+}
 
 int Run(const ExportCliOptions& o) {
   // ---- every input checked before anything is simulated or written
@@ -48,16 +94,17 @@ int Run(const ExportCliOptions& o) {
   firmware::CheckRate(o.rate, controller);
   options.rate = o.rate;
   if (o.duration) {
-    if (*target != firmware::Target::kCsv) {
-      throw io::InputError(
-          "--duration: only for --target csv (the C runs for as long as the "
-          "robot does)");
-    }
+    OnlyFor(*target, firmware::Target::kCsv, "--duration",
+            "the C runs for as long as the robot does");
     firmware::CheckCsvDuration(*o.duration);
     options.duration = *o.duration;
   }
-  if (*target == firmware::Target::kArduinoDynamixel) firmware::CheckSketchName(o.sketch);
-  options.name = o.sketch;
+  if (o.sketch) {
+    OnlyFor(*target, firmware::Target::kArduinoDynamixel, "--sketch",
+            "the c and csv targets write no sketch");
+    firmware::CheckSketchName(*o.sketch);
+    options.name = *o.sketch;
+  }
   const sim::EngineChoice engine = sim::ChooseEngine(o.engine, o.controller);
   options.engine = engine.engine;
   // a best.json's firmware (goal positions, latency) for the expected
@@ -69,16 +116,8 @@ int Run(const ExportCliOptions& o) {
     settings.engine = engine.engine;
     sim::CheckEpisodeInputs(spec, controller, settings, {.controller = o.controller});
   }
-  const fs::path out(o.out);
-  if (o.out.empty()) throw io::InputError("--out: an empty directory name");
-  if (fs::exists(out) && !fs::is_directory(out)) {
-    throw io::InputError("--out: " + o.out + " exists and is not a directory");
-  }
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  if (!fs::exists(out) && !fs::is_directory(parent)) {
-    throw io::InputError("--out: " + o.out + ": cannot create it: directory " + parent.string() +
-                         " does not exist");
-  }
+  const fs::path out = OutDirectory(o.out);
+  CheckOutputs(out, firmware::FileNames(options));
 
   const model::Model model = model::Compile(spec, o.robot);
   const firmware::Files files = firmware::Export(model, controller, options);
@@ -86,7 +125,7 @@ int Run(const ExportCliOptions& o) {
   fs::create_directory(out);
   for (const auto& [name, bytes] : files) {
     const fs::path file = out / name;
-    if (file.parent_path() != out) fs::create_directory(file.parent_path());
+    if (file.parent_path() != out) fs::create_directories(file.parent_path());
     io::WriteFileAtomically(file, bytes);
   }
   std::printf("export      %s on %s, target %s, %s Hz", o.controller.c_str(), o.robot.c_str(),
@@ -132,8 +171,8 @@ void AddExport(CLI::App& app, Action& action) {
   sub->add_option("--permute", opts->permute,
                   "motor i is driven by controller channel P[i], e.g. 0,2,3,1");
   sub->add_option("--sketch", opts->sketch,
-                  "arduino-dynamixel: the sketch's name (its folder and .ino)")
-      ->capture_default_str();
+                  "arduino-dynamixel only: the sketch's name (its folder and .ino; default " +
+                      firmware::ExportOptions{}.name + ")");
   sub->callback([opts, &action] { action = [opts] { return Run(*opts); }; });
 }
 

@@ -70,7 +70,7 @@ double Clamp(double x, const model::ActuatorSpec& a) {
 struct Expected {
   std::string status;
   double distance_m = 0.0;
-  std::string status_at_rate;     // through the firmware link at the export's rate
+  std::string status_at_rate;  // through the firmware link at the export's rate
   double distance_at_rate_m = 0.0;
   std::string link_note;  // the controller file's goal positions and latency, if any
 };
@@ -94,8 +94,9 @@ Expected ExpectedEpisode(const model::Model& model, const Controller& c, sim::En
           at.healthy() ? at.distance_m : 0.0, note};
 }
 
+// (soft_start_s: the sketch's, which the expected distances are without)
 std::string GaitHeader(const model::Model& model, const Controller& c, double rate,
-                       sim::EngineKind engine, const Expected& expected) {
+                       sim::EngineKind engine, const Expected& expected, double soft_start_s) {
   const model::ActuatorSpec& a = model.spec.actuator;
   std::string h;
   h += "/* tetrabot_gait.h: a Tetrabot gait for the robot's own microcontroller.\n";
@@ -130,9 +131,13 @@ std::string GaitHeader(const model::Model& model, const Controller& c, double ra
   h += "#define TETRABOT_GAIT_EXPECTED_DURATION_S " + CDouble(paper::kEpisodeDurationS) + "\n";
   h += "#define TETRABOT_GAIT_EXPECTED_STATUS " + CString(expected.status) + "\n";
   h += "#define TETRABOT_GAIT_EXPECTED_DISTANCE_M " + CDouble(expected.distance_m) + "\n";
-  h += "/* the same episode with the servos commanded at this file's rate, as this\n";
-  h += " * firmware commands them (simulate --update-rate; README: Firmware in the loop)" +
-       expected.link_note + " */\n";
+  h += "/* the same episode with the servos commanded at this file's rate, set point\n";
+  h += " * k at t = k / TETRABOT_GAIT_RATE_HZ (simulate --update-rate; README: Firmware\n";
+  h += " * in the loop)" + expected.link_note + ".\n";
+  h += " * Both distances are without a soft start, as the C here commands the gait:\n";
+  h += " * the Arduino sketch ramps its set points in from motor angle 0 over its\n";
+  h += " * SOFT_START_S (" + io::Shortest(soft_start_s) +
+       " s as exported), so its first seconds on a robot differ */\n";
   h += "#define TETRABOT_GAIT_EXPECTED_STATUS_AT_RATE " + CString(expected.status_at_rate) + "\n";
   h += "#define TETRABOT_GAIT_EXPECTED_DISTANCE_AT_RATE_M " + CDouble(expected.distance_at_rate_m) +
        "\n\n";
@@ -423,25 +428,35 @@ std::string SetPointsCsv(const model::Model& model, const Controller& c, double 
   return out;
 }
 
+// (Export relies on the order: the sketch first, the header and the source last)
+std::vector<std::string> FileNames(const ExportOptions& o) {
+  switch (o.target) {
+    case Target::kCsv:
+      return {"setpoints.csv"};
+    case Target::kC:
+      return {"tetrabot_gait.h", "tetrabot_gait.c"};
+    case Target::kArduinoDynamixel:
+      break;
+  }
+  const std::string dir = o.name + "/";
+  return {dir + o.name + ".ino", dir + "tetrabot_gait.h", dir + "tetrabot_gait.c"};
+}
+
 Files Export(const model::Model& model, const Controller& controller, const ExportOptions& o) {
   CheckAll(controller, o);
+  const std::vector<std::string> names = FileNames(o);
   Files files;
   if (o.target == Target::kCsv) {
-    files["setpoints.csv"] = SetPointsCsv(model, controller, o.rate, o.duration);
+    files[names[0]] = SetPointsCsv(model, controller, o.rate, o.duration);
     return files;
   }
   const Expected expected = ExpectedEpisode(model, controller, o.engine, o.rate, o.link);
-  const std::string header = GaitHeader(model, controller, o.rate, o.engine, expected);
-  const std::string source = GaitSource(controller);
-  if (o.target == Target::kC) {
-    files["tetrabot_gait.h"] = header;
-    files["tetrabot_gait.c"] = source;
-  } else {
-    const std::string dir = o.name + "/";
-    files[dir + o.name + ".ino"] = Sketch(model, o);
-    files[dir + "tetrabot_gait.h"] = header;
-    files[dir + "tetrabot_gait.c"] = source;
-  }
+  // the header and the source last, the sketch (if any) before them
+  const size_t header = names.size() - 2;
+  if (o.target == Target::kArduinoDynamixel) files[names[0]] = Sketch(model, o);
+  files[names[header]] =
+      GaitHeader(model, controller, o.rate, o.engine, expected, o.dynamixel.soft_start_s);
+  files[names[header + 1]] = GaitSource(controller);
   return files;
 }
 

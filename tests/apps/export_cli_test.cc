@@ -36,6 +36,61 @@ TEST_F(ExportCliTest, BadInputIsRefusedAndNothingIsWritten) {
   EXPECT_EQ(ReadFile(dir_ / "file"), "not a directory\n");
 }
 
+// Only the arduino-dynamixel target has a sketch to name: --sketch with c or
+// csv is refused, not ignored.
+TEST_F(ExportCliTest, SketchIsOnlyForTheArduinoTarget) {
+  for (const std::string target : {"c", "csv"}) {
+    ExpectRefused({"export", "demo", "--target", target, "--out", "fw", "--sketch", "walker"},
+                  {"--sketch", "--target arduino-dynamixel"});
+  }
+  const RunResult r = Run({"export", "demo", "--target", "arduino-dynamixel", "--out", "fw",
+                           "--sketch", "walker", "--engine", "native"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_TRUE(fs::exists(dir_ / "fw/walker/walker.ino"));
+  EXPECT_FALSE(fs::exists(dir_ / "fw/tetrabot"));
+}
+
+// A trailing separator on --out names the same directory ("o3/" is o3).
+TEST_F(ExportCliTest, OutMayEndInASlash) {
+  RunResult r = Run({"export", "demo", "--target", "c", "--out", "o3/", "--engine", "native"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(fs::exists(dir_ / "o3/tetrabot_gait.h"));
+  EXPECT_TRUE(fs::exists(dir_ / "o3/tetrabot_gait.c"));
+  // an existing one, with two
+  r = Run({"export", "demo", "--target", "csv", "--out", "o3//", "--duration", "1"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_TRUE(fs::exists(dir_ / "o3/setpoints.csv"));
+  // and a missing parent is still refused, named without the slash
+  ExpectRefused({"export", "demo", "--target", "c", "--out", "missing/o4/"},
+                {"--out", "directory missing does not exist"});
+}
+
+// A file where the sketch's folder goes, or a directory where a file goes:
+// refused before simulating (exit 2, one line naming the path), nothing
+// written, not found only when writing (exit 4).
+TEST_F(ExportCliTest, AnOutputThatCannotBeWrittenIsRefusedUpFront) {
+  fs::create_directory(dir_ / "fw");
+  Write("fw/tetrabot", "a file\n");
+  ExpectRefused({"export", "demo", "--target", "arduino-dynamixel", "--out", "fw"},
+                {"--out", "fw/tetrabot", "not a directory"});
+  EXPECT_EQ(ReadFile(dir_ / "fw/tetrabot"), "a file\n");
+  fs::create_directories(dir_ / "c/tetrabot_gait.c");
+  ExpectRefused({"export", "demo", "--target", "c", "--out", "c/"},
+                {"--out", "c/tetrabot_gait.c", "is a directory"});
+  fs::create_directories(dir_ / "s/walker/walker.ino");
+  ExpectRefused(
+      {"export", "demo", "--target", "arduino-dynamixel", "--out", "s", "--sketch", "walker"},
+      {"--out", "s/walker/walker.ino", "is a directory"});
+  // nothing beside what was there
+  std::set<std::string> written;
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+    written.insert(fs::relative(e.path(), dir_).string());
+  }
+  EXPECT_EQ(written, (std::set<std::string>{"fw", "fw/tetrabot", "c", "c/tetrabot_gait.c", "s",
+                                            "s/walker", "s/walker/walker.ino"}));
+}
+
 TEST_F(ExportCliTest, WritesEachTargetIntoTheDirectory) {
   RunResult r = Run({"export", "demo", "--target", "c", "--out", "fw", "--engine", "native"});
   ASSERT_EQ(r.exit_code, 0) << Describe(r);

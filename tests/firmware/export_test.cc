@@ -266,6 +266,9 @@ TEST(FirmwareExport, HeaderRecordsTheProvenance) {
   EXPECT_EQ(std::strtod(Macro(h, "TETRABOT_GAIT_EXPECTED_DISTANCE_AT_RATE_M").c_str(), nullptr),
             at.distance_m);
   EXPECT_NE(at.distance_m, r.distance_m);
+  // which the sketch's soft start is not part of (the header is the same in both targets)
+  EXPECT_NE(h.find("Both distances are without a soft start"), std::string::npos) << h;
+  EXPECT_NE(h.find("SOFT_START_S (2 s as exported)"), std::string::npos) << h;
   const double lo = std::strtod(Macro(h, "TETRABOT_GAIT_ANGLE_MIN").substr(1).c_str(), nullptr);
   EXPECT_EQ(lo, DefaultModel().spec.actuator.angle_min);
   EXPECT_EQ(std::strtod(Macro(h, "TETRABOT_GAIT_ANGLE_MAX").c_str(), nullptr),
@@ -311,6 +314,27 @@ TEST(FirmwareExport, ArduinoSketchCarriesTheCTargetByteForByte) {
   EXPECT_NE(walker.at("walker/walker.ino").find("const float DXL_PROTOCOL = 2.0;"),
             std::string::npos);
   EXPECT_NE(walker.at("walker/walker.ino").find("{11, 12, 13, 14}"), std::string::npos);
+}
+
+// FileNames (what the CLI checks before simulating) names exactly the files
+// Export writes, for every target and another sketch name.
+TEST(FirmwareExport, FileNamesAreTheFilesExportWrites) {
+  const control::Controller c = control::ResolveController("demo");
+  ExportOptions walker = Options(Target::kArduinoDynamixel);
+  walker.name = "walker";
+  walker.engine = sim::EngineKind::kNative;
+  ExportOptions ctarget = Options(Target::kC);
+  ctarget.engine = sim::EngineKind::kNative;
+  EXPECT_EQ(FileNames(walker),
+            (std::vector<std::string>{"walker/walker.ino", "walker/tetrabot_gait.h",
+                                      "walker/tetrabot_gait.c"}));
+  for (const ExportOptions& o : {ctarget, walker, Options(Target::kCsv)}) {
+    std::vector<std::string> keys;
+    for (const auto& [name, text] : Export(DefaultModel(), c, o)) keys.push_back(name);
+    std::vector<std::string> names = FileNames(o);
+    std::sort(names.begin(), names.end());
+    EXPECT_EQ(keys, names) << kTargetNames(o.target);
+  }
 }
 
 TEST(FirmwareExport, CsvHasEachUpdatesClampedSetPoints) {

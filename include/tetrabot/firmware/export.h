@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "tetrabot/common/names.h"
 #include "tetrabot/control/controller.h"
@@ -92,7 +93,13 @@ std::uint64_t SpecHash(const model::RobotSpec& spec);
 // "fnv1a64:" and 16 lower-case hex digits
 std::string HashText(std::uint64_t h);
 
-// The files of `options.target` for `controller` on `model`. The c and
+// The names of the files Export writes for `options` (its target and sketch
+// name), as Files' keys, without simulating anything: for checking where
+// they go before the export.
+std::vector<std::string> FileNames(const ExportOptions& options);
+
+// The files of `options.target` for `controller` on `model` (the keys are
+// FileNames(options)). The c and
 // arduino-dynamixel targets run one episode (sim::RunEpisode, default
 // settings, options.engine) for the expected distance. Checks as the Check
 // functions above (io::InputError), before simulating anything; throws what
