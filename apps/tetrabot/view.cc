@@ -1,7 +1,9 @@
 // tetrabot view: one self-contained HTML page showing replays in 3D, or a
 // video of them (the same page rendered by headless Chromium, frame by frame).
+#include <signal.h>
+
+#include <array>
 #include <atomic>
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -21,11 +23,36 @@ namespace {
 
 std::atomic<bool> g_video_interrupt{false};
 
-// Ctrl-C or SIGTERM while a video renders: it stops at the next frame and
-// cleans up (browser, encoder, temporary files). Later signals change
-// nothing: ending the process then would leave the encoder's partial file
-// and the browser's profile behind (SIGKILL still ends it).
+// Ctrl-C or SIGTERM while a video renders: it stops at the next frame, or
+// in the wait for the encoder, and cleans up (browser, encoder, temporary
+// files). Later signals change nothing: ending the process then would leave
+// the encoder's partial file and the browser's profile behind (SIGKILL still
+// ends it).
 extern "C" void OnVideoSignal(int) { g_video_interrupt.store(true); }
+
+// OnVideoSignal for SIGINT and SIGTERM while alive, the previous actions
+// restored after. Without SA_RESTART (std::signal sets it on glibc), so that
+// a signal ends a blocking wait (the encoder's last pass, a write to it) with
+// EINTR and the render notices at once.
+class VideoSignals {
+ public:
+  VideoSignals() {
+    struct sigaction on {};
+    on.sa_handler = OnVideoSignal;
+    sigemptyset(&on.sa_mask);
+    on.sa_flags = 0;
+    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &on, &previous_[i]);
+  }
+  ~VideoSignals() {
+    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &previous_[i], nullptr);
+  }
+  VideoSignals(const VideoSignals&) = delete;
+  VideoSignals& operator=(const VideoSignals&) = delete;
+
+ private:
+  static constexpr std::array<int, 2> kSignals{SIGINT, SIGTERM};
+  std::array<struct sigaction, 2> previous_{};
+};
 
 struct ViewOptions {
   std::vector<std::string> replays;
@@ -87,10 +114,8 @@ int Run(const ViewOptions& o) {
     }
   }
   title = "Tetrabot: " + title;
-  if (!o.out.empty()) {
-    io::WriteFileAtomically(o.out, viewer::PageHtml(texts, title));
-    std::cout << "wrote " << o.out << " (open it in a browser; it needs no network)\n";
-  }
+  // the video first, the page only once it is whole: a video that fails or
+  // is interrupted leaves neither
   if (!o.video.empty()) {
     // a line at every tenth of the frames
     video.progress = [](int done, int total) {
@@ -99,8 +124,7 @@ int Run(const ViewOptions& o) {
       }
     };
     video.interrupted = [] { return g_video_interrupt.load(); };
-    std::signal(SIGINT, OnVideoSignal);
-    std::signal(SIGTERM, OnVideoSignal);
+    const VideoSignals signals;
     try {
       const viewer::VideoResult r = viewer::RenderVideo(texts, title, video);
       std::cout << "wrote " << o.video << " (" << r.frames << " frames at " << o.fps
@@ -112,6 +136,10 @@ int Run(const ViewOptions& o) {
       std::cerr << "tetrabot: error: " << e.what() << "\n";
       return kExitUnavailable;
     }
+  }
+  if (!o.out.empty()) {
+    io::WriteFileAtomically(o.out, viewer::PageHtml(texts, title));
+    std::cout << "wrote " << o.out << " (open it in a browser; it needs no network)\n";
   }
   return kExitOk;
 }

@@ -229,10 +229,15 @@ class Child {
 
   const std::string& what() const { return what_; }
 
-  // The exit status (waitpid's), waiting for it; once.
-  int Wait() {
+  // The exit status (waitpid's), waiting for it; once. With `interrupted`:
+  // if it answers true before the wait or after a signal ends it (EINTR),
+  // throws VideoInterrupted instead, the child still running (the
+  // destructor kills it).
+  int Wait(const std::function<bool()>& interrupted = {}) {
     int status = 0;
-    while (pid_ > 0 && waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    while (pid_ > 0) {
+      if (interrupted && interrupted()) throw VideoInterrupted();
+      if (waitpid(pid_, &status, 0) >= 0 || errno != EINTR) break;
     }
     pid_ = -1;
     return status;
@@ -318,7 +323,10 @@ class DevTools {
     text.push_back('\0');
     for (size_t at = 0; at < text.size();) {
       const ssize_t n = write(to_.get(), text.data() + at, text.size() - at);
-      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && errno == EINTR) {
+        if (interrupted_ && interrupted_()) throw VideoInterrupted();
+        continue;
+      }
       if (n < 0) Died("its pipe closed (" + std::string(std::strerror(errno)) + ")");
       at += static_cast<size_t>(n);
     }
@@ -478,6 +486,28 @@ std::string Number(double x) {
   return s;
 }
 
+// The file:// URL of an absolute path, every byte but the unreserved ones
+// (RFC 3986: letters, digits, - . _ ~) and '/' percent-encoded: a '#', '?',
+// '%' or space in $TMPDIR is then part of the path, not a fragment or query.
+std::string FileUrl(const fs::path& absolute) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string url = "file://";
+  for (const char ch : absolute.string()) {
+    const auto c = static_cast<unsigned char>(ch);
+    const bool unreserved = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+                            (c >= '0' && c <= '9') || c == '-' || c == '.' || c == '_' ||
+                            c == '~' || c == '/';
+    if (unreserved) {
+      url += ch;
+    } else {
+      url += '%';
+      url += kHex[c >> 4];
+      url += kHex[c & 0xf];
+    }
+  }
+  return url;
+}
+
 std::vector<std::string> FfmpegArgs(VideoFormat format, int fps, const fs::path& out) {
   std::vector<std::string> a = {
       "-hide_banner",      "-loglevel", "error", "-f", "image2pipe", "-framerate",
@@ -628,8 +658,9 @@ VideoResult RenderVideo(const std::vector<std::string>& replay_json_texts, const
 
   // ---- the page, in video mode, at exactly the video's size
   std::string target;
-  for (const Json& t :
-       dt.Send("Target.getTargets", Json::object(), kLoadTimeoutMs)["targetInfos"]) {
+  // (held: a range-for over a member of the temporary answer would outlive it)
+  const Json targets = dt.Send("Target.getTargets", Json::object(), kLoadTimeoutMs);
+  for (const Json& t : targets.value("targetInfos", Json::array())) {
     if (t.value("type", "") == "page") {
       target = t.value("targetId", "");
       break;
@@ -643,7 +674,7 @@ VideoResult RenderVideo(const std::vector<std::string>& replay_json_texts, const
   dt.Send("Emulation.setDeviceMetricsOverride",
           {{"width", o.width}, {"height", o.height}, {"deviceScaleFactor", 1}, {"mobile", false}});
   dt.Send("Page.enable");
-  const std::string url = "file://" + (tmp.path() / "page.html").string() + "?video";
+  const std::string url = FileUrl(fs::absolute(tmp.path() / "page.html")) + "?video";
   dt.ExpectLoad();
   const Json nav = dt.Send("Page.navigate", {{"url", url}}, kLoadTimeoutMs);
   if (nav.contains("errorText")) {
@@ -663,8 +694,11 @@ VideoResult RenderVideo(const std::vector<std::string>& replay_json_texts, const
   if (!state.value("video", false)) throw VideoError("the page did not start in video mode");
 
   // ---- frame k at t = k / fps, captured and handed to the encoder
-  for (int k = 0; k < result.frames; ++k) {
+  const auto stop_if_interrupted = [&] {
     if (o.interrupted && o.interrupted()) throw VideoInterrupted();
+  };
+  for (int k = 0; k < result.frames; ++k) {
+    stop_if_interrupted();
     dt.Evaluate("window.tetrabotViewer.seekTime(" + Number(static_cast<double>(k) / o.fps) + ")");
     const std::string png = dt.Screenshot({{"format", "png"},
                                            {"optimizeForSpeed", true},
@@ -678,7 +712,10 @@ VideoResult RenderVideo(const std::vector<std::string>& replay_json_texts, const
     }
     for (size_t at = 0; at < png.size();) {
       const ssize_t n = write(frames_out.get(), png.data() + at, png.size() - at);
-      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && errno == EINTR) {
+        stop_if_interrupted();
+        continue;
+      }
       if (n < 0) throw encoder_failed("stopped reading frames");
       at += static_cast<size_t>(n);
     }
@@ -686,9 +723,12 @@ VideoResult RenderVideo(const std::vector<std::string>& replay_json_texts, const
   }
   dt.Close();
 
-  // ---- the encoder finishes; the file is synced and renamed into place
+  // ---- the encoder finishes (a GIF's palette pass takes a while: a signal
+  // ends the wait); the file is synced and renamed into place unless a
+  // signal came before the rename
   frames_out.Close();
-  const int status = encoder.Wait();
+  const int status = encoder.Wait(o.interrupted);
+  stop_if_interrupted();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw VideoError("ffmpeg failed (it " + DescribeStatus(status) + "): " + Tail(ffmpeg_log, 4));
   }
@@ -699,6 +739,7 @@ VideoResult RenderVideo(const std::vector<std::string>& replay_json_texts, const
       throw io::WriteError(Errno(o.out.string() + ": cannot write"));
     }
   }
+  stop_if_interrupted();
   if (std::rename(partial.c_str(), o.out.c_str()) != 0) {
     throw io::WriteError(Errno(o.out.string() + ": cannot write"));
   }

@@ -171,6 +171,108 @@ TEST_F(ViewCliTest, VideoReportsABrowserThatDies) {
   EXPECT_EQ(Listing(), before);
 }
 
+// --out and --video together, the video failing: the page is written only
+// after the video, so neither file is there (exit 69).
+TEST_F(ViewCliTest, AFailedVideoLeavesNoPageEither) {
+  Replay("a.replay.json");
+  const std::set<std::string> before = Listing();
+  const RunResult r = Run(
+      {"view", "a.replay.json", "--out", "p.html", "--video", "v.mp4", "--chromium", "/bin/false"});
+  EXPECT_EQ(r.exit_code, 69) << Describe(r);
+  ExpectOneLine(r.err);
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(dir_ / "p.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "v.mp4"));
+  EXPECT_EQ(Listing(), before);
+}
+
+// A stand-in for chromium on the DevTools pipe (bash: commands on fd 3,
+// answers on fd 4, each JSON text ended by a NUL): a page target, the load
+// event, a viewer that is ready in video mode, and as each screenshot the
+// 24 bytes of a PNG's signature and header for 64x64 (all the CLI reads of
+// it). Its arguments go into the file "args" beside it.
+constexpr const char* kFakeChromium = R"(#!/bin/bash
+printf '%s\n' "$@" > "$(dirname "$0")/args"
+while IFS= read -r -d '' m <&3; do
+  [[ $m =~ \"id\":([0-9]+),\"method\":\"([A-Za-z.]+)\" ]] || continue
+  case ${BASH_REMATCH[2]} in
+    Target.getTargets) r='{"targetInfos":[{"type":"page","targetId":"T"}]}' ;;
+    Target.attachToTarget) r='{"sessionId":"S"}' ;;
+    Page.navigate) printf '%s\0' '{"method":"Page.loadEventFired","params":{}}' >&4; r='{}' ;;
+    Runtime.evaluate) r='{"result":{"value":{"ready":true,"video":true}}}' ;;
+    Page.captureScreenshot) r='{"data":"iVBORw0KGgoAAAANSUhEUgAAAEAAAABA"}' ;;
+    Browser.close) exit 0 ;;
+    *) r='{}' ;;
+  esac
+  printf '%s\0' "{\"id\":${BASH_REMATCH[1]},\"result\":$r}" >&4
+done
+)";
+
+// A stand-in for ffmpeg: takes every frame, writes its output (the last
+// argument), then, as a GIF's palette pass does, takes its time; its pid
+// goes into the file "final-pass" beside it once it is there.
+constexpr const char* kSlowFfmpeg = R"(#!/bin/sh
+for last; do :; done
+cat > "$last"
+echo $$ > "$(dirname "$0")/final-pass"
+exec sleep 20
+)";
+
+// Ctrl-C while the CLI waits for the encoder's last pass (after every
+// frame): exit 130 at once, one line, no video, no temporary file or
+// directory, the encoder gone. (Under SA_RESTART the wait went on and the
+// video was renamed into place, exit 0.) Both programs are stand-ins, so no
+// browser is needed; the signal is sent once the encoder is in its last pass.
+TEST_F(ViewCliTest, CtrlCInTheEncodersLastPassWritesNothing) {
+  Replay("a.replay.json");
+  const fs::path bin = dir_ / "bin";
+  fs::create_directory(bin);
+  Write("bin/chromium", kFakeChromium);
+  Write("bin/ffmpeg", kSlowFfmpeg);
+  fs::permissions(bin / "chromium", fs::perms::owner_all);
+  fs::permissions(bin / "ffmpeg", fs::perms::owner_all);
+  const std::set<std::string> before = Listing();
+  const pid_t pid =
+      Start({"view", "a.replay.json", "--video", "v.gif", "--fps", "2", "--size", "64x64",
+             "--chromium", (bin / "chromium").string(), "--ffmpeg", (bin / "ffmpeg").string()},
+            bin / "err");
+  ASSERT_GT(pid, 0);
+  // true once `done` is, polled for up to `ms`
+  const auto waited = [](const auto& done, int ms) {
+    for (int t = 0; t < ms; t += 20) {
+      if (done()) return true;
+      usleep(20'000);
+    }
+    return false;
+  };
+  int status = -1;
+  const auto exited = [&] { return waitpid(pid, &status, WNOHANG) == pid; };
+  const bool in_last_pass = waited([&] { return fs::exists(bin / "final-pass"); }, 30'000);
+  usleep(100'000);  // the pid written, and the CLI long in its wait
+  kill(pid, SIGINT);
+  const bool stopped = waited(exited, 10'000);  // not the fake's 20 s
+  if (!stopped) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  ASSERT_TRUE(in_last_pass) << ReadFile(bin / "err");
+  ASSERT_TRUE(stopped) << "the interrupt went unnoticed";
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << ReadFile(bin / "err");
+  EXPECT_EQ(ReadFile(bin / "err"), "tetrabot: interrupted: no video written\n");
+  EXPECT_EQ(Listing(), before);  // no v.gif, no v.gif.tmp.PID
+  // the encoder killed (and reaped) with it
+  const pid_t encoder = std::stoi(ReadFile(bin / "final-pass"));
+  EXPECT_TRUE(kill(encoder, 0) != 0 && errno == ESRCH) << "the encoder " << encoder << " lives";
+  // the temporary directory (the browser's profile in it) removed
+  std::string profile;
+  for (const std::string& arg : Split(ReadFile(bin / "args"), '\n')) {
+    if (arg.rfind("--user-data-dir=", 0) == 0) profile = arg.substr(16);
+  }
+  ASSERT_FALSE(profile.empty()) << ReadFile(bin / "args");
+  EXPECT_FALSE(fs::exists(fs::path(profile).parent_path())) << profile;
+}
+
 TEST_F(ViewCliTest, SimulateRefusesABadReplayRequestBeforeSimulating) {
   ExpectRefused({"simulate", "--controller", "demo", "--replay", "no/dir/a.replay.json",
                  "--trajectory", "t.csv"},

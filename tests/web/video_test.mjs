@@ -5,7 +5,8 @@
 // exactly) and lasts frames / fps (within 0.01 s for MP4, 0.05 s for GIF,
 // whose delays are whole centiseconds), a middle frame is not blank, and the
 // robot (its sphere's accent colour) is somewhere else on the screen in the
-// last frame than in the first.
+// last frame than in the first. Also: a failing encoder, a TMPDIR with '#'
+// and '?' in its name, and Ctrl-C while the frames are captured.
 // Usage: node video_test.mjs --cli tetrabot --chromium PATH --ffmpeg PATH --ffprobe PATH
 import { execFileSync, spawn } from 'node:child_process';
 import fs from 'node:fs';
@@ -127,6 +128,24 @@ try {
   check(failed !== null && failed.status === 69 && /ffmpeg failed.*no space for frames/.test(err) && err.trim().split('\n').length === 1,
     `a failing ffmpeg: exit 69 and its stderr in one line (${failed && failed.status}: ${err.trim()})`);
   fs.rmSync(path.join(work, 'bad-ffmpeg'));
+  // a TMPDIR whose name holds '#', '?', '%' and a space: the page's file://
+  // address percent-encodes the path (unencoded, the '#' began a fragment and
+  // chromium found no page), and the temporary directory in it is removed
+  const oddTmp = path.join(work, 'tmp #1?%');
+  fs.mkdirSync(oddTmp);
+  let odd = '';
+  try {
+    odd = run(args.cli, ['view', 'a.replay.json', '--video', 'odd.mp4', '--fps', '5', '--size', '128x72'],
+      { stdio: 'pipe', encoding: 'utf8', env: { ...process.env, TMPDIR: oddTmp } });
+  } catch (e) {
+    odd = `exit ${e.status}: ${String(e.stderr).trim()}`;
+  }
+  check(odd.includes('wrote odd.mp4 (11 frames') && probe('odd.mp4').frames === 11,
+    `TMPDIR with '#' and '?': the video is made (${odd.trim().split('\n').pop()})`);
+  const oddLeft = fs.readdirSync(oddTmp);
+  check(oddLeft.length === 0, `TMPDIR with '#' and '?': nothing left in it (${oddLeft.join(' ')})`);
+  fs.rmSync(oddTmp, { recursive: true, force: true });
+  fs.rmSync(path.join(work, 'odd.mp4'), { force: true });
   // Ctrl-C after the first frames: exit 130, no video, no temporary
   // directory of its own left, its browser and encoder gone
   const tmpBefore = new Set(fs.readdirSync(os.tmpdir()).filter((n) => n.startsWith('tetrabot-video-')));

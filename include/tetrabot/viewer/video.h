@@ -30,8 +30,10 @@ struct VideoOptions {
   std::filesystem::path ffmpeg;
   // called after each frame is captured: (frames done, frames in all)
   std::function<void(int, int)> progress;
-  // asked before each frame and while waiting for the browser: true stops
-  // the video (VideoInterrupted; nothing written), as a signal handler asks
+  // asked before each frame, after a signal ends a wait for the browser or
+  // the encoder (EINTR: a handler installed without SA_RESTART) and before
+  // the rename: true stops the video (VideoInterrupted; nothing written), as
+  // a signal handler asks
   std::function<bool()> interrupted;
 };
 
