@@ -37,8 +37,8 @@ struct SteerOptions {
   double switch_cost = 0.0;  // m
   std::string out;
   sim::ServoLinkOptions link;  // firmware in the loop
-  int held_out = 0;        // held-out conditions the mission is run on too
-  std::string conditions;  // their spec (default: tetrabot robustness's)
+  int held_out = 0;            // held-out conditions the mission is run on too
+  std::string conditions;      // their spec (default: tetrabot robustness's)
 };
 
 // The mission on one held-out condition.
@@ -147,7 +147,7 @@ io::Json ResultJson(const steer::MissionResult& r, const SteerOptions& o, const 
     for (const steer::GaitModel& g : gs) {
       io::Json gj;
       gj["permutation"] = g.permutation;
-      gj["healthy"] = g.healthy;
+      gj["healthy"] = g.healthy();
       gj["vx_m_per_s"] = g.vx;
       gj["vy_m_per_s"] = g.vy;
       gj["turn_rate_deg_per_s"] = g.turn_rate * kRadToDeg;
@@ -186,29 +186,20 @@ io::Json ResultJson(const steer::MissionResult& r, const SteerOptions& o, const 
   return j;
 }
 
-void CheckRange(const char* option, double x, double lo, double hi, const char* unit) {
-  if (!(std::isfinite(x) && x > lo && x <= hi)) {
-    throw io::InputError(std::string(option) + ": " + io::Shortest(x) +
-                         " is out of range, allowed (" + io::Shortest(lo) + ", " +
-                         io::Shortest(hi) + "] " + unit);
-  }
-}
-
 int Run(const SteerOptions& o) {
   // ---- every input checked before anything is simulated or written
   const model::RobotSpec spec = model::ResolveRobotSpec(o.robot);
   const control::Controller controller = control::ResolveController(o.controller);
   const std::vector<steer::Point> offsets = steer::LoadWaypoints(o.waypoints);
-  CheckRange("--tolerance", o.tolerance, 0.0, 10.0, "m");
-  CheckRange("--max-time", o.max_time, 0.0, 36000.0, "s");
-  CheckRange("--max-segment", o.max_segment, 0.25, 60.0, "s");
   steer::SteerSettings s;
   s.tolerance_m = o.tolerance;
   s.max_time_s = o.max_time;
   s.max_segment_s = o.max_segment;
   s.adapt = o.adapt;
   s.switch_cost_m = o.switch_cost;
-  steer::Validate(s);
+  // the ranges are steer's table, the experiment file's too; --max-time at
+  // most an hour (the replay holds the whole mission) and 1e7 steps
+  steer::Validate(s, spec.simulation.dt);
   sim::EpisodeSettings check;
   check.duration = std::max(s.measure_s, s.max_time_s);
   sim::CheckEpisodeInputs(spec, controller, check,
@@ -218,6 +209,10 @@ int Run(const SteerOptions& o) {
     throw io::InputError("--held-out: " + std::to_string(o.held_out) +
                          " is out of range, allowed [0, 1000] conditions");
   }
+  if (!o.conditions.empty() && o.held_out == 0) {  // else ignored
+    throw io::InputError("--conditions: " + o.conditions +
+                         " is used only with --held-out N (N >= 1), which is not given");
+  }
   robust::ConditionsSpec cspec =
       o.conditions.empty() ? robust::DefaultConditions() : robust::ReadConditionsFile(o.conditions);
   const std::string source = o.conditions.empty() ? "default conditions" : o.conditions;
@@ -225,7 +220,10 @@ int Run(const SteerOptions& o) {
     cspec.held_out_samples = o.held_out;
     robust::CheckAgainst(cspec, spec, source, std::max(s.measure_s, s.max_time_s));
   }
-  const std::filesystem::path dir(o.out);
+  if (o.out.empty()) throw io::InputError("--out: an empty directory name");
+  // without trailing separators: "st2/" is the directory st2 (in ".")
+  std::filesystem::path dir(o.out);
+  while (!dir.has_filename() && dir.has_relative_path()) dir = dir.parent_path();
   if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir)) {
     throw io::InputError("--out: " + o.out + " exists and is not a directory");
   }
@@ -252,6 +250,7 @@ int Run(const SteerOptions& o) {
       const model::Model m = model::Compile(setup.robot, source);
       steer::SteerSettings cs = s;
       cs.episode = setup.settings;
+      cs.keep_path = false;  // only the nominal mission's path is drawn and replayed
       runs.push_back(
           {c, steer::RunMission(m, robust::Delayed(controller, setup.latency), offsets, cs)});
     }
@@ -290,8 +289,9 @@ int Run(const SteerOptions& o) {
               engine.name.c_str());
   std::printf("gaits       (measured from rest over %.1f s)\n", s.measure_s);
   for (const steer::GaitModel& g : r.measured) {
-    if (!g.healthy) {
-      std::printf("  %s  unhealthy\n", PermutationName(g.permutation).c_str());
+    if (!g.healthy()) {
+      std::printf("  %s  unhealthy: %s\n", PermutationName(g.permutation).c_str(),
+                  g.reason.c_str());
       continue;
     }
     std::printf("  %s  %.1f cm/s heading %+6.1f deg, turning %+6.2f deg/s\n",
@@ -321,7 +321,8 @@ int Run(const SteerOptions& o) {
     }
     std::printf("            %d of %zu complete (* not reached)\n", complete, runs.size());
   }
-  std::printf("files       %s/{path.svg,switches.csv,replay.json,result.json}\n", o.out.c_str());
+  std::printf("files       %s/{path.svg,switches.csv,%sresult.json}\n", dir.string().c_str(),
+              r.samples.empty() ? "" : "replay.json,");  // no path: no replay
   if (r.status != sim::Status::kOk) return kExitUnhealthy;
   return r.complete ? kExitOk : kExitMissionIncomplete;
 }
@@ -345,7 +346,8 @@ void AddSteer(CLI::App& app, Action& action) {
   sub->add_option("--robot", o->robot, "robot spec file or built-in name")->capture_default_str();
   sub->add_option("--engine", o->engine,
                   std::string("physics engine: ") + sim::kEngineNames.List() + " (default ode)");
-  sub->add_option("--max-time", o->max_time, "s, the mission gives up after this long")
+  sub->add_option("--max-time", o->max_time,
+                  "s, the mission gives up after this long, (0, 3600] (and 1e7 steps)")
       ->capture_default_str();
   sub->add_option("--max-segment", o->max_segment,
                   "s, the longest run of one gait between re-plans")
@@ -361,7 +363,8 @@ void AddSteer(CLI::App& app, Action& action) {
                   "tetrabot robustness's set, seed 2011; result.json 'held_out')")
       ->capture_default_str();
   sub->add_option("--conditions", o->conditions,
-                  "conditions file for --held-out (default: tetrabot robustness's)");
+                  "conditions file for --held-out N (default: tetrabot robustness's; refused "
+                  "without --held-out)");
   AddLinkOptions(sub, o->link);
   sub->add_option("--out", o->out, "directory for path.svg, switches.csv, replay.json, result.json")
       ->required();

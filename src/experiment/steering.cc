@@ -64,13 +64,22 @@ records::SteeringResult RunSteering(Context& c) {
   for (size_t i = 0; i < xs.size(); ++i) offsets.push_back({xs[i], ys[i]});
   steer::SteerSettings s;
   s.episode.engine = c.engine;
-  s.tolerance_m = e.Number("tolerance", 1e-3, 10);
-  s.measure_s = EpisodeDuration(c, "measure", 0.1, 600);
-  s.max_segment_s = e.Number("max_segment", 0.25, 60);
-  s.max_time_s = EpisodeDuration(c, "max_time", 0.1, 36000);
-  s.adapt = e.Number("adapt", 0, 1);
-  s.switch_cost_m = e.Number("switch_cost", 0, 10);
-  steer::Validate(s);
+  s.keep_path = false;  // no path is drawn or replayed
+  // the ranges are steer's table (tetrabot steer's too), checked by
+  // steer::Validate naming the file and the key (a scale's where it gives it)
+  steer::SettingNames names;
+  const auto number = [&](const std::string& key, std::string& name) {
+    const double x = e.Number(key, -INFINITY, INFINITY);  // one number (always finite)
+    name = e.file + ": " + e.settings.at(key).key_path;
+    return x;
+  };
+  s.tolerance_m = number("tolerance", names.tolerance);
+  s.measure_s = number("measure", names.measure);
+  s.max_segment_s = number("max_segment", names.max_segment);
+  s.max_time_s = number("max_time", names.max_time);
+  s.adapt = number("adapt", names.adapt);
+  s.switch_cost_m = number("switch_cost", names.switch_cost);
+  steer::Validate(s, c.model.spec.simulation.dt, names);
   // the held-out set's size is a setting, so that a scale changes it; the
   // conditions section must give the paper scale's (as kind robust's)
   robust::ConditionsSpec conditions = *e.conditions;

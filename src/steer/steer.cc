@@ -3,12 +3,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
 #include "tetrabot/io/error.h"
 #include "tetrabot/io/files.h"
 #include "tetrabot/io/number.h"
+#include "tetrabot/model/spec.h"
 
 namespace tetrabot::steer {
 namespace {
@@ -38,11 +40,26 @@ void Arc(double w, double tau, double& s, double& c) {
 
 double Distance(const sim::Pose& p, const Point& q) { return std::hypot(q.x - p.x, q.y - p.y); }
 
-void CheckSetting(const char* name, double x, double lo, double hi, const char* unit) {
-  if (!(std::isfinite(x) && x > lo && x <= hi)) {
-    throw io::InputError(std::string(name) + ": " + io::Shortest(x) +
-                         " is out of range, allowed (" + io::Shortest(lo) + ", " +
-                         io::Shortest(hi) + "] " + unit);
+bool Finite(const sim::Pose& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
+}
+
+// x within r, else io::InputError naming `name`; with dt > 0, r's upper
+// bound lowered to model::kMaxEpisodeSteps steps of dt where that is less
+void CheckSetting(const std::string& name, double x, const SettingRange& r, double dt = 0.0) {
+  double hi = r.hi;
+  std::string shown = io::Shortest(hi), why;
+  if (dt > 0.0 && model::kMaxEpisodeSteps * dt < hi) {
+    hi = model::kMaxEpisodeSteps * dt;
+    char text[32];
+    std::snprintf(text, sizeof text, "%.10g", hi);  // 1e7 x 1e-5 is 100.00000000000001
+    shown = text;
+    why = " (" + io::Shortest(model::kMaxEpisodeSteps) + " steps of " + io::Shortest(dt) + " s)";
+  }
+  if (!(std::isfinite(x) && (r.lo_open ? x > r.lo : x >= r.lo) && x <= hi)) {
+    throw io::InputError(name + ": " + io::Shortest(x) + " is out of range, allowed " +
+                         (r.lo_open ? "(" : "[") + io::Shortest(r.lo) + ", " + shown + "]" +
+                         (*r.unit != '\0' ? std::string(" ") + r.unit : "") + why);
   }
 }
 
@@ -80,21 +97,17 @@ void FitVelocity(double dx, double dy, double turn_rate, double duration, double
   vy = (-c * dx + s * dy) / det;
 }
 
-void Validate(const SteerSettings& s) {
-  CheckSetting("--tolerance", s.tolerance_m, 0.0, 10.0, "m");
-  CheckSetting("measure duration", s.measure_s, 0.0, 600.0, "s");
-  CheckSetting("--max-time", s.max_time_s, 0.0, 36000.0, "s");
-  CheckSetting("--max-segment", s.max_segment_s, 0.0, 60.0, "s");
-  CheckSetting("min segment", s.min_segment_s, 0.0, s.max_segment_s, "s");
-  CheckSetting("check interval", s.check_s, 0.0, s.min_segment_s, "s");
+void Validate(const SteerSettings& s, double dt, const SettingNames& names) {
+  if (!(dt > 0.0)) throw std::invalid_argument("steer::Validate: dt must be > 0");
+  CheckSetting(names.tolerance, s.tolerance_m, kToleranceRange);
+  CheckSetting(names.measure, s.measure_s, kMeasureRange, dt);
+  CheckSetting(names.max_time, s.max_time_s, kMaxTimeRange, dt);
+  CheckSetting(names.max_segment, s.max_segment_s, kMaxSegmentRange);
+  CheckSetting("min segment", s.min_segment_s, {0.0, s.max_segment_s, true, "s"});
+  CheckSetting("check interval", s.check_s, {0.0, s.min_segment_s, true, "s"});
   if (s.record_stride < 1) throw io::InputError("record stride: must be >= 1");
-  if (!(s.adapt >= 0 && s.adapt <= 1)) {
-    throw io::InputError("--adapt: " + io::Shortest(s.adapt) + " is out of range, allowed [0, 1]");
-  }
-  if (!(s.switch_cost_m >= 0 && s.switch_cost_m <= 1)) {
-    throw io::InputError("--switch-cost: " + io::Shortest(s.switch_cost_m) +
-                         " is out of range, allowed [0, 1] m");
-  }
+  CheckSetting(names.adapt, s.adapt, kAdaptRange);
+  CheckSetting(names.switch_cost, s.switch_cost_m, kSwitchCostRange);
 }
 
 std::vector<GaitModel> MeasureGaits(const model::Model& model, const control::Controller& c,
@@ -109,8 +122,9 @@ std::vector<GaitModel> MeasureGaits(const model::Model& model, const control::Co
     const sim::Segment seg = mission.Run(pc, s.measure_s, &samples);
     GaitModel g;
     g.permutation = p;
-    g.healthy = seg.healthy();
-    if (g.healthy) {
+    g.status = seg.status;
+    g.reason = seg.reason;
+    if (g.healthy()) {
       // the turn unwrapped over the recorded samples (each stride turns far
       // less than half a turn)
       double turned = 0, last = seg.start.yaw;
@@ -144,7 +158,7 @@ Choice Plan(const std::vector<GaitModel>& gaits, const sim::Pose& from, const Po
   bool any = false;
   const int n = std::max(1, static_cast<int>(std::floor(s.max_segment_s / s.min_segment_s + 1e-9)));
   for (int g = 0; g < static_cast<int>(gaits.size()); ++g) {
-    if (!gaits[g].healthy) continue;
+    if (!gaits[g].healthy()) continue;
     for (int k = 1; k <= n; ++k) {
       const double tau = k * s.min_segment_s;
       const sim::Pose end = Predict(gaits[g], from, tau);
@@ -172,6 +186,11 @@ MissionResult RunMission(const model::Model& model, const control::Controller& c
   sim::Mission mission(model, es);
   r.dt_s = mission.dt();
   r.start = mission.pose();
+  // a robot that blew up while settling: the waypoints are offsets from
+  // where it was placed (every pose recorded is finite)
+  if (!Finite(r.start)) r.start = sim::Pose{0.0, 0.0, s.episode.start_yaw};
+  // the last finite pose of the mission (a blow-up's pose is not finite)
+  sim::Pose last = r.start;
   for (const Point& w : waypoints) {
     WaypointResult wr;
     wr.target = Point{r.start.x + w.x, r.start.y + w.y};
@@ -179,10 +198,11 @@ MissionResult RunMission(const model::Model& model, const control::Controller& c
     r.waypoints.push_back(wr);
   }
   bool any_healthy = false;
-  for (const GaitModel& g : r.gaits) any_healthy = any_healthy || g.healthy;
-  if (!any_healthy) {
-    r.status = r.gaits.empty() ? sim::Status::kOk : sim::Status::kNonFinite;
-    r.reason = "no gait was healthy when measured";
+  for (const GaitModel& g : r.gaits) any_healthy = any_healthy || g.healthy();
+  if (!any_healthy) {  // the first gait's failure (each of the six failed)
+    r.status = r.gaits[0].status;
+    r.reason = "no gait was healthy when measured (" + std::string(sim::ToString(r.status)) + ": " +
+               r.gaits[0].reason + ")";
   }
   std::vector<control::Controller> controllers;
   for (const GaitModel& g : r.gaits) controllers.push_back(Permuted(c, g.permutation));
@@ -214,18 +234,21 @@ MissionResult RunMission(const model::Model& model, const control::Controller& c
     sw.from = mission.pose();
     sw.predicted = plan.predicted;
     const long planned_steps = std::lround(plan.duration_s / dt);
-    long ran = 0;
+    const long first_step = mission.steps();
+    long ran = 0;  // steps run (a failure stops its check's short)
     bool reached = false;
     double turned = 0.0;  // rad, the yaw's change over the segment, unwrapped check by check
     double last_yaw = sw.from.yaw;
     while (ran < planned_steps && mission.healthy() && mission.time() < s.max_time_s) {
       const long k = std::min(check_steps, planned_steps - ran);
-      mission.Run(controllers[plan.gait], k * dt, &r.samples);
-      ran += k;
-      turned += Wrap(mission.pose().yaw - last_yaw);
-      last_yaw = mission.pose().yaw;
+      mission.Run(controllers[plan.gait], k * dt, s.keep_path ? &r.samples : nullptr);
+      ran = mission.steps() - first_step;
+      // failed (it stays so): a speed's pose is finite, a blow-up's not
+      if (Finite(mission.pose())) last = mission.pose();
       if (!mission.healthy()) break;
-      const double d = Distance(mission.pose(), w.target);
+      turned += Wrap(last.yaw - last_yaw);
+      last_yaw = last.yaw;
+      const double d = Distance(last, w.target);
       if (d < w.miss_m) {
         w.miss_m = d;
         w.reached_s = mission.time();
@@ -236,7 +259,7 @@ MissionResult RunMission(const model::Model& model, const control::Controller& c
       }
     }
     sw.ran_s = ran * dt;
-    sw.to = mission.pose();
+    sw.to = last;
     sw.model = r.gaits[plan.gait];
     r.switches.push_back(sw);
     // learn what the gait does here
@@ -268,10 +291,11 @@ MissionResult RunMission(const model::Model& model, const control::Controller& c
     r.reason = "time cap: " + io::Shortest(s.max_time_s) + " s reached with " +
                std::to_string(waypoints.size() - target) + " waypoint(s) left";
   }
-  // the waypoints never aimed at: their distance at the end
+  // the waypoints never aimed at (and the one aimed at when it stopped):
+  // their distance at the end, from the last finite pose
   for (size_t i = target; i < r.waypoints.size(); ++i) {
     WaypointResult& w = r.waypoints[i];
-    const double d = Distance(mission.pose(), w.target);
+    const double d = Distance(last, w.target);
     if (!(w.miss_m <= d)) {
       w.miss_m = d;
       w.reached_s = r.duration_s;

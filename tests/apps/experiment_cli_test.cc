@@ -2,9 +2,9 @@
 // shipped experiment files at the tiny scale, bad experiment files, resume
 // after an interruption, and the reports.
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <nlohmann/json.hpp>
 
 #include "cli_fixture.h"
 
@@ -328,8 +328,8 @@ TEST_F(ExperimentCliTest, EveryShippedExperimentRunsAndTheReportHasEveryClaim) {
     EXPECT_NE(md.find("Spearman rank correlation of distance"), std::string::npos);
     // gaits evolved in ODE are not taken as MuJoCo's: a best_of across
     // engines is refused (only the engines kind compares engines)
-    const RunResult across = Run({"experiment", Experiments("best-gait"), "--out", "one",
-                                  "--scale", "tiny", "--engine", "mujoco", "--quiet"});
+    const RunResult across = Run({"experiment", Experiments("best-gait"), "--out", "one", "--scale",
+                                  "tiny", "--engine", "mujoco", "--quiet"});
     EXPECT_EQ(across.exit_code, 2) << Describe(across);
     EXPECT_NE(across.err.find("which ran in ode"), std::string::npos) << across.err;
   }
@@ -350,9 +350,9 @@ TEST_F(ExperimentCliTest, EveryShippedExperimentRunsAndTheReportHasEveryClaim) {
 // it is refused before anything is written.
 TEST_F(ExperimentCliTest, RobustExperimentComparesNominalAndRobustGaitsOnTheHeldOutSet) {
   for (const char* threads : {"1", "2"}) {
-    const RunResult r = Run({"experiment", Experiments("robust"), "--out", std::string("t") + threads,
-                             "--scale", "tiny", "--engine", "native", "--quiet", "--threads",
-                             threads});
+    const RunResult r =
+        Run({"experiment", Experiments("robust"), "--out", std::string("t") + threads, "--scale",
+             "tiny", "--engine", "native", "--quiet", "--threads", threads});
     ASSERT_EQ(r.exit_code, 0) << Describe(r);
   }
   EXPECT_EQ(Results(dir_ / "t1"), Results(dir_ / "t2"));
@@ -456,15 +456,44 @@ TEST_F(ExperimentCliTest, SteeringExperimentRecordsEachMissionsMissesAndTimes) {
                  {"bad.yaml", "settings.colour", "unknown key for kind steering"});
 }
 
+// The steering settings' ranges are tetrabot steer's (one table,
+// steer/steer.h), each refused in one line naming the file and the key
+// where it was given (a scale's override by its scale), never the CLI's flag.
+TEST_F(ExperimentCliTest, SteeringSettingsOutOfRangeNameTheFileAndTheKeyWithSteersRanges) {
+  const std::string text = ReadFile(Experiments("steering"));
+  struct Case {
+    const char* from;
+    const char* to;
+    const char* line;  // the whole message
+  };
+  const Case cases[] = {
+      {"switch_cost: 0 ", "switch_cost: 5 ",
+       "bad.yaml: settings.switch_cost: 5 is out of range, allowed [0, 1] m"},
+      {"tolerance: 0.15", "tolerance: 0",
+       "bad.yaml: settings.tolerance: 0 is out of range, allowed (0, 10] m"},
+      {"max_segment: 2.5", "max_segment: 0.2",
+       "bad.yaml: settings.max_segment: 0.2 is out of range, allowed [0.25, 60] s"},
+      {"adapt: 0.5", "adapt: 1.5", "bad.yaml: settings.adapt: 1.5 is out of range, allowed [0, 1]"},
+      {"measure: 7.5", "measure: 0.05",
+       "bad.yaml: settings.measure: 0.05 is out of range, allowed [0.1, 600] s"},
+      // the quick scale's max_time: steer's hour
+      {"max_time: 400", "max_time: 36000",
+       "bad.yaml: scales.quick.max_time: 36000 is out of range, allowed (0, 3600] s"},
+  };
+  for (const Case& c : cases) {
+    ExpectRejected(Replace(text, c.from, c.to), {std::string(c.line) + "\n"});
+  }
+}
+
 // experiments/optimisers-library.yaml at the tiny scale: every algorithm's
 // runs at the same budget, each read at its last generation within it, the
 // same files for any thread count, and the report's table, figures and
 // claims rows (the paper's GA-against-hill-climber rows kept).
 TEST_F(ExperimentCliTest, OptimisersLibraryComparesEveryAlgorithmAtEqualSimulations) {
   for (const char* threads : {"1", "2"}) {
-    const RunResult r = Run({"experiment", Experiments("optimisers-library"), "--out",
-                             std::string("t") + threads, "--scale", "tiny", "--quiet",
-                             "--threads", threads});
+    const RunResult r =
+        Run({"experiment", Experiments("optimisers-library"), "--out", std::string("t") + threads,
+             "--scale", "tiny", "--quiet", "--threads", threads});
     ASSERT_EQ(r.exit_code, 0) << Describe(r);
   }
   const auto one = Results(dir_ / "t1");
@@ -533,7 +562,8 @@ TEST_F(ExperimentCliTest, OptimisersLibraryComparesEveryAlgorithmAtEqualSimulati
         "GA better in every case", "not run (experiments/optimisers.yaml)"}) {
     EXPECT_NE(md.find(text), std::string::npos) << "report.md lacks '" << text << "'";
   }
-  for (const char* fig : {"figures/optimisers-library-n2.svg", "figures/optimisers-library-n4.svg"}) {
+  for (const char* fig :
+       {"figures/optimisers-library-n2.svg", "figures/optimisers-library-n4.svg"}) {
     EXPECT_TRUE(fs::exists(dir_ / "t1" / fig)) << fig;
     EXPECT_NE(md.find(fig), std::string::npos) << fig;
     EXPECT_NE(ReadFile(dir_ / "t1" / fig).find("cmaes"), std::string::npos) << fig;

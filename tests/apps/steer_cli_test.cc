@@ -1,7 +1,11 @@
 // End-to-end tests of `tetrabot steer`: bad waypoints files and options are
 // refused in one line with nothing written; a short mission to a near
-// waypoint writes its four files and reaches it. The native engine (its
-// generic loop) keeps them fast.
+// waypoint writes its four files and reaches it; --out DIR/ is DIR; a
+// mission with no healthy gait reports the gaits' status and no NaN. The
+// native engine (its generic loop) keeps them fast.
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
 #include "cli_fixture.h"
 
 namespace tetrabot_cli_test {
@@ -36,6 +40,90 @@ TEST_F(SteerCliTest, BadWaypointsAndOptionsAreRefusedWithNothingWritten) {
   held.insert(held.end(), {"--held-out", "-1"});
   ExpectRefused(held, {"--held-out", "[0, 1000]"});
   EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// Each option's range is steer's one table, in one line naming the flag
+// (the experiment file's kind steering names its key instead: the
+// experiment CLI test): --max-time at most an hour (the replay holds the
+// whole mission, as simulate --replay's does) and 1e7 steps, one limit in
+// one message; --conditions without --held-out would be ignored.
+TEST_F(SteerCliTest, OptionsOutOfRangeAreOneLineWithTheOneAllowedRange) {
+  Write("ok.yaml", "- [0.1, 0]\n");
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = Args("ok.yaml", "out");
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ExpectRefused(with({"--switch-cost", "5"}),
+                {"--switch-cost: 5 is out of range, allowed [0, 1] m"});
+  ExpectRefused(with({"--max-time", "36000"}),
+                {"--max-time: 36000 is out of range, allowed (0, 3600] s"});
+  ExpectRefused(with({"--max-time", "3600.5"}), {"--max-time", "(0, 3600] s"});
+  // a robot of a finer step: 1e7 steps are 100 s
+  Write("fine.yaml",
+        "format: tetrabot-robot\nversion: 1\nextends: default\nsimulation:\n  dt: 1e-5\n");
+  ExpectRefused(with({"--robot", "fine.yaml", "--max-time", "600"}),
+                {"--max-time: 600 is out of range, allowed (0, 100] s (1e+07 steps of 1e-05 s)"});
+  ExpectRefused(with({"--max-segment", "0.2"}),
+                {"--max-segment: 0.2 is out of range, allowed [0.25, 60] s"});
+  ExpectRefused(with({"--adapt", "2"}), {"--adapt: 2 is out of range, allowed [0, 1]"});
+  Write("c.yaml", "samples: 1\n");
+  ExpectRefused(with({"--conditions", "c.yaml"}), {"--conditions", "c.yaml", "--held-out"});
+  ExpectRefused(with({"--conditions", "c.yaml", "--held-out", "0"}),
+                {"--conditions", "--held-out"});
+  ExpectRefused(Args("ok.yaml", "nosuch/out/"),
+                {"--out: cannot create nosuch/out/: directory nosuch does not exist"});
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// --out with a trailing separator is the directory itself ("st2/" is st2 in
+// the working directory, whose parent exists), created and written.
+TEST_F(SteerCliTest, ATrailingSlashOnOutNamesTheDirectory) {
+  Write("ok.yaml", "- [1, 0]\n");
+  std::vector<std::string> args = Args("ok.yaml", "st2/");
+  args.insert(args.end(), {"--max-time", "0.5"});
+  const RunResult r = Run(args);
+  ASSERT_EQ(r.exit_code, 5) << Describe(r);  // the time cap, the waypoint left
+  for (const char* f : {"path.svg", "switches.csv", "replay.json", "result.json"}) {
+    EXPECT_TRUE(fs::is_regular_file(dir_ / "st2" / f)) << f;
+  }
+  EXPECT_NE(r.out.find("files       st2/{path.svg,"), std::string::npos) << r.out;
+  // and twice over, into an existing directory
+  args[args.size() - 3] = "st2//";
+  EXPECT_EQ(Run(args).exit_code, 5);
+}
+
+// A robot whose contacts may press in only just past twice the static
+// compression (the least its spec allows): every gait's measurement fails on
+// contact depth, so no mission runs. The status is the gaits' own
+// ("penetration", not "non-finite"), exit 3, and nothing recorded is NaN or
+// null: each waypoint's miss is its distance from the start.
+TEST_F(SteerCliTest, AMissionWithNoHealthyGaitReportsTheGaitsStatusAndNoNaN) {
+  Write("shallow.yaml",
+        "format: tetrabot-robot\nversion: 1\nextends: default\nhealth:\n  max_penetration: "
+        "0.0071\n");
+  Write("two.yaml", "- [1, 0]\n- [0, -2]\n");
+  std::vector<std::string> args = Args("two.yaml", "out");
+  args.insert(args.end(), {"--robot", "shallow.yaml"});
+  const RunResult r = Run(args);
+  ASSERT_EQ(r.exit_code, 3) << Describe(r);
+  EXPECT_NE(r.out.find("FAILED: no gait was healthy when measured (penetration: contact depth"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("miss 100.0 cm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("miss 200.0 cm"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / "out/result.json"));
+  EXPECT_EQ(j["status"], "penetration");
+  EXPECT_EQ(j["complete"], false);
+  ASSERT_EQ(j["waypoints"].size(), 2u);
+  EXPECT_NEAR(j["waypoints"][0]["miss_m"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(j["waypoints"][1]["miss_m"].get<double>(), 2.0, 1e-12);
+  for (const auto& g : j["gaits"]) EXPECT_EQ(g["healthy"], false);
+  EXPECT_EQ(ReadFile(dir_ / "out/result.json").find("null"), std::string::npos);
+  const std::string csv = ReadFile(dir_ / "out/switches.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1) << csv;  // the header alone
+  EXPECT_FALSE(fs::exists(dir_ / "out/replay.json"));             // no mission: no path
 }
 
 // A waypoint 8 cm along the identity gait's measured heading (result.json's

@@ -263,18 +263,120 @@ TEST(Planner, ASwitchCostKeepsTheRunningGaitUnlessAnotherIsThatMuchBetter) {
 TEST(Planner, NeverChoosesAnUnhealthyGait) {
   SteerSettings s;
   std::vector<GaitModel> gaits = SixWays();
-  gaits[0].healthy = false;
+  gaits[0].status = sim::Status::kSpeed;
   EXPECT_NE(Plan(gaits, {0, 0, 0}, {1, 0}, s).gait, 0);
-  for (GaitModel& g : gaits) g.healthy = false;
+  for (GaitModel& g : gaits) g.status = sim::Status::kNonFinite;
   EXPECT_THROW(Plan(gaits, {0, 0, 0}, {1, 0}, s), std::invalid_argument);
 }
 
-TEST(Planner, SettingsOutOfRangeNameTheSetting) {
+TEST(Planner, SettingsOutOfRangeNameTheSettingAndTheOneRangeOfTheTable) {
+  const auto err = [](const SteerSettings& s, double dt = 0.001, const SettingNames& n = {}) {
+    return testing::ErrorOf([&] { Validate(s, dt, n); });
+  };
   SteerSettings s;
-  EXPECT_EQ(testing::ErrorOf([&] { Validate(s); }), "");
+  EXPECT_EQ(err(s), "");
   s.tolerance_m = 0;
-  EXPECT_EQ(testing::ErrorOf([&] { Validate(s); }),
-            "--tolerance: 0 is out of range, allowed (0, 10] m");
+  EXPECT_EQ(err(s), "--tolerance: 0 is out of range, allowed (0, 10] m");
+  s = SteerSettings{};
+  s.switch_cost_m = 5;
+  EXPECT_EQ(err(s), "--switch-cost: 5 is out of range, allowed [0, 1] m");
+  // an experiment file names itself and the key
+  SettingNames file;
+  file.switch_cost = "e.yaml: settings.switch_cost";
+  EXPECT_EQ(err(s, 0.001, file),
+            "e.yaml: settings.switch_cost: 5 is out of range, allowed [0, 1] m");
+  s = SteerSettings{};
+  s.adapt = -0.5;
+  EXPECT_EQ(err(s), "--adapt: -0.5 is out of range, allowed [0, 1]");
+  s = SteerSettings{};
+  s.max_segment_s = 0.25;  // the planner's step: one duration
+  EXPECT_EQ(err(s), "");
+  s.max_segment_s = 0.2;
+  EXPECT_EQ(err(s), "--max-segment: 0.2 is out of range, allowed [0.25, 60] s");
+  // max_time: an hour (the replay's), or 1e7 steps where that is less
+  s = SteerSettings{};
+  s.max_time_s = 3600;
+  EXPECT_EQ(err(s), "");
+  s.max_time_s = 36000;
+  EXPECT_EQ(err(s), "--max-time: 36000 is out of range, allowed (0, 3600] s");
+  s.max_time_s = 3600;
+  EXPECT_EQ(err(s, 1e-5),
+            "--max-time: 3600 is out of range, allowed (0, 100] s (1e+07 steps of 1e-05 s)");
+  s.max_time_s = 100;
+  EXPECT_EQ(err(s, 1e-5), "");
+  s.measure_s = 0.05;
+  EXPECT_EQ(err(s), "measure duration: 0.05 is out of range, allowed [0.1, 600] s");
+}
+
+// ---------------------------------------------------------------- failed missions
+
+bool Finite(const sim::Pose& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
+}
+
+// A robot whose springs pump energy in (negative damping, edited into the
+// compiled model past the spec's check) and whose health limits are lifted:
+// its vibration grows until the state overflows, at 12.5 s in the native
+// engine with the built-in symmetric gait, a mission that blows up after
+// its gaits measured healthy (over 5 s each). Its status and reason say
+// so, and nothing recorded is NaN: each switch's end and each waypoint's
+// miss come from the last finite pose.
+TEST(MissionResults, ABlowUpIsItsStatusAndLeavesNoNaNInTheResult) {
+  model::Model m = model::Compile(model::RobotSpec{});
+  m.spring_damping = -20;  // N*s/m
+  m.spec.health.max_speed = INFINITY;
+  m.spec.health.max_angular_speed = INFINITY;
+  m.spec.health.max_penetration = INFINITY;
+  SteerSettings s;
+  s.episode.engine = sim::EngineKind::kNative;
+  s.measure_s = 5.0;
+  s.max_time_s = 60.0;
+  const MissionResult r =
+      RunMission(m, control::ResolveController("symmetric"), {{1, 0}, {1, 1}}, s);
+  for (const GaitModel& g : r.measured) EXPECT_TRUE(g.healthy()) << g.reason;
+  EXPECT_EQ(r.status, sim::Status::kNonFinite) << r.reason;
+  EXPECT_NE(r.reason.find("is not finite"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.complete);
+  EXPECT_GT(r.duration_s, s.measure_s);
+  EXPECT_LT(r.duration_s, s.max_time_s);
+  ASSERT_FALSE(r.switches.empty());
+  for (const Switch& sw : r.switches) {
+    EXPECT_TRUE(Finite(sw.from)) << sw.t_s;
+    EXPECT_TRUE(Finite(sw.to)) << sw.t_s;
+  }
+  // the last segment ran until the failure, not to the end of its check
+  EXPECT_NEAR(r.switches.back().t_s + r.switches.back().ran_s, r.duration_s, 1e-9);
+  ASSERT_EQ(r.waypoints.size(), 2u);
+  for (const WaypointResult& w : r.waypoints) {
+    EXPECT_TRUE(std::isfinite(w.miss_m)) << w.miss_m;
+    EXPECT_LE(w.reached_s, r.duration_s);
+  }
+  std::printf("blew up at t = %.3f s after %zu switches\n", r.duration_s, r.switches.size());
+}
+
+// When no gait measures healthy, the mission's status is the gaits' own
+// (here the speed limit's), not "non-finite", and each waypoint's miss is
+// its distance from the start.
+TEST(MissionResults, WhenNoGaitIsHealthyTheStatusIsTheGaitsOwn) {
+  model::Model m = model::Compile(model::RobotSpec{});
+  // below what the spec allows (2 m/s): the compiled model is edited past
+  // the check, as a test of the mission and not of a robot
+  m.spec.health.max_speed = 1e-4;  // m/s
+  SteerSettings s;
+  s.episode.engine = sim::EngineKind::kNative;
+  const MissionResult r =
+      RunMission(m, control::ResolveController("symmetric"), {{1, 0}, {0, -2}}, s);
+  for (const GaitModel& g : r.measured) {
+    EXPECT_EQ(g.status, sim::Status::kSpeed) << g.reason;
+    EXPECT_NE(g.reason.find("health.max_speed"), std::string::npos) << g.reason;
+  }
+  EXPECT_EQ(r.status, sim::Status::kSpeed) << r.reason;
+  EXPECT_EQ(r.reason.rfind("no gait was healthy when measured (speed: speed of the ", 0), 0u)
+      << r.reason;
+  EXPECT_TRUE(r.switches.empty());
+  EXPECT_FALSE(r.complete);
+  EXPECT_NEAR(r.waypoints[0].miss_m, 1.0, 1e-12);
+  EXPECT_NEAR(r.waypoints[1].miss_m, 2.0, 1e-12);
 }
 
 // ---------------------------------------------------------------- waypoint files

@@ -37,7 +37,9 @@ control::Controller Permuted(const control::Controller& c, const control::Permut
 // constant turn rate (a circular arc).
 struct GaitModel {
   control::Permutation permutation{};
-  bool healthy = true;
+  sim::Status status = sim::Status::kOk;  // of its measurement (unhealthy: never planned)
+  std::string reason;                     // why its measurement failed; empty when healthy
+  bool healthy() const { return status == sim::Status::kOk; }
   double vx = 0.0;           // m/s, body frame at the start: along the frame's heading
   double vy = 0.0;           // m/s, to its left
   double turn_rate = 0.0;    // rad/s, counter-clockwise
@@ -62,6 +64,7 @@ struct SteerSettings {
   double check_s = 0.05;         // s, how often the position is checked against the waypoint
   double max_time_s = 600.0;     // s, the mission gives up after this long
   int record_stride = 10;        // steps between recorded samples (path, replay)
+  bool keep_path = true;         // MissionResult::samples kept (false: empty, the memory spared)
   // After each segment of at least min_segment_s the gait's model moves
   // this share of the way to what the segment did (its fitted velocity and
   // turn rate), as a robot that tracks its position can learn: a gait's
@@ -74,9 +77,41 @@ struct SteerSettings {
   double switch_cost_m = 0.0;
 };
 
-// Throws io::InputError (naming the setting and its allowed range) for
-// settings out of range.
-void Validate(const SteerSettings& s);
+// A setting's allowed range: [lo, hi], or (lo, hi] when lo_open.
+struct SettingRange {
+  double lo = 0.0;
+  double hi = 0.0;
+  bool lo_open = false;
+  const char* unit = "";  // in messages ("" for none)
+};
+// The one table of the settings' ranges, the CLI's (tetrabot steer) and the
+// experiment file's (kind steering) alike. The durations measure_s and
+// max_time_s are also at most model::kMaxEpisodeSteps steps of the time
+// step (Validate), and max_time_s at most an hour: a mission's replay.json
+// holds the whole mission, and simulate --replay's limit is the same hour.
+inline constexpr SettingRange kToleranceRange{0.0, 10.0, true, "m"};
+inline constexpr SettingRange kMeasureRange{0.1, 600.0, false, "s"};
+inline constexpr SettingRange kMaxTimeRange{0.0, 3600.0, true, "s"};
+inline constexpr SettingRange kMaxSegmentRange{0.25, 60.0, false, "s"};
+inline constexpr SettingRange kAdaptRange{0.0, 1.0, false, ""};
+inline constexpr SettingRange kSwitchCostRange{0.0, 1.0, false, "m"};
+
+// How a front end names the settings in messages: the CLI's flags by
+// default; an experiment file gives "FILE: settings.KEY".
+struct SettingNames {
+  std::string tolerance = "--tolerance";
+  std::string measure = "measure duration";
+  std::string max_time = "--max-time";
+  std::string max_segment = "--max-segment";
+  std::string adapt = "--adapt";
+  std::string switch_cost = "--switch-cost";
+};
+
+// Throws io::InputError ("NAME: X is out of range, allowed RANGE UNIT",
+// NAME from `names`) for a setting outside its range of the table above,
+// the durations' upper bounds lowered to model::kMaxEpisodeSteps steps of
+// `dt` (s, the time step the missions run at) where that is less.
+void Validate(const SteerSettings& s, double dt, const SettingNames& names = {});
 
 // The six gaits' models: each from rest for s.measure_s in its own mission.
 std::vector<GaitModel> MeasureGaits(const model::Model& model, const control::Controller& c,
@@ -111,14 +146,14 @@ struct Switch {
   double ran_s = 0.0;      // s, how long it ran (shorter when the waypoint was reached)
   sim::Pose from;
   sim::Pose predicted;  // the end the plan expected (after planned_s)
-  sim::Pose to;         // where it ended
+  sim::Pose to;         // where it ended (when the mission failed in it: its last finite pose)
   GaitModel model;      // the gait's model the plan used
 };
 
 struct WaypointResult {
   Point target;  // m, world (the start's frame centre plus the file's offset)
   bool reached = false;
-  double miss_m = 0.0;     // m, the closest approach while it was the target
+  double miss_m = 0.0;     // m, the closest approach while it was the target (always finite)
   double reached_s = 0.0;  // s, mission time it was reached (or the closest approach)
 };
 
@@ -131,7 +166,10 @@ struct MissionResult {
   sim::Pose start;
   double duration_s = 0.0;  // s, mission time at the end
   sim::Status status = sim::Status::kOk;
-  std::string reason;                // why the mission stopped short: unhealthy, or the time cap
+  // why the mission stopped short: unhealthy (status says how: the
+  // mission's, or when no gait was healthy when measured the first gait's),
+  // or the time cap
+  std::string reason;
   bool complete = false;             // every waypoint reached
   std::vector<sim::Sample> samples;  // the path, every s.record_stride steps
   double dt_s = 0.0;
