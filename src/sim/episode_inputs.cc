@@ -126,22 +126,19 @@ control::ServoLink ChooseLink(const ServoLinkOptions& options, const std::string
   }
   MakeServoLink(given, names);  // the file's link is checked whole, whatever replaces it
   // each option given replaces the file's value of that field alone
-  if (options.update_rate_hz) {
-    given.update_rate_hz = options.update_rate_hz;
-    names.update_rate = option_names.update_rate;
-  }
-  if (options.position_steps) {
-    given.position_steps = options.position_steps;
-    names.position_steps = option_names.position_steps;
-  }
-  if (options.position_range_deg) {
-    given.position_range_deg = options.position_range_deg;
-    names.position_range = option_names.position_range;
-  }
-  if (options.latency_ms) {
-    given.latency_ms = options.latency_ms;
-    names.latency = option_names.latency;
-  }
+  auto replace = [](auto& field, const auto& option, std::string& name, const std::string& as) {
+    if (option) {
+      field = option;
+      name = as;
+    }
+  };
+  replace(given.update_rate_hz, options.update_rate_hz, names.update_rate,
+          option_names.update_rate);
+  replace(given.position_steps, options.position_steps, names.position_steps,
+          option_names.position_steps);
+  replace(given.position_range_deg, options.position_range_deg, names.position_range,
+          option_names.position_range);
+  replace(given.latency_ms, options.latency_ms, names.latency, option_names.latency);
   return MakeServoLink(given, names);
 }
 
