@@ -14,7 +14,7 @@ namespace tetrabot::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitUnhealthy = 3;  // the simulation blew up (reported, not hidden)
 inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitWriteFailed = 4;  // a full disk, a read-only or deleted directory
+inline constexpr int kExitWriteFailed = 4;        // a full disk, a read-only or deleted directory
 inline constexpr int kExitMissionIncomplete = 5;  // steer: a waypoint not reached in time
 // a program it needs (view --video: chromium, ffmpeg) is missing or failed (EX_UNAVAILABLE)
 inline constexpr int kExitUnavailable = 69;
@@ -26,19 +26,26 @@ inline constexpr const char* kNoMpiInThisBuild =
     "--mpi: this tetrabot was built without MPI (install libopenmpi-dev and configure with "
     "-DTETRABOT_MPI=ON)";
 
-// The firmware link's options (firmware in the loop), shared by simulate
-// and evolve: their values, unchecked, in `link` (sim::MakeServoLink checks).
+// The firmware link's options (firmware in the loop), shared by simulate,
+// evolve and steer: their values, unchecked, in `link` (sim::MakeServoLink
+// checks). Beside a controller file with a link (best.json's episode.link)
+// each replaces that field alone (sim::ChooseLink), so the defaults below
+// are the file's where it has one (evolve's: its config's firmware section).
 inline void AddLinkOptions(CLI::App* sub, sim::ServoLinkOptions& link) {
   sub->add_option("--update-rate", link.update_rate_hz,
                   "firmware in the loop: goals sent to the servos per second, (0, 1000] Hz "
-                  "(default: a set point every step)");
+                  "(default: the best.json's or config's, else a set point every step)");
   sub->add_option("--position-resolution", link.position_steps,
                   "firmware in the loop: goal positions over --position-range (1024 for the "
-                  "paper's DX-117; default: continuous)");
+                  "paper's DX-117; default: the best.json's or config's, else continuous)");
   sub->add_option("--position-range", link.position_range_deg,
-                  "the span of --position-resolution, degrees (default 300, the DX-117's)");
-  sub->add_option("--latency", link.latency_ms,
-                  "firmware in the loop: delay from sampling a goal to its effect, ms (default 0)");
+                  "the span of --position-resolution, degrees (default: the best.json's or "
+                  "config's, else 300, the "
+                  "DX-117's)");
+  sub->add_option(
+      "--latency", link.latency_ms,
+      "firmware in the loop: delay from sampling a goal to its effect, ms (default: the "
+      "best.json's or config's, else 0)");
 }
 
 // A subcommand registers its action here; main runs the one that was chosen.

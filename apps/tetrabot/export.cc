@@ -46,18 +46,20 @@ fs::path OutDirectory(std::string out) {
 // existing directory, each folder between a directory or absent, and no
 // file's name taken by a directory. Checked before anything is simulated.
 void CheckOutputs(const fs::path& out, const std::vector<std::string>& names) {
-  if (fs::exists(out) && !fs::is_directory(out)) {
+  // there, a dangling symbolic link too (which fs::exists follows to nothing)
+  auto present = [](const fs::path& p) { return fs::exists(fs::symlink_status(p)); };
+  if (present(out) && !fs::is_directory(out)) {
     throw io::InputError("--out: " + out.string() + " exists and is not a directory");
   }
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  if (!fs::exists(out) && !fs::is_directory(parent)) {
+  if (!present(out) && !fs::is_directory(parent)) {
     throw io::InputError("--out: " + out.string() + ": cannot create it: directory " +
                          parent.string() + " does not exist");
   }
   for (const std::string& name : names) {
     const fs::path file = out / name;
     for (fs::path dir = file.parent_path(); dir != out; dir = dir.parent_path()) {
-      if (fs::exists(dir) && !fs::is_directory(dir)) {
+      if (present(dir) && !fs::is_directory(dir)) {
         throw io::InputError("--out: " + dir.string() +
                              " exists and is not a directory, so it cannot hold " + file.string());
       }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <string>
 #include <vector>
@@ -54,6 +55,12 @@ class VideoSignals {
   std::array<struct sigaction, 2> previous_{};
 };
 
+// Whether two names, existing or not, name one file.
+bool SameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
+  namespace fs = std::filesystem;
+  return fs::weakly_canonical(fs::absolute(a)) == fs::weakly_canonical(fs::absolute(b));
+}
+
 struct ViewOptions {
   std::vector<std::string> replays;
   std::string out;
@@ -94,6 +101,12 @@ int Run(const ViewOptions& o) {
     if (!std::filesystem::is_directory(dir)) {
       throw io::InputError(o.out + ": cannot write: directory " + dir.string() + " does not exist");
     }
+    if (std::filesystem::is_directory(out)) {
+      throw io::InputError("--out " + o.out + ": is a directory, give the page's file name");
+    }
+    if (!o.video.empty() && SameFile(out, o.video)) {
+      throw io::InputError("--out " + o.out + ": the same file as --video, give each its own");
+    }
   }
   viewer::VideoOptions video;
   if (!o.video.empty()) {
@@ -115,7 +128,10 @@ int Run(const ViewOptions& o) {
   }
   title = "Tetrabot: " + title;
   // the video first, the page only once it is whole: a video that fails or
-  // is interrupted leaves neither
+  // is interrupted leaves neither (the handlers stay on through the page, so
+  // a signal after the video's rename skips the page and exits 130, and one
+  // during the page's atomic write lets it finish)
+  std::optional<VideoSignals> signals;
   if (!o.video.empty()) {
     // a line at every tenth of the frames
     video.progress = [](int done, int total) {
@@ -124,7 +140,7 @@ int Run(const ViewOptions& o) {
       }
     };
     video.interrupted = [] { return g_video_interrupt.load(); };
-    const VideoSignals signals;
+    signals.emplace();
     try {
       const viewer::VideoResult r = viewer::RenderVideo(texts, title, video);
       std::cout << "wrote " << o.video << " (" << r.frames << " frames at " << o.fps
@@ -138,6 +154,11 @@ int Run(const ViewOptions& o) {
     }
   }
   if (!o.out.empty()) {
+    if (signals && g_video_interrupt.load()) {
+      std::cerr << "tetrabot: interrupted after the video was written: " << o.out
+                << " not written\n";
+      return kExitInterrupted;
+    }
     io::WriteFileAtomically(o.out, viewer::PageHtml(texts, title));
     std::cout << "wrote " << o.out << " (open it in a browser; it needs no network)\n";
   }

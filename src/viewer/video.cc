@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -230,14 +231,24 @@ class Child {
   const std::string& what() const { return what_; }
 
   // The exit status (waitpid's), waiting for it; once. With `interrupted`:
-  // if it answers true before the wait or after a signal ends it (EINTR),
-  // throws VideoInterrupted instead, the child still running (the
+  // asked every 20 ms while the child runs (polled, so that a signal that
+  // comes just before a blocking wait is not lost), and when it answers
+  // true throws VideoInterrupted instead, the child still running (the
   // destructor kills it).
   int Wait(const std::function<bool()>& interrupted = {}) {
     int status = 0;
     while (pid_ > 0) {
-      if (interrupted && interrupted()) throw VideoInterrupted();
-      if (waitpid(pid_, &status, 0) >= 0 || errno != EINTR) break;
+      if (!interrupted) {
+        if (waitpid(pid_, &status, 0) >= 0 || errno != EINTR) break;
+        continue;
+      }
+      if (interrupted()) throw VideoInterrupted();
+      const pid_t r = waitpid(pid_, &status, WNOHANG);
+      if (r == pid_ || (r < 0 && errno != EINTR)) break;
+      if (r == 0) {
+        const timespec pause{0, 20'000'000};
+        nanosleep(&pause, nullptr);  // an EINTR ends it early: asked again at once
+      }
     }
     pid_ = -1;
     return status;

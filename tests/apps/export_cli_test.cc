@@ -82,13 +82,17 @@ TEST_F(ExportCliTest, AnOutputThatCannotBeWrittenIsRefusedUpFront) {
   ExpectRefused(
       {"export", "demo", "--target", "arduino-dynamixel", "--out", "s", "--sketch", "walker"},
       {"--out", "s/walker/walker.ino", "is a directory"});
+  // a dangling symbolic link is there too (fs::exists follows it to nothing)
+  fs::create_symlink("nowhere", dir_ / "e4");
+  ExpectRefused({"export", "demo", "--target", "c", "--out", "e4"},
+                {"--out", "e4", "not a directory"});
   // nothing beside what was there
   std::set<std::string> written;
   for (const auto& e : fs::recursive_directory_iterator(dir_)) {
     written.insert(fs::relative(e.path(), dir_).string());
   }
   EXPECT_EQ(written, (std::set<std::string>{"fw", "fw/tetrabot", "c", "c/tetrabot_gait.c", "s",
-                                            "s/walker", "s/walker/walker.ino"}));
+                                            "s/walker", "s/walker/walker.ino", "e4"}));
 }
 
 TEST_F(ExportCliTest, WritesEachTargetIntoTheDirectory) {

@@ -133,6 +133,13 @@ TEST_F(ViewCliTest, VideoBadInputWritesNothing) {
   ExpectRefused({"view", "demo.controller.json", "--video", "x.mp4"},
                 {"demo.controller.json", "not a tetrabot replay"});
   ExpectRefused({"view", "a.replay.json", "a.replay.json", "--video", "x.mp4"}, {"--compare"});
+  // the page's name is checked with the video's, before the video is made
+  fs::create_directory(dir_ / "pagedir");
+  ExpectRefused(with({"--video", "x.mp4", "--out", "pagedir"}), {"--out pagedir", "a directory"});
+  ExpectRefused(with({"--video", "same.mp4", "--out", "./same.mp4"}),
+                {"--out ./same.mp4", "the same file as --video"});
+  EXPECT_FALSE(fs::exists(dir_ / "x.mp4"));
+  EXPECT_FALSE(fs::exists(dir_ / "same.mp4"));
 }
 
 // No chromium or ffmpeg to be found: one line naming what to install, exit

@@ -241,11 +241,20 @@ TEST(LinkedMission, ASwitchReachesTheServosWhenFirmwareWouldSendIt) {
   Controller b = a, c = a;
   b.permutation = {0, 2, 3, 1};
   c.permutation = {0, 3, 1, 2};
-  const std::vector<std::pair<const Controller*, double>> plan = {
-      {&a, 1.0}, {&b, 0.03}, {&c, 0.5}, {&a, 0.5}};
-  for (const ServoLink& link : {Link(50, 1024, 0.02), Link(0, 0, 0.02), Link(30, 0, 0.1)}) {
+  using Plan = std::vector<std::pair<const Controller*, double>>;
+  const Plan plan = {{&a, 1.0}, {&b, 0.03}, {&c, 0.5}, {&a, 0.5}};
+  // b's goal sampled at 1.0 s is in effect until 1.0 + 1/30 + 0.1 s, after
+  // the switch to a at 1.125 s: a schedule kept only a latency back would
+  // have dropped b by then
+  const Plan edge = {{&a, 1.0}, {&b, 0.01}, {&c, 0.115}, {&a, 0.5}};
+  for (const auto& [link, plan] :
+       std::vector<std::pair<ServoLink, Plan>>{{Link(50, 1024, 0.02), plan},
+                                               {Link(0, 0, 0.02), plan},
+                                               {Link(30, 0, 0.1), plan},
+                                               {Link(30, 0, 0.1), edge}}) {
     SCOPED_TRACE("rate " + std::to_string(link.update_rate_hz) + " latency " +
-                 std::to_string(link.latency_s));
+                 std::to_string(link.latency_s) + " segments " + std::to_string(plan.size()) +
+                 " second " + std::to_string(plan[1].second));
     sim::EpisodeSettings s;
     s.record_stride = 1;
     s.link = link;
@@ -261,7 +270,9 @@ TEST(LinkedMission, ASwitchReachesTheServosWhenFirmwareWouldSendIt) {
       while (k + 1 < from.size() && from[k + 1] <= t + 1e-12) ++k;
       return plan[k].first;
     };
-    ASSERT_EQ(traj.size(), 2030u);
+    double total = 0;
+    for (const auto& segment : plan) total += segment.second;
+    ASSERT_EQ(traj.size(), static_cast<std::size_t>(std::llround(total / 0.001)));
     int late = 0;  // steps whose goal is the old gait's where the new one's differs
     for (const sim::Sample& smp : traj) {
       const long j = GoalIndex(link, smp.t);
