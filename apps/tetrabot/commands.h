@@ -4,8 +4,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
+#include <string>
 
+#include "tetrabot/io/error.h"
 #include "tetrabot/sim/episode_inputs.h"
 
 namespace tetrabot::cli {
@@ -25,6 +28,29 @@ inline constexpr int kExitInternalError = 70;  // a bug: an error no check caugh
 inline constexpr const char* kNoMpiInThisBuild =
     "--mpi: this tetrabot was built without MPI (install libopenmpi-dev and configure with "
     "-DTETRABOT_MPI=ON)";
+
+// The directory an --out DIR names, less trailing separators ("o3/" is o3;
+// "/" stays "/"). Refused (io::InputError, naming --out as given) unless it
+// is a directory or can be made in one that exists: checked before anything
+// is simulated. A dangling symbolic link is there, and not a directory.
+inline std::filesystem::path OutDirectory(const std::string& out) {
+  namespace fs = std::filesystem;
+  if (out.empty()) throw io::InputError("--out: an empty directory name");
+  std::string name = out;
+  while (name.size() > 1 && name.back() == '/') name.pop_back();
+  const fs::path dir(name);
+  if (fs::exists(fs::symlink_status(dir))) {
+    if (!fs::is_directory(dir))
+      throw io::InputError("--out: " + out + " exists and is not a directory");
+  } else {
+    const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent)) {
+      throw io::InputError("--out: cannot create " + out + ": directory " + parent.string() +
+                           " does not exist");
+    }
+  }
+  return dir;
+}
 
 // The firmware link's options (firmware in the loop), shared by simulate,
 // evolve and steer: their values, unchecked, in `link` (sim::MakeServoLink

@@ -33,29 +33,13 @@ struct ExportCliOptions {
   std::optional<std::string> sketch;  // arduino-dynamixel only
 };
 
-// The --out directory as given, less trailing separators ("o3/" is o3; "/"
-// stays "/").
-fs::path OutDirectory(std::string out) {
-  if (out.empty()) throw io::InputError("--out: an empty directory name");
-  while (out.size() > 1 && out.back() == '/') out.pop_back();
-  return out;
-}
-
 // Refuses (io::InputError naming the path) unless every file in `names`
-// can be written under `out`: `out` a directory or one to make in an
-// existing directory, each folder between a directory or absent, and no
-// file's name taken by a directory. Checked before anything is simulated.
+// can be written under `out` (OutDirectory's): each folder between a
+// directory or absent, and no file's name taken by a directory. Checked
+// before anything is simulated.
 void CheckOutputs(const fs::path& out, const std::vector<std::string>& names) {
   // there, a dangling symbolic link too (which fs::exists follows to nothing)
   auto present = [](const fs::path& p) { return fs::exists(fs::symlink_status(p)); };
-  if (present(out) && !fs::is_directory(out)) {
-    throw io::InputError("--out: " + out.string() + " exists and is not a directory");
-  }
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  if (!present(out) && !fs::is_directory(parent)) {
-    throw io::InputError("--out: " + out.string() + ": cannot create it: directory " +
-                         parent.string() + " does not exist");
-  }
   for (const std::string& name : names) {
     const fs::path file = out / name;
     for (fs::path dir = file.parent_path(); dir != out; dir = dir.parent_path()) {

@@ -220,21 +220,7 @@ int Run(const SteerOptions& o) {
     cspec.held_out_samples = o.held_out;
     robust::CheckAgainst(cspec, spec, source, std::max(s.measure_s, s.max_time_s));
   }
-  if (o.out.empty()) throw io::InputError("--out: an empty directory name");
-  // without trailing separators: "st2/" is the directory st2 (in ".")
-  std::filesystem::path dir(o.out);
-  while (!dir.has_filename() && dir.has_relative_path()) dir = dir.parent_path();
-  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir)) {
-    throw io::InputError("--out: " + o.out + " exists and is not a directory");
-  }
-  if (!std::filesystem::exists(dir)) {  // refused now, not after the mission
-    const std::filesystem::path parent =
-        dir.has_parent_path() ? dir.parent_path() : std::filesystem::path(".");
-    if (!std::filesystem::is_directory(parent)) {
-      throw io::InputError("--out: cannot create " + o.out + ": directory " + parent.string() +
-                           " does not exist");
-    }
-  }
+  const std::filesystem::path dir = OutDirectory(o.out);  // refused now, not after the mission
   const model::Model model = model::Compile(spec, o.robot);
   s.episode.engine = engine.engine;
   // firmware in the loop: the options, else the controller file's episode.link
@@ -246,13 +232,8 @@ int Run(const SteerOptions& o) {
   std::vector<ConditionRun> runs;
   if (o.held_out > 0) {
     for (const robust::Condition& c : robust::HeldOut(cspec, spec, s.episode)) {
-      const robust::Setup setup = robust::Apply(cspec, c, spec, s.episode, source);
-      const model::Model m = model::Compile(setup.robot, source);
-      steer::SteerSettings cs = s;
-      cs.episode = setup.settings;
-      cs.keep_path = false;  // only the nominal mission's path is drawn and replayed
-      runs.push_back(
-          {c, steer::RunMission(m, robust::Delayed(controller, setup.latency), offsets, cs)});
+      // (only the nominal mission's path is drawn and replayed)
+      runs.push_back({c, steer::RunMissionOn(cspec, c, spec, controller, offsets, s, source)});
     }
   }
 

@@ -116,13 +116,8 @@ records::SteeringResult RunSteering(Context& c) {
     if (k == 0) {
       results[0] = steer::RunMission(c.model, rc.controller, offsets, s);
     } else {
-      const robust::Setup setup =
-          robust::Apply(conditions, drawn[k - 1], robot, s.episode,
-                        e.file + ": held-out condition " + std::to_string(k));
-      const model::Model m = model::Compile(setup.robot, e.file);
-      steer::SteerSettings cs = s;
-      cs.episode = setup.settings;
-      results[k] = steer::RunMission(m, robust::Delayed(rc.controller, setup.latency), offsets, cs);
+      results[k] = steer::RunMissionOn(conditions, drawn[k - 1], robot, rc.controller, offsets, s,
+                                       e.file + ": held-out condition " + std::to_string(k));
     }
     c.board.Done(unit(k));
   });

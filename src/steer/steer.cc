@@ -305,6 +305,18 @@ MissionResult RunMission(const model::Model& model, const control::Controller& c
   return r;
 }
 
+MissionResult RunMissionOn(const robust::ConditionsSpec& spec, const robust::Condition& condition,
+                           const model::RobotSpec& robot, const control::Controller& c,
+                           const std::vector<Point>& waypoints, const SteerSettings& s,
+                           const std::string& source) {
+  const robust::Setup setup = robust::Apply(spec, condition, robot, s.episode, source);
+  const model::Model m = model::Compile(setup.robot, source);
+  SteerSettings cs = s;
+  cs.episode = setup.settings;
+  cs.keep_path = false;
+  return RunMission(m, robust::Delayed(c, setup.latency), waypoints, cs);
+}
+
 std::vector<Point> ParseWaypoints(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {

@@ -14,6 +14,7 @@
 
 #include "tetrabot/control/controller.h"
 #include "tetrabot/model/model.h"
+#include "tetrabot/robust/conditions.h"
 #include "tetrabot/sim/episode.h"
 #include "tetrabot/sim/mission.h"
 
@@ -180,6 +181,15 @@ struct MissionResult {
 // an empty list and what MeasureGaits throws.
 MissionResult RunMission(const model::Model& model, const control::Controller& c,
                          const std::vector<Point>& waypoints, const SteerSettings& s);
+
+// The same mission on one held-out condition of `spec`: the condition's
+// robot, episode settings and latency (robust::Apply, the latency as the
+// controller's delay: robust::Delayed), its path not kept. `source` names
+// the condition in what Apply and Compile throw.
+MissionResult RunMissionOn(const robust::ConditionsSpec& spec, const robust::Condition& condition,
+                           const model::RobotSpec& robot, const control::Controller& c,
+                           const std::vector<Point>& waypoints, const SteerSettings& s,
+                           const std::string& source);
 
 // Reads a waypoints file: YAML or JSON, a list of [x, y] pairs (m, relative
 // to the start), 1 to kMaxWaypoints of them, each finite and within
