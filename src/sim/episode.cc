@@ -182,17 +182,19 @@ class Stepper {
   // when it has one (control/servo_link.h: the goal sampled, rounded and
   // delayed, 0 before the first arrives); 0 while settling
   void CommandSetPoints(double t, bool controlled) {
-    const long goal = controlled && link_.active() ? control::GoalIndex(link_, t) : 0;
-    if (!controlled || goal == -1) {
-      setpoint_.fill(0.0);
-    } else if (!link_.active()) {
+    if (controlled && !link_.active()) {
       for (int i = 0; i < model::kMotors; ++i) setpoint_[i] = c_->SetPoint(i, t);
-    } else {
-      const double goal_t = control::GoalTime(link_, t, goal);
-      const control::Controller& c = schedule_ ? ControllerAt(*schedule_, goal_t) : *c_;
-      for (int i = 0; i < model::kMotors; ++i) {
-        setpoint_[i] = control::Quantise(link_, c.SetPoint(i, goal_t));
-      }
+      return;
+    }
+    const long goal = controlled ? control::GoalIndex(link_, t) : -1;
+    if (goal == -1) {
+      setpoint_.fill(0.0);
+      return;
+    }
+    const double goal_t = control::GoalTime(link_, t, goal);
+    const control::Controller& c = schedule_ ? ControllerAt(*schedule_, goal_t) : *c_;
+    for (int i = 0; i < model::kMotors; ++i) {
+      setpoint_[i] = control::Quantise(link_, c.SetPoint(i, goal_t));
     }
   }
 
